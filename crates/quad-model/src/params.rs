@@ -1,0 +1,315 @@
+//! Physical parameters of the plant, their presets and their validation.
+
+use nalgebra::Vector3;
+
+/// Why a parameter set was rejected. Names the field, the value and the rule.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ParamError {
+    /// A value that must be a finite number is not.
+    #[error("parameter `{field}` must be finite, got {value}")]
+    NotFinite {
+        /// Field name, as in [`Params`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A value that must be positive (or non-negative) is not.
+    #[error("parameter `{field}` must be {rule}, got {value}")]
+    OutOfRange {
+        /// Field name, as in [`Params`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// What is allowed, e.g. "positive" or "at least 1".
+        rule: &'static str,
+    },
+    /// Values that are each valid but contradict one another.
+    #[error("parameter `{field}` = {value} is inconsistent: {reason}")]
+    Inconsistent {
+        /// Field name, as in [`Params`].
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// What it contradicts.
+        reason: &'static str,
+    },
+}
+
+/// Physical parameters of the quadrotor. SI units; every default says where
+/// it comes from. Build with a preset ([`Params::paper`], [`Params::os4`]),
+/// change fields, then [`Params::validate`] (done by the plant's constructor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Total mass m, kg. Paper Table 1: 0.65.
+    pub mass: f64,
+    /// Gravitational acceleration g, m/s². Paper Table 1: 9.8.
+    pub gravity: f64,
+    /// Arm length l, centre of gravity to rotor axis, m. Paper Table 1: 0.23.
+    pub arm_length: f64,
+    /// Principal moments of inertia `[Ixx, Iyy, Izz]`, kg·m². Paper Table 1:
+    /// 0.0075, 0.007, 0.013 (OS4 publications give Iyy = 0.0075).
+    pub inertia: Vector3<f64>,
+    /// Rotor inertia J_r (rotor and motor about the spin axis), kg·m².
+    /// Paper Table 1: 6e-6 (OS4 publications give 6e-5).
+    pub rotor_inertia: f64,
+    /// Thrust coefficient b, `f_i = b ω_i²`, N·s². OS4 (the paper's ref. [4]):
+    /// 3.13e-5.
+    pub thrust_coeff: f64,
+    /// Rotor drag-torque coefficient d, `τ_i = d ω_i²`, N·m·s². OS4: 7.5e-7.
+    pub drag_coeff: f64,
+    /// Lowest rotor speed the motors hold, rad/s. Default 0 (motors may stop).
+    pub rotor_speed_min: f64,
+    /// Highest rotor speed, rad/s. Not given by the paper; the default 400
+    /// gives a thrust-to-weight ratio of about 3.1 with Table 1's mass, typical
+    /// of small quadrotors (hover needs about 226 rad/s).
+    pub rotor_speed_max: f64,
+    /// First-order motor time constant, s; 0 means ideal motors (the rotor
+    /// speed follows the command at once). Default 0: the paper models none.
+    pub motor_time_constant: f64,
+    /// Translational drag coefficients `[c_x, c_y, c_z]` of the paper's
+    /// `½ c A_c ρ v|v|` terms (eq. 5), dimensionless. Not given by the paper;
+    /// default 1.0 on each axis (a bluff body), an assumption.
+    pub drag_coefficient: Vector3<f64>,
+    /// Reference area A_c of the drag terms, m². Not given by the paper;
+    /// default 0.02, an assumption for a 0.5 m frame.
+    pub drag_area: f64,
+    /// Air density ρ, kg/m³. Default 1.225, the ISA sea-level value.
+    pub air_density: f64,
+    /// Rotor radius R, m, used by the ground-effect model. OS4: 0.15.
+    pub rotor_radius: f64,
+    /// Whether the Cheeseman-Bennett ground-effect thrust gain applies.
+    /// Default true.
+    pub ground_effect: bool,
+    /// Upper bound of the ground-effect gain, ≥ 1. Default 4/3, the gain at
+    /// height R/2, below which the Cheeseman-Bennett formula is not valid.
+    pub ground_effect_max_gain: f64,
+}
+
+impl Params {
+    /// Table 1 of the paper, with b and d from the OS4 vehicle the paper
+    /// cites, and the defaults documented on each field for what the paper
+    /// does not give. The paper's value of J_r (6e-6 kg·m²) is kept.
+    pub fn paper() -> Self {
+        Self {
+            mass: 0.65,
+            gravity: 9.8,
+            arm_length: 0.23,
+            inertia: Vector3::new(0.0075, 0.007, 0.013),
+            rotor_inertia: 6e-6,
+            thrust_coeff: 3.13e-5,
+            drag_coeff: 7.5e-7,
+            rotor_speed_min: 0.0,
+            rotor_speed_max: 400.0,
+            motor_time_constant: 0.0,
+            drag_coefficient: Vector3::new(1.0, 1.0, 1.0),
+            drag_area: 0.02,
+            air_density: 1.225,
+            rotor_radius: 0.15,
+            ground_effect: true,
+            ground_effect_max_gain: 4.0 / 3.0,
+        }
+    }
+
+    /// The OS4 vehicle as its own publications give it (Bouabdallah, 2007):
+    /// Table 1 with Iyy = 0.0075 kg·m² and J_r = 6e-5 kg·m².
+    pub fn os4() -> Self {
+        Self {
+            inertia: Vector3::new(0.0075, 0.0075, 0.013),
+            rotor_inertia: 6e-5,
+            ..Self::paper()
+        }
+    }
+
+    /// Lumped drag gains `½ c A_c ρ` per world axis, N·s²/m²: the drag force
+    /// on axis `i` is `-k_i v_i |v_i|` for the air-relative velocity `v`.
+    pub fn drag_gain(&self) -> Vector3<f64> {
+        self.drag_coefficient * (0.5 * self.drag_area * self.air_density)
+    }
+
+    /// Rotor speed at which the four rotors together carry the weight,
+    /// `sqrt(m g / 4 b)`, rad/s (out of ground effect).
+    pub fn hover_rotor_speed(&self) -> f64 {
+        libm::sqrt(self.mass * self.gravity / (4.0 * self.thrust_coeff))
+    }
+
+    /// Checks every field: finite, in range, and consistent with the others.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let positive = [
+            ("mass", self.mass),
+            ("gravity", self.gravity),
+            ("arm_length", self.arm_length),
+            ("inertia.x", self.inertia.x),
+            ("inertia.y", self.inertia.y),
+            ("inertia.z", self.inertia.z),
+            ("thrust_coeff", self.thrust_coeff),
+            ("drag_coeff", self.drag_coeff),
+            ("rotor_speed_max", self.rotor_speed_max),
+            ("rotor_radius", self.rotor_radius),
+        ];
+        let non_negative = [
+            ("rotor_inertia", self.rotor_inertia),
+            ("rotor_speed_min", self.rotor_speed_min),
+            ("motor_time_constant", self.motor_time_constant),
+            ("drag_coefficient.x", self.drag_coefficient.x),
+            ("drag_coefficient.y", self.drag_coefficient.y),
+            ("drag_coefficient.z", self.drag_coefficient.z),
+            ("drag_area", self.drag_area),
+            ("air_density", self.air_density),
+        ];
+        for (field, value) in positive.iter().chain(&non_negative).copied() {
+            if !value.is_finite() {
+                return Err(ParamError::NotFinite { field, value });
+            }
+        }
+        if !self.ground_effect_max_gain.is_finite() {
+            return Err(ParamError::NotFinite {
+                field: "ground_effect_max_gain",
+                value: self.ground_effect_max_gain,
+            });
+        }
+        for (field, value) in positive {
+            if value <= 0.0 {
+                return Err(ParamError::OutOfRange {
+                    field,
+                    value,
+                    rule: "positive",
+                });
+            }
+        }
+        for (field, value) in non_negative {
+            if value < 0.0 {
+                return Err(ParamError::OutOfRange {
+                    field,
+                    value,
+                    rule: "non-negative",
+                });
+            }
+        }
+        if self.ground_effect_max_gain < 1.0 {
+            return Err(ParamError::OutOfRange {
+                field: "ground_effect_max_gain",
+                value: self.ground_effect_max_gain,
+                rule: "at least 1",
+            });
+        }
+        if self.rotor_speed_min >= self.rotor_speed_max {
+            return Err(ParamError::Inconsistent {
+                field: "rotor_speed_min",
+                value: self.rotor_speed_min,
+                reason: "must be below rotor_speed_max",
+            });
+        }
+        let max_thrust = 4.0 * self.thrust_coeff * self.rotor_speed_max * self.rotor_speed_max;
+        if max_thrust <= self.mass * self.gravity {
+            return Err(ParamError::Inconsistent {
+                field: "rotor_speed_max",
+                value: self.rotor_speed_max,
+                reason: "four rotors at this speed cannot lift the vehicle (4 b ω_max² ≤ m g)",
+            });
+        }
+        let i = self.inertia;
+        for (field, value, others) in [
+            ("inertia.x", i.x, i.y + i.z),
+            ("inertia.y", i.y, i.x + i.z),
+            ("inertia.z", i.z, i.x + i.y),
+        ] {
+            if value > others {
+                return Err(ParamError::Inconsistent {
+                    field,
+                    value,
+                    reason: "a principal moment of inertia cannot exceed the sum of the other two",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_are_valid() {
+        Params::paper().validate().unwrap();
+        Params::os4().validate().unwrap();
+    }
+
+    #[test]
+    fn negative_mass_is_rejected_by_name() {
+        let p = Params {
+            mass: -1.0,
+            ..Params::paper()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(
+            e,
+            ParamError::OutOfRange {
+                field: "mass",
+                value: -1.0,
+                rule: "positive"
+            }
+        );
+        assert_eq!(e.to_string(), "parameter `mass` must be positive, got -1");
+    }
+
+    #[test]
+    fn nan_is_rejected_by_name() {
+        let p = Params {
+            drag_area: f64::NAN,
+            ..Params::paper()
+        };
+        assert!(matches!(
+            p.validate(),
+            Err(ParamError::NotFinite {
+                field: "drag_area",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn rotors_that_cannot_lift_are_rejected() {
+        // Hover needs about 226 rad/s with Table 1's mass.
+        let p = Params {
+            rotor_speed_max: 200.0,
+            ..Params::paper()
+        };
+        assert!(matches!(
+            p.validate(),
+            Err(ParamError::Inconsistent {
+                field: "rotor_speed_max",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn inertia_violating_triangle_inequality_is_rejected() {
+        let p = Params {
+            inertia: Vector3::new(0.001, 0.001, 0.013),
+            ..Params::paper()
+        };
+        assert!(matches!(
+            p.validate(),
+            Err(ParamError::Inconsistent {
+                field: "inertia.z",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn hover_speed_matches_closed_form() {
+        let p = Params::paper();
+        let w = p.hover_rotor_speed();
+        assert!((4.0 * p.thrust_coeff * w * w - p.mass * p.gravity).abs() < 1e-12);
+    }
+}

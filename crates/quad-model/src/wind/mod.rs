@@ -1,0 +1,1 @@
+//! Wind: constant wind, discrete 1 - cos gusts and Dryden turbulence.

@@ -1,0 +1,1 @@
+//! Guidance: take-off, hover, waypoints, trajectories, landing.

@@ -1,0 +1,1 @@
+//! Cross-crate tests of quadsim live in `closed_loop/`; this library is empty.
