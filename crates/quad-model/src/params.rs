@@ -34,6 +34,19 @@ pub enum ParamError {
         /// What it contradicts.
         reason: &'static str,
     },
+    /// A component of a plant state (the initial state of
+    /// `Plant::new` or the argument of `Plant::set_state`) is not finite, is
+    /// below the ground or is outside the rotor-speed limits.
+    #[error("state `{field}` must be {rule}, got {value}")]
+    InvalidState {
+        /// Field name, as in [`State`](crate::State), e.g. `position.z` or
+        /// `rotor_speed[2]`.
+        field: &'static str,
+        /// The rejected value (in the field's unit).
+        value: f64,
+        /// What is allowed, e.g. "finite" or "at least 0 (above the ground)".
+        rule: &'static str,
+    },
 }
 
 /// Physical parameters of the quadrotor. SI units; every default says where
@@ -53,7 +66,7 @@ pub struct Params {
     /// Rotor inertia J_r (rotor and motor about the spin axis), kg·m².
     /// Paper Table 1: 6e-6 (OS4 publications give 6e-5).
     pub rotor_inertia: f64,
-    /// Thrust coefficient b, `f_i = b ω_i²`, N·s². OS4 (the paper's ref. [4]):
+    /// Thrust coefficient b, `f_i = b ω_i²`, N·s². OS4 (the paper's ref. \[4\]):
     /// 3.13e-5.
     pub thrust_coeff: f64,
     /// Rotor drag-torque coefficient d, `τ_i = d ω_i²`, N·m·s². OS4: 7.5e-7.

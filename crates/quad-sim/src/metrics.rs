@@ -1,0 +1,393 @@
+//! Performance metrics of a run, computed from its [`Log`] after the run.
+//!
+//! For each of the six axes x, y, z, roll, pitch, yaw the true channel is
+//! compared with its `_ref` channel over an analysis window `[t_from,
+//! t_end]` (from [`MetricsConfig::t_from`] to the last row):
+//!
+//! - **Tracking** (always): RMSE and largest |error| of `ref - y`, and the
+//!   steady-state error, the mean of `ref - y` over the last
+//!   [`MetricsConfig::steady_state_fraction`] (5%) of the window, signed.
+//!   For a held reference `ref = r_f`, this is the mean of `r_f - y`.
+//! - **Step response** (when there is a step): the step is the last jump of
+//!   the reference in the window, or the window start if it has none. A jump
+//!   is a change between consecutive rows larger than a tiny threshold
+//!   (`1e-9` relative plus `1e-12` absolute) *and* larger than
+//!   [`MetricsConfig::step_jump_ratio`] (10) times the changes just before
+//!   and after it, so a smoothly moving reference (a ramp, a circle, a
+//!   polynomial trajectory) has no jump. From the step at `t_s`: `y0 =
+//!   y(t_s)`, `r_f` = the final reference, `Δ = r_f - y0`; with `|Δ| <
+//!   `[`MetricsConfig::min_step`] there are no step metrics. Rise time
+//!   (10% → 90% of Δ), overshoot (% of |Δ|), settling time (2% band) follow
+//!   the usual definitions, with crossing times interpolated linearly
+//!   between rows.
+//!
+//! Angle errors (roll, pitch, yaw) are wrapped to (-π, π], so a yaw of
+//! `π - 0.01` tracking a reference of `-π + 0.01` has an error of 0.02 rad.
+//!
+//! Global metrics: largest tilt, RMS and total variation ("chattering") of
+//! the inputs u1..u4, and the fraction of rows whose controller status has a
+//! saturation bit set. Noisy references (e.g. `roll_ref` and `pitch_ref`
+//! computed by the position loop from noisy measurements) can show jumps;
+//! read their step metrics with that in mind.
+
+use std::f64::consts::{PI, TAU};
+
+use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::channels::{
+    PITCH, PITCH_REF, ROLL, ROLL_REF, STATUS, T, U1, U2, U3, U4, X, X_REF, Y, Y_REF, YAW,
+    YAW_REF, Z, Z_REF,
+};
+use crate::log::{Log, Row};
+
+/// Settings of [`compute`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MetricsConfig {
+    /// Start of the analysis window, s of sim time; `None` for the first row.
+    /// The window ends at the last row.
+    pub t_from: Option<f64>,
+    /// Bits of the `status` channel (a bit set stored as f64) that mean "the
+    /// controller saturated". 0 (the default) counts no row as saturated:
+    /// set it to quad-smc's saturation flags.
+    pub saturated_mask: u32,
+    /// Fraction of the window, at its end, over which the steady-state error
+    /// is averaged (dimensionless, (0, 1]); 0.05 by default. At least one row
+    /// is used.
+    pub steady_state_fraction: f64,
+    /// Half-width of the settling band, as a fraction of |Δ|
+    /// (dimensionless); 0.02 (2%) by default.
+    pub settling_band: f64,
+    /// Smallest |Δ| = |r_f - y0| with step metrics, m or rad; 1e-6 by
+    /// default.
+    pub min_step: f64,
+    /// A change of the reference is a jump when it exceeds this many times
+    /// the changes of the rows just before and after it (dimensionless); 10
+    /// by default.
+    pub step_jump_ratio: f64,
+}
+
+impl Default for MetricsConfig {
+    fn default() -> Self {
+        Self {
+            t_from: None,
+            saturated_mask: 0,
+            steady_state_fraction: 0.05,
+            settling_band: 0.02,
+            min_step: 1e-6,
+            step_jump_ratio: 10.0,
+        }
+    }
+}
+
+/// Why no metrics could be computed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MetricsError {
+    /// Fewer than two rows lie in the analysis window.
+    #[error(
+        "the analysis window from t = {t_from} s holds {rows} row(s) of the log, at least 2 are needed; \
+         lower `t_from` or run longer"
+    )]
+    WindowTooShort {
+        /// Start of the window, s (the first row's time when not set).
+        t_from: f64,
+        /// Rows in the window.
+        rows: usize,
+    },
+}
+
+/// Metrics of a run. Serializes to JSON with snake_case names; `None` as
+/// `null`. Times in s, positions in m, angles in rad.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Time of the first row of the analysis window, s.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub t_from: f64,
+    /// Time of the last row, s.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub t_end: f64,
+    /// `t_end - t_from`, s.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub duration: f64,
+    /// Rows in the window.
+    pub samples: usize,
+    /// Per-axis metrics.
+    pub axes: Axes,
+    /// Largest tilt, the angle between body z and world z,
+    /// `acos(cos φ cos θ)`, rad.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub max_tilt: f64,
+    /// RMS of each input over the window: u1 in N, u2..u4 in N·m.
+    pub control_effort_rms: Inputs,
+    /// Chattering: total variation of each input per second of window,
+    /// `Σ |u[k+1] - u[k]| / duration`: u1 in N/s, u2..u4 in N·m/s.
+    pub chattering: Inputs,
+    /// Fraction of the rows in the window whose status has a bit of
+    /// [`MetricsConfig::saturated_mask`] set, in [0, 1].
+    #[serde(deserialize_with = "nan_if_null")]
+    pub saturated_fraction: f64,
+}
+
+/// Metrics of the six axes, keyed `x`, `y`, `z`, `roll`, `pitch`, `yaw`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(missing_docs)] // the field names are the axes
+pub struct Axes {
+    pub x: AxisMetrics,
+    pub y: AxisMetrics,
+    pub z: AxisMetrics,
+    pub roll: AxisMetrics,
+    pub pitch: AxisMetrics,
+    pub yaw: AxisMetrics,
+}
+
+impl Axes {
+    /// The axes with their names, in the order x, y, z, roll, pitch, yaw.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static str, &AxisMetrics)> {
+        [
+            ("x", &self.x),
+            ("y", &self.y),
+            ("z", &self.z),
+            ("roll", &self.roll),
+            ("pitch", &self.pitch),
+            ("yaw", &self.yaw),
+        ]
+        .into_iter()
+    }
+}
+
+/// Metrics of one axis (the units of the axis: m for x, y, z; rad for roll,
+/// pitch, yaw).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AxisMetrics {
+    /// Root mean square of the error `ref - y` over the window.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub rmse: f64,
+    /// Largest |ref - y| over the window.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub max_abs_error: f64,
+    /// Mean of `ref - y` over the last
+    /// [`MetricsConfig::steady_state_fraction`] of the window, signed
+    /// (positive when y stays below the reference).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub steady_state_error: f64,
+    /// The response to the last step of the reference; `None` when
+    /// `|Δ| < `[`MetricsConfig::min_step`].
+    pub step: Option<StepMetrics>,
+}
+
+/// Response to the last step of a reference (units of the axis).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepMetrics {
+    /// Time of the step (the row at which the reference jumped, or the
+    /// window start), s.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub t_step: f64,
+    /// Measured value at the step, `y0`.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub initial: f64,
+    /// Final reference `r_f` (last row).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub target: f64,
+    /// Step size `Δ = r_f - y0` (wrapped to (-π, π] for angles), signed.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub amplitude: f64,
+    /// Time from reaching 10% to reaching 90% of Δ, s; `None` if 90% is
+    /// never reached.
+    pub rise_time: Option<f64>,
+    /// Largest excursion beyond `r_f` in the direction of Δ, percent of
+    /// |Δ|; 0 if y never passes `r_f`.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub overshoot_percent: f64,
+    /// Time from the step until `|r_f - y|` stays within the settling band
+    /// (2% of |Δ|) to the end of the window, s; `None` if the last row is
+    /// outside the band.
+    pub settling_time: Option<f64>,
+}
+
+/// One value per input.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Thrust U1 (N based).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub u1: f64,
+    /// Roll torque (N·m based).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub u2: f64,
+    /// Pitch torque (N·m based).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub u3: f64,
+    /// Yaw torque (N·m based).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub u4: f64,
+}
+
+/// serde_json writes NaN as `null`; read it back as NaN.
+fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// One axis: its measured and reference columns, and whether it is an angle.
+#[derive(Clone, Copy)]
+struct Axis {
+    y: usize,
+    r: usize,
+    angle: bool,
+}
+
+impl Axis {
+    /// `ref - y`, wrapped for angles.
+    fn error(self, reference: f64, y: f64) -> f64 {
+        let e = reference - y;
+        if self.angle { wrap_angle(e) } else { e }
+    }
+}
+
+/// `a` wrapped to (-π, π], rad.
+pub fn wrap_angle(a: f64) -> f64 {
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let w = a - TAU * ((a + PI) / TAU).floor(); // in [-π, π)
+    if w <= -PI { w + TAU } else { w }
+}
+
+/// Computes the [`Metrics`] of `log` over the window of `config`.
+///
+/// # Errors
+///
+/// [`MetricsError::WindowTooShort`] when fewer than two rows lie in the
+/// window.
+pub fn compute(log: &Log, config: &MetricsConfig) -> Result<Metrics, MetricsError> {
+    let rows = log.rows();
+    let start = match config.t_from {
+        Some(t) => rows.partition_point(|r| r[T] < t),
+        None => 0,
+    };
+    let w = &rows[start..];
+    if w.len() < 2 {
+        let t_from = config.t_from.or(rows.first().map(|r| r[T])).unwrap_or(0.0);
+        return Err(MetricsError::WindowTooShort { t_from, rows: w.len() });
+    }
+    let t_from = w[0][T];
+    let t_end = w[w.len() - 1][T];
+    let duration = t_end - t_from;
+    let n = w.len() as f64;
+
+    let axis = |y, r, angle| axis_metrics(w, Axis { y, r, angle }, config);
+    let axes = Axes {
+        x: axis(X, X_REF, false),
+        y: axis(Y, Y_REF, false),
+        z: axis(Z, Z_REF, false),
+        roll: axis(ROLL, ROLL_REF, true),
+        pitch: axis(PITCH, PITCH_REF, true),
+        yaw: axis(YAW, YAW_REF, true),
+    };
+
+    let max_tilt = w.iter().map(|r| tilt(r[ROLL], r[PITCH])).fold(0.0, f64::max);
+    let inputs = |f: &dyn Fn(usize) -> f64| Inputs { u1: f(U1), u2: f(U2), u3: f(U3), u4: f(U4) };
+    let control_effort_rms = inputs(&|c| (w.iter().map(|r| r[c] * r[c]).sum::<f64>() / n).sqrt());
+    let chattering =
+        inputs(&|c| w.windows(2).map(|p| (p[1][c] - p[0][c]).abs()).sum::<f64>() / duration);
+    let saturated = w.iter().filter(|r| (r[STATUS] as u32) & config.saturated_mask != 0).count();
+
+    Ok(Metrics {
+        t_from,
+        t_end,
+        duration,
+        samples: w.len(),
+        axes,
+        max_tilt,
+        control_effort_rms,
+        chattering,
+        saturated_fraction: saturated as f64 / n,
+    })
+}
+
+/// Tilt of the body z axis from the world z axis, rad.
+pub fn tilt(roll: f64, pitch: f64) -> f64 {
+    (roll.cos() * pitch.cos()).clamp(-1.0, 1.0).acos()
+}
+
+fn axis_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> AxisMetrics {
+    let errors: Vec<f64> = w.iter().map(|r| axis.error(r[axis.r], r[axis.y])).collect();
+    let n = errors.len();
+    let rmse = (errors.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt();
+    let max_abs_error = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
+
+    let t_end = w[n - 1][T];
+    let t_tail = t_end - config.steady_state_fraction * (t_end - w[0][T]);
+    let tail_start = w.partition_point(|r| r[T] < t_tail).min(n - 1);
+    let tail = &errors[tail_start..];
+    let steady_state_error = tail.iter().sum::<f64>() / tail.len() as f64;
+
+    AxisMetrics { rmse, max_abs_error, steady_state_error, step: step_metrics(w, axis, config) }
+}
+
+/// Index of the last jump of the reference column `c` in `w`, or 0.
+fn last_jump(w: &[Row], c: usize, ratio: f64) -> usize {
+    let change = |k: usize| (w[k][c] - w[k - 1][c]).abs();
+    let n = w.len();
+    (1..n)
+        .rev()
+        .find(|&k| {
+            let d = change(k);
+            let tiny = 1e-9 * w[k][c].abs().max(w[k - 1][c].abs()) + 1e-12;
+            let before = if k >= 2 { change(k - 1) } else { 0.0 };
+            let after = if k + 1 < n { change(k + 1) } else { 0.0 };
+            d > tiny && d > ratio * before.max(after)
+        })
+        .unwrap_or(0)
+}
+
+fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMetrics> {
+    let k0 = last_jump(w, axis.r, config.step_jump_ratio);
+    let s = &w[k0..];
+    let t_step = s[0][T];
+    let initial = s[0][axis.y];
+    let target = s[s.len() - 1][axis.r];
+    // Error to the final reference; progress from y0 towards r_f is Δ - e.
+    let e: Vec<f64> = s.iter().map(|r| axis.error(target, r[axis.y])).collect();
+    let amplitude = e[0];
+    if !(amplitude.abs() >= config.min_step) {
+        return None; // also for NaN
+    }
+    let t = |i: usize| s[i][T];
+    // Fraction of the step done, 0 at y0 and 1 at r_f.
+    let done: Vec<f64> = e.iter().map(|&e| 1.0 - e / amplitude).collect();
+
+    let first_reach = |level: f64, from: usize| -> Option<(usize, f64)> {
+        (from..done.len()).find(|&i| done[i] >= level).map(|i| {
+            let tc = if i == 0 { t(0) } else { interpolate(t(i - 1), done[i - 1], t(i), done[i], level) };
+            (i, tc)
+        })
+    };
+    let rise_time = first_reach(0.1, 0)
+        .and_then(|(i10, t10)| first_reach(0.9, i10).map(|(_, t90)| t90 - t10));
+
+    let overshoot_percent = done.iter().map(|&d| (d - 1.0) * 100.0).fold(0.0, f64::max);
+
+    let band = config.settling_band;
+    let outside = |i: usize| (e[i] / amplitude).abs() > band;
+    let settling_time = match (0..e.len()).rev().find(|&i| outside(i)) {
+        None => Some(0.0),
+        Some(i) if i + 1 == e.len() => None,
+        Some(i) => {
+            // Leaves the band for good between rows i and i+1.
+            let edge = if e[i] / amplitude > 0.0 { band } else { -band };
+            let ti = interpolate(t(i), e[i] / amplitude, t(i + 1), e[i + 1] / amplitude, edge);
+            Some(ti - t_step)
+        }
+    };
+
+    Some(StepMetrics { t_step, initial, target, amplitude, rise_time, overshoot_percent, settling_time })
+}
+
+/// The time at which the line through `(t0, v0)` and `(t1, v1)` reaches
+/// `level`, clamped to `[t0, t1]`.
+fn interpolate(t0: f64, v0: f64, t1: f64, v1: f64, level: f64) -> f64 {
+    if v1 == v0 {
+        return t1;
+    }
+    let a = ((level - v0) / (v1 - v0)).clamp(0.0, 1.0);
+    t0 + a * (t1 - t0)
+}

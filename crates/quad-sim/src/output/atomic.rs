@@ -1,0 +1,178 @@
+//! Atomic file replacement: write to a temporary file beside the target,
+//! flush and sync it, then rename it onto the target.
+//!
+//! A rename within one folder is atomic on POSIX file systems (and replaces
+//! the target on Windows), so a reader sees either the previous file or the
+//! complete new one, never a truncated one. On any error, and on a panic in
+//! the writer, the temporary file is removed and the previous file is left
+//! untouched.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::OutputError;
+
+/// Size of the write buffer around the temporary file, bytes.
+const BUFFER_BYTES: usize = 256 * 1024;
+
+/// Writes the file at `path` atomically.
+///
+/// `write` receives a buffered writer on a fresh temporary file
+/// `.<name>.tmp-<pid>-<n>` in the same folder as `path` (the writer is also
+/// [`Seek`](std::io::Seek), as the MCAP writer needs). When `write` returns
+/// `Ok`, the buffer is flushed, the file is synced to disk and renamed onto
+/// `path`, replacing any previous file. When `write` (or the flush, sync or
+/// rename) fails or panics, the temporary file is removed and `path` is not
+/// touched.
+///
+/// # Errors
+///
+/// The error of `write`, or [`OutputError::Io`] naming `path` when the
+/// temporary file cannot be created, flushed, synced or renamed.
+pub fn write_atomically<T>(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<T, OutputError>,
+) -> Result<T, OutputError> {
+    let tmp = temp_path(path).map_err(|e| OutputError::io(path, e))?;
+    let file = OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&tmp)
+        .map_err(|e| OutputError::io(path, e))?;
+    // From here on, the guard removes the temporary file unless it was renamed.
+    let guard = TempGuard(Some(tmp));
+    let mut writer = BufWriter::with_capacity(BUFFER_BYTES, file);
+    let value = write(&mut writer)?;
+    let file = writer.into_inner().map_err(|e| OutputError::io(path, e.into_error()))?;
+    file.sync_all().map_err(|e| OutputError::io(path, e))?;
+    drop(file);
+    guard.persist(path).map_err(|e| OutputError::io(path, e))?;
+    Ok(value)
+}
+
+/// Writes the file at `path` atomically from a closure over a plain
+/// [`Write`]; see [`write_atomically`].
+///
+/// # Errors
+///
+/// [`OutputError::Io`] naming `path` when `write` or the file operations
+/// fail.
+pub fn write_atomically_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), OutputError> {
+    write_atomically(path, |w| write(w).map_err(|e| OutputError::io(path, e)))
+}
+
+/// `.<name>.tmp-<pid>-<n>` beside `path`; `n` counts the calls of this
+/// process, so that threads writing the same file do not share a name.
+fn temp_path(path: &Path) -> io::Result<PathBuf> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let name = path.file_name().ok_or_else(|| {
+        io::Error::new(io::ErrorKind::InvalidInput, "the output path has no file name")
+    })?;
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".tmp-{}-{n}", std::process::id()));
+    Ok(path.with_file_name(tmp_name))
+}
+
+/// Removes the temporary file when dropped, unless it was persisted.
+struct TempGuard(Option<PathBuf>);
+
+impl TempGuard {
+    fn persist(mut self, path: &Path) -> io::Result<()> {
+        let tmp = self.0.as_ref().expect("the guard holds its path until persisted");
+        fs::rename(tmp, path)?;
+        self.0 = None;
+        Ok(())
+    }
+}
+
+impl Drop for TempGuard {
+    fn drop(&mut self) {
+        if let Some(tmp) = self.0.take() {
+            // NOTE: best effort; the original error is what the caller needs.
+            let _ = fs::remove_file(tmp);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! A failed or panicking writer leaves the previous file and no temporary
+    //! file; a successful one replaces the file.
+
+    use super::*;
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn successful_write_replaces_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.csv");
+        fs::write(&path, "old").unwrap();
+        write_atomically_with(&path, |w| w.write_all(b"new")).unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "new");
+        assert_eq!(entries(dir.path()), ["run.csv"]);
+    }
+
+    #[test]
+    fn failing_writer_leaves_previous_file_and_no_temp_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.csv");
+        fs::write(&path, "previous result").unwrap();
+        let err = write_atomically_with(&path, |w| {
+            w.write_all(&[b'x'; 3 * BUFFER_BYTES])?; // reaches the temporary file
+            Err(io::Error::other("simulated failure"))
+        })
+        .unwrap_err();
+        assert_eq!(err.path(), path);
+        assert!(err.to_string().contains("run.csv"), "{err}");
+        assert_eq!(fs::read_to_string(&path).unwrap(), "previous result");
+        assert_eq!(entries(dir.path()), ["run.csv"]);
+    }
+
+    #[test]
+    fn failing_writer_creates_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.mcap");
+        write_atomically_with(&path, |_| Err(io::Error::other("simulated failure"))).unwrap_err();
+        assert!(entries(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn panicking_writer_leaves_no_temp_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("summary.json");
+        fs::write(&path, "{}").unwrap();
+        let result = std::panic::catch_unwind(|| {
+            let _ = write_atomically_with(&path, |w| {
+                w.write_all(b"partial")?;
+                panic!("simulated panic");
+            });
+        });
+        assert!(result.is_err());
+        assert_eq!(fs::read_to_string(&path).unwrap(), "{}");
+        assert_eq!(entries(dir.path()), ["summary.json"]);
+    }
+
+    #[test]
+    fn missing_folder_is_an_error_naming_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("no-such-folder").join("run.csv");
+        let err = write_atomically_with(&path, |w| w.write_all(b"x")).unwrap_err();
+        assert!(matches!(err, OutputError::Io { .. }));
+        assert_eq!(err.path(), path);
+    }
+}

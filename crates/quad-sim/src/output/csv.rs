@@ -1,0 +1,164 @@
+//! The log as CSV: a header of the channel names of
+//! [`CHANNELS`](crate::channels::CHANNELS) in column order, then one line
+//! per logged row.
+//!
+//! Numbers are printed with `ryu`, the shortest decimal that parses back to
+//! the same `f64` (`1.0`, `0.1`, `1e-7`, `-0.0`); non-finite values are
+//! `NaN`, `inf` and `-inf`, which Rust's `f64::from_str`, Python's `float`,
+//! numpy and pandas all read. Lines end with `\n`. Units are in
+//! [`CHANNELS`](crate::channels::CHANNELS), not in the file.
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use super::OutputError;
+use super::atomic::write_atomically;
+use crate::channels::CHANNELS;
+use crate::log::Log;
+
+/// Bytes gathered before they are handed to the writer.
+const CHUNK_BYTES: usize = 128 * 1024;
+
+/// Writes `log` as CSV to the file at `path`, atomically (see
+/// [`atomic`](super::atomic)).
+///
+/// # Errors
+///
+/// [`OutputError::Io`] naming `path`.
+pub fn write(path: &Path, log: &Log) -> Result<(), OutputError> {
+    write_atomically(path, |w| write_to(w, log).map_err(|e| OutputError::io(path, e)))
+}
+
+/// Writes `log` as CSV to `w`. The lines are formatted into an internal
+/// buffer and handed to `w` in chunks of about 128 KiB, so `w` need not be
+/// buffered. `w` is flushed at the end.
+///
+/// # Errors
+///
+/// The first error of `w`.
+pub fn write_to(mut w: impl Write, log: &Log) -> io::Result<()> {
+    let mut out = Vec::with_capacity(CHUNK_BYTES + 64 * CHANNELS.len());
+    out.extend_from_slice(header().as_bytes());
+    let mut num = ryu::Buffer::new();
+    for row in log.rows() {
+        for (i, &v) in row.iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(num.format(v).as_bytes());
+        }
+        out.push(b'\n');
+        if out.len() >= CHUNK_BYTES {
+            w.write_all(&out)?;
+            out.clear();
+        }
+    }
+    w.write_all(&out)?;
+    w.flush()
+}
+
+/// The header line, with its `\n`: the channel names, comma separated.
+pub fn header() -> String {
+    let mut line = CHANNELS.iter().map(|c| c.name).collect::<Vec<_>>().join(",");
+    line.push('\n');
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    //! The CSV reads back bit for bit, under the header of `CHANNELS`.
+
+    use super::*;
+    use crate::channels::COUNT;
+    use crate::log::Row;
+
+    /// Rows with awkward values: shortest forms, subnormals, extremes, signed
+    /// zero, non-finite values, and many digits.
+    fn awkward_log() -> Log {
+        let specials = [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            1.0 / 3.0,
+            -2.5e-7,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::MIN,
+            f64::EPSILON,
+            std::f64::consts::PI,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            123456789.0,
+        ];
+        let mut log = Log::with_capacity(200);
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for k in 0..200 {
+            let mut row: Row = [0.0; COUNT];
+            for (i, v) in row.iter_mut().enumerate() {
+                *v = if (k + i) % 3 == 0 {
+                    specials[(k * 7 + i) % specials.len()]
+                } else {
+                    // xorshift64: arbitrary bit patterns, kept finite.
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    let x = f64::from_bits(state);
+                    if x.is_finite() { x } else { k as f64 }
+                };
+            }
+            row[0] = k as f64 * 1e-3;
+            log.push(row);
+        }
+        log
+    }
+
+    fn parse(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
+        let rows = lines.map(|l| l.split(',').map(|f| f.parse().unwrap()).collect()).collect();
+        (header, rows)
+    }
+
+    #[test]
+    fn header_is_the_channel_names_in_column_order() {
+        let mut out = Vec::new();
+        write_to(&mut out, &Log::default()).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
+        assert_eq!(text, format!("{}\n", names.join(",")));
+    }
+
+    #[test]
+    fn round_trip_is_bit_identical() {
+        let log = awkward_log();
+        let mut out = Vec::new();
+        write_to(&mut out, &log).unwrap();
+        let (header, rows) = parse(std::str::from_utf8(&out).unwrap());
+        assert_eq!(header.len(), COUNT);
+        assert_eq!(rows.len(), log.len());
+        for (parsed, row) in rows.iter().zip(log.rows()) {
+            assert_eq!(parsed.len(), COUNT);
+            for (a, b) in parsed.iter().zip(row) {
+                // NaN payloads aside, every value keeps its bits.
+                if b.is_nan() {
+                    assert!(a.is_nan());
+                } else {
+                    assert_eq!(a.to_bits(), b.to_bits(), "{a} vs {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn write_to_path_creates_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.csv");
+        let log = awkward_log();
+        write(&path, &log).unwrap();
+        let (_, rows) = parse(&std::fs::read_to_string(&path).unwrap());
+        assert_eq!(rows.len(), log.len());
+    }
+}

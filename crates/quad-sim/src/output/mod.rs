@@ -1,0 +1,64 @@
+//! Output files of a run: the CSV log ([`csv`]), the MCAP recording for
+//! Foxglove ([`mcap`]) and the JSON summary ([`summary`]).
+//!
+//! Every file is written atomically ([`atomic`]): to a temporary file in the
+//! same folder, renamed onto the final name only once it is complete and
+//! flushed, so a failed or interrupted run never leaves a truncated file and
+//! never clobbers a previous result with a partial one.
+//!
+//! Numbers are printed with `ryu`, the shortest decimal that parses back to
+//! the same `f64`: reading a CSV or MCAP file back gives bit-identical values.
+
+pub mod atomic;
+pub mod csv;
+pub mod mcap;
+pub mod summary;
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// An output file could not be written. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// Creating, writing, flushing or renaming the file failed.
+    #[error("cannot write `{}`: {source}", path.display())]
+    Io {
+        /// The final path of the file.
+        path: PathBuf,
+        /// The underlying I/O error.
+        #[source]
+        source: io::Error,
+    },
+    /// The MCAP writer failed (it wraps I/O errors too).
+    #[error("cannot write MCAP file `{}`: {source}", path.display())]
+    Mcap {
+        /// The final path of the file.
+        path: PathBuf,
+        /// The MCAP writer's error.
+        #[source]
+        source: ::mcap::McapError,
+    },
+    /// Serializing the JSON summary failed.
+    #[error("cannot write JSON summary `{}`: {source}", path.display())]
+    Json {
+        /// The final path of the file.
+        path: PathBuf,
+        /// The serializer's error.
+        #[source]
+        source: serde_json::Error,
+    },
+}
+
+impl OutputError {
+    /// The path of the file that could not be written.
+    pub fn path(&self) -> &Path {
+        match self {
+            Self::Io { path, .. } | Self::Mcap { path, .. } | Self::Json { path, .. } => path,
+        }
+    }
+
+    pub(crate) fn io(path: &Path, source: io::Error) -> Self {
+        Self::Io { path: path.to_owned(), source }
+    }
+}
