@@ -48,3 +48,57 @@ pub enum Setpoint<T> {
     /// commands the minimum rotor speed and resets its internal states.
     MotorsOff,
 }
+
+impl<T: crate::Real> PositionReference<T> {
+    /// A set-point: hold `position` (m) at yaw `yaw` (rad), all derivatives zero.
+    pub fn hold(position: [T; 3], yaw: T) -> Self {
+        Self {
+            position,
+            yaw,
+            ..Self::default()
+        }
+    }
+
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.position
+            .iter()
+            .chain(&self.velocity)
+            .chain(&self.acceleration)
+            .chain(&[self.yaw, self.yaw_rate, self.yaw_acceleration])
+            .all(|v| v.is_finite())
+    }
+}
+
+impl<T: crate::Real> AttitudeReference<T> {
+    /// A set-point: hold `attitude` `[φ, θ, ψ]` (rad) at altitude `z` (m), all
+    /// derivatives zero.
+    pub fn hold(attitude: [T; 3], z: T) -> Self {
+        Self {
+            attitude,
+            z,
+            ..Self::default()
+        }
+    }
+
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.attitude
+            .iter()
+            .chain(&self.attitude_rate)
+            .chain(&self.attitude_acceleration)
+            .chain(&[self.z, self.z_rate, self.z_acceleration])
+            .all(|v| v.is_finite())
+    }
+}
+
+impl<T: crate::Real> Setpoint<T> {
+    /// True when every field is finite (always for [`Setpoint::MotorsOff`]).
+    pub fn is_finite(&self) -> bool {
+        match self {
+            Self::Position(r) => r.is_finite(),
+            Self::Attitude(r) => r.is_finite(),
+            Self::MotorsOff => true,
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! Allocation of `(U1, τφ, τθ, τψ)` to rotor speeds: the inverse of eq. (8)
+//! with the conventions of ARCHITECTURE.md, and saturation with priorities.
+//!
+//! With F_i = ω_i²:
+//!
+//! ```text
+//! F1 = U1/4b + τθ/2lb − τψ/4d        F2 = U1/4b − τφ/2lb + τψ/4d
+//! F3 = U1/4b − τθ/2lb − τψ/4d        F4 = U1/4b + τφ/2lb + τψ/4d
+//! ```
+//!
+//! Priority when a rotor would leave [ω_min², ω_max²]: thrust first (U1 is
+//! clamped to [4bω_min², 4bω_max²]), then roll and pitch, then yaw. The yaw
+//! torque is reduced to the largest feasible fraction; if roll and pitch
+//! alone are infeasible, yaw is dropped and roll/pitch are scaled together
+//! (keeping their ratio) to the largest feasible fraction, and whatever yaw
+//! then fits is added back. A final clamp absorbs rounding.
+
+use crate::Real;
+use crate::config::ModelParams;
+
+/// The rotor speeds and what the limits left of the demand.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Allocation<T> {
+    /// Rotor speed commands ω1..ω4, rad/s, within the model's limits.
+    pub rotor_speed: [T; 4],
+    /// `[U1 N, τφ, τθ, τψ N·m]` that these rotor speeds produce (eq. (8)).
+    pub u: [T; 4],
+    /// U1 was outside [4bω_min², 4bω_max²] and was clamped.
+    pub thrust_saturated: bool,
+    /// The unconstrained inversion asked for a rotor speed outside the limits.
+    pub rotor_saturated: bool,
+    /// Roll and pitch torques were scaled down.
+    pub roll_pitch_reduced: bool,
+    /// The yaw torque was scaled down.
+    pub yaw_reduced: bool,
+}
+
+/// Eq. (8) with ARCHITECTURE.md's conventions: `[U1, τφ, τθ, τψ]` of the
+/// rotor speeds ω1..ω4 (rad/s).
+pub fn wrench<T: Real>(model: &ModelParams<T>, rotor_speed: [T; 4]) -> [T; 4] {
+    let [f1, f2, f3, f4] = rotor_speed.map(|w| w * w);
+    let b = model.thrust_coefficient;
+    let lb = model.arm_length * b;
+    [
+        b * (f1 + f2 + f3 + f4),
+        lb * (f4 - f2),
+        lb * (f1 - f3),
+        model.drag_coefficient * (-f1 + f2 - f3 + f4),
+    ]
+}
+
+/// Residual rotor speed Ω_r = −ω1 + ω2 − ω3 + ω4, rad/s.
+pub fn residual_rotor_speed<T: Real>(rotor_speed: [T; 4]) -> T {
+    -rotor_speed[0] + rotor_speed[1] - rotor_speed[2] + rotor_speed[3]
+}
+
+/// Largest k in [0, 1] with `base_i + k delta_i` in `[lo, hi]` for every
+/// rotor, assuming `base` itself is feasible (then k = 0 always is).
+fn feasible_fraction<T: Real>(base: [T; 4], delta: [T; 4], lo: T, hi: T) -> T {
+    let mut k = T::one();
+    for (b, d) in base.iter().zip(delta.iter()) {
+        // Numerator and denominator have the same sign when `b` is feasible;
+        // a tiny denominator gives +inf, which `min` discards.
+        if *d > T::zero() {
+            k = k.min((hi - *b) / *d);
+        } else if *d < T::zero() {
+            k = k.min((lo - *b) / *d);
+        }
+    }
+    k.max(T::zero())
+}
+
+fn finite_or_zero<T: Real>(x: T) -> T {
+    if x.is_finite() { x } else { T::zero() }
+}
+
+fn feasible<T: Real>(f: &[T; 4], lo: T, hi: T) -> bool {
+    f.iter().all(|v| *v >= lo && *v <= hi)
+}
+
+/// Allocates `u = [U1 N, τφ, τθ, τψ N·m]` to rotor speeds with the priorities
+/// of the module doc. Never NaN; non-finite components are taken as zero
+/// (flagged as thrust saturated for U1).
+pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
+    let two = T::lit(2.0);
+    let four = T::lit(4.0);
+    let b = model.thrust_coefficient;
+    let l = model.arm_length;
+    let d = model.drag_coefficient;
+    let lo = model.rotor_speed_min * model.rotor_speed_min;
+    let hi = model.rotor_speed_max * model.rotor_speed_max;
+    let span = hi - lo;
+
+    let u1_in = finite_or_zero(u[0]);
+    let u1 = u1_in.max(four * b * lo).min(four * b * hi);
+    let thrust_saturated = u1 != u[0];
+
+    // Each torque alone can be at most this (one rotor pair from lo to hi).
+    let rp_max = l * b * span;
+    let y_max = two * d * span;
+    let t_phi_in = finite_or_zero(u[1]);
+    let t_theta_in = finite_or_zero(u[2]);
+    let t_psi_in = finite_or_zero(u[3]);
+    let t_phi = t_phi_in.max(-rp_max).min(rp_max);
+    let t_theta = t_theta_in.max(-rp_max).min(rp_max);
+    let t_psi = t_psi_in.max(-y_max).min(y_max);
+    let mut roll_pitch_reduced = t_phi != t_phi_in || t_theta != t_theta_in;
+    let mut yaw_reduced = t_psi != t_psi_in;
+
+    let c = u1 / (four * b);
+    let kr = T::one() / (two * l * b);
+    let ky = T::one() / (four * d);
+    let rp = [t_theta * kr, -t_phi * kr, -t_theta * kr, t_phi * kr];
+    let yw = [-t_psi * ky, t_psi * ky, -t_psi * ky, t_psi * ky];
+    let common = [c; 4];
+
+    let wanted = [
+        c + rp[0] + yw[0],
+        c + rp[1] + yw[1],
+        c + rp[2] + yw[2],
+        c + rp[3] + yw[3],
+    ];
+    let rotor_saturated = !feasible(&wanted, lo, hi) || roll_pitch_reduced || yaw_reduced;
+
+    let f = if feasible(&wanted, lo, hi) {
+        wanted
+    } else {
+        let with_rp = [c + rp[0], c + rp[1], c + rp[2], c + rp[3]];
+        let base = if feasible(&with_rp, lo, hi) {
+            with_rp
+        } else {
+            // `common` is feasible because U1 was clamped.
+            let k_rp = feasible_fraction(common, rp, lo, hi);
+            roll_pitch_reduced = true;
+            [
+                c + k_rp * rp[0],
+                c + k_rp * rp[1],
+                c + k_rp * rp[2],
+                c + k_rp * rp[3],
+            ]
+        };
+        let k_y = feasible_fraction(base, yw, lo, hi);
+        if k_y < T::one() {
+            yaw_reduced = true;
+        }
+        [
+            base[0] + k_y * yw[0],
+            base[1] + k_y * yw[1],
+            base[2] + k_y * yw[2],
+            base[3] + k_y * yw[3],
+        ]
+    };
+
+    let (w_lo, w_hi) = (model.rotor_speed_min, model.rotor_speed_max);
+    let rotor_speed = f.map(|fi| fi.max(lo).min(hi).max(T::zero()).sqrt().max(w_lo).min(w_hi));
+    Allocation {
+        rotor_speed,
+        u: wrench(model, rotor_speed),
+        thrust_saturated,
+        rotor_saturated,
+        roll_pitch_reduced,
+        yaw_reduced,
+    }
+}

@@ -1,0 +1,98 @@
+//! Kinematics and rigid-body inversion of the attitude loop.
+//!
+//! The three attitude sliding-mode laws give Euler-angle accelerations
+//! η̈ = (φ̈, θ̈, ψ̈). Euler's equations are in body rates, so the demand is
+//! mapped exactly (no small-angle approximation):
+//!
+//! ```text
+//! ω  = W(η) η̇                         (eq. (2))
+//! ω̇  = W(η) η̈ + Ẇ(η, η̇) η̇
+//! τ  = I ω̇ + ω × (I ω) + ω × h_r,     h_r = −J_r Ω_r z_b
+//! ```
+//!
+//! Frames and signs: ARCHITECTURE.md.
+
+use crate::Real;
+use crate::config::ModelParams;
+
+/// |cos θ| is floored at this value in eq. (7) (gimbal lock at θ = ±90°).
+pub const COS_PITCH_FLOOR: f64 = 1.0e-3;
+
+/// Euler-angle rates from body rates, eq. (7). `attitude = [φ, θ, ψ]` (rad),
+/// `body_rate = [p, q, r]` (rad/s). Returns `([φ̇, θ̇, ψ̇], singular)`, where
+/// `singular` says that |cos θ| was floored at [`COS_PITCH_FLOOR`].
+pub fn euler_rates<T: Real>(attitude: [T; 3], body_rate: [T; 3]) -> ([T; 3], bool) {
+    let [phi, theta, _] = attitude;
+    let [p, q, r] = body_rate;
+    let (s_phi, c_phi) = phi.sin_cos();
+    let (s_theta, mut c_theta) = theta.sin_cos();
+    let floor = T::lit(COS_PITCH_FLOOR);
+    let singular = c_theta.abs() < floor;
+    if singular {
+        c_theta = if c_theta < T::zero() { -floor } else { floor };
+    }
+    let a = s_phi * q + c_phi * r;
+    (
+        [
+            p + a * s_theta / c_theta,
+            c_phi * q - s_phi * r,
+            a / c_theta,
+        ],
+        singular,
+    )
+}
+
+/// Body rates from Euler-angle rates, eq. (2): ω = W(η) η̇.
+pub fn body_rates<T: Real>(attitude: [T; 3], euler_rate: [T; 3]) -> [T; 3] {
+    let [phi, theta, _] = attitude;
+    let [dphi, dtheta, dpsi] = euler_rate;
+    let (s_phi, c_phi) = phi.sin_cos();
+    let (s_theta, c_theta) = theta.sin_cos();
+    [
+        dphi - s_theta * dpsi,
+        c_phi * dtheta + s_phi * c_theta * dpsi,
+        -s_phi * dtheta + c_phi * c_theta * dpsi,
+    ]
+}
+
+/// Body angular acceleration that realises the Euler-angle acceleration
+/// `euler_acc` at `attitude` with Euler rates `euler_rate`:
+/// ω̇ = W η̈ + Ẇ η̇ (the time derivative of eq. (2)). rad/s².
+pub fn body_acceleration<T: Real>(
+    attitude: [T; 3],
+    euler_rate: [T; 3],
+    euler_acc: [T; 3],
+) -> [T; 3] {
+    let [phi, theta, _] = attitude;
+    let [dphi, dtheta, dpsi] = euler_rate;
+    let (s_phi, c_phi) = phi.sin_cos();
+    let (s_theta, c_theta) = theta.sin_cos();
+    let w_acc = body_rates(attitude, euler_acc);
+    // Ẇ η̇, row by row of d/dt W(φ, θ).
+    let wd0 = -c_theta * dtheta * dpsi;
+    let wd1 = -s_phi * dphi * dtheta + (c_phi * c_theta * dphi - s_phi * s_theta * dtheta) * dpsi;
+    let wd2 = -c_phi * dphi * dtheta - (s_phi * c_theta * dphi + c_phi * s_theta * dtheta) * dpsi;
+    [w_acc[0] + wd0, w_acc[1] + wd1, w_acc[2] + wd2]
+}
+
+/// Body torques `[τφ, τθ, τψ]` (N·m) that give the body angular acceleration
+/// `body_acc` (rad/s²) at body rates `body_rate` (rad/s), with the residual
+/// rotor speed `omega_r` = −ω1 + ω2 − ω3 + ω4 (rad/s):
+/// τ = I ω̇ + ω × (I ω) + ω × h_r, h_r = −J_r Ω_r z_b. This cancels the
+/// inertia cross-coupling (a1, a3, a5 of eq. (14)) and the gyroscopic torque
+/// (J_r q Ω_r, −J_r p Ω_r, 0) of ARCHITECTURE.md.
+pub fn torques<T: Real>(
+    model: &ModelParams<T>,
+    body_rate: [T; 3],
+    body_acc: [T; 3],
+    omega_r: T,
+) -> [T; 3] {
+    let [p, q, r] = body_rate;
+    let (ixx, iyy, izz) = (model.ixx, model.iyy, model.izz);
+    let jr_w = model.rotor_inertia * omega_r;
+    [
+        ixx * body_acc[0] + q * r * (izz - iyy) - jr_w * q,
+        iyy * body_acc[1] + r * p * (ixx - izz) + jr_w * p,
+        izz * body_acc[2] + p * q * (iyy - ixx),
+    ]
+}

@@ -1,0 +1,560 @@
+//! Controller configuration: the controller's own model of the vehicle, the
+//! sliding-mode gains, the switching functions, and their validation.
+//!
+//! The model here is the *controller's* model. It may differ from the plant's
+//! parameters (that is the model uncertainty the sliding-mode design is meant
+//! to reject). Derivations: `docs/control-law.md`.
+
+use core::fmt;
+
+use crate::Real;
+
+/// The controller's model of the vehicle (eqs. (8), (9), (14) of the paper).
+///
+/// Defaults ([`ModelParams::paper`]) are Table 1 of the paper, with the thrust
+/// and drag coefficients of Bouabdallah's OS4 (the vehicle Table 1 is
+/// "adopted from", see ERRATA.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelParams<T> {
+    /// Total mass m, kg (0.65 kg, Table 1). Typical range 0.1..10 kg.
+    pub mass: T,
+    /// Gravitational acceleration g, m/s² (9.8 m/s², Table 1).
+    pub gravity: T,
+    /// Arm length l, centre of gravity to rotor axis, m (0.23 m, Table 1).
+    pub arm_length: T,
+    /// Roll moment of inertia Ixx, kg·m² (0.0075 kg·m², Table 1).
+    pub ixx: T,
+    /// Pitch moment of inertia Iyy, kg·m² (0.007 kg·m², Table 1).
+    pub iyy: T,
+    /// Yaw moment of inertia Izz, kg·m² (0.013 kg·m², Table 1).
+    pub izz: T,
+    /// Rotor (propeller + motor) moment of inertia J_r, kg·m² (6e-6 kg·m²,
+    /// Table 1). Zero switches the gyroscopic compensation off.
+    pub rotor_inertia: T,
+    /// Thrust coefficient b, N·s² (f_i = b ω_i²; 3.13e-5 N·s², OS4).
+    pub thrust_coefficient: T,
+    /// Drag (yaw reaction) coefficient d, N·m·s² (7.5e-7 N·m·s², OS4).
+    pub drag_coefficient: T,
+    /// Lowest rotor speed the controller commands, rad/s (0 rad/s).
+    pub rotor_speed_min: T,
+    /// Highest rotor speed the controller commands, rad/s (400 rad/s).
+    pub rotor_speed_max: T,
+}
+
+impl<T: Real> ModelParams<T> {
+    /// Table 1 of the paper, b and d of OS4, rotor speed 0..400 rad/s.
+    pub fn paper() -> Self {
+        Self {
+            mass: T::lit(0.65),
+            gravity: T::lit(9.8),
+            arm_length: T::lit(0.23),
+            ixx: T::lit(0.0075),
+            iyy: T::lit(0.007),
+            izz: T::lit(0.013),
+            rotor_inertia: T::lit(6e-6),
+            thrust_coefficient: T::lit(3.13e-5),
+            drag_coefficient: T::lit(7.5e-7),
+            rotor_speed_min: T::lit(0.0),
+            rotor_speed_max: T::lit(400.0),
+        }
+    }
+
+    /// Thrust that balances gravity, m g, N.
+    pub fn hover_thrust(&self) -> T {
+        self.mass * self.gravity
+    }
+
+    /// Rotor speed at which four rotors carry the weight, sqrt(m g / 4 b),
+    /// rad/s.
+    pub fn hover_rotor_speed(&self) -> T {
+        (self.hover_thrust() / (T::lit(4.0) * self.thrust_coefficient)).sqrt()
+    }
+
+    /// Largest collective thrust, 4 b ω_max², N.
+    pub fn max_thrust(&self) -> T {
+        T::lit(4.0) * self.thrust_coefficient * self.rotor_speed_max * self.rotor_speed_max
+    }
+
+    /// Smallest collective thrust, 4 b ω_min², N.
+    pub fn min_thrust(&self) -> T {
+        T::lit(4.0) * self.thrust_coefficient * self.rotor_speed_min * self.rotor_speed_min
+    }
+}
+
+impl<T: Real> Default for ModelParams<T> {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// The three gains of one sliding-mode loop (see `docs/control-law.md`).
+///
+/// The law for an error `e = x_d − x` is
+/// `s = ẋ − ẋ_d − λ e` (eq. (21)) and `ṡ = e − κ s − η sw(s)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AxisGains<T> {
+    /// Surface slope λ, 1/s: on the surface the error decays as exp(−λ t)
+    /// (2 % settling ≈ 3.9/λ). Paper: k1, k3, k5, k7, k9, k11.
+    pub slope: T,
+    /// Linear reaching gain κ, 1/s. Paper: k2, k4, k6, k8, k10, k12.
+    pub linear: T,
+    /// Switching gain η, in the loop's acceleration unit (rad/s² or m/s²):
+    /// the disturbance it can reject. Paper: the k_odd of the surface (eq. (24)
+    /// multiplies sign(s2) by k1). Unused with [`Switching::SuperTwisting`].
+    pub switching: T,
+}
+
+impl<T: Real> AxisGains<T> {
+    /// Gains `(λ, κ, η)` from `f64` literals.
+    pub fn new(slope: f64, linear: f64, switching: f64) -> Self {
+        Self {
+            slope: T::lit(slope),
+            linear: T::lit(linear),
+            switching: T::lit(switching),
+        }
+    }
+
+    /// The paper's pair `(k_odd, k_even)`: λ = η = k_odd, κ = k_even.
+    pub fn from_paper_pair(k_odd: f64, k_even: f64) -> Self {
+        Self::new(k_odd, k_even, k_odd)
+    }
+}
+
+/// Gains of the six loops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains<T> {
+    /// Roll φ (inner loop), k1/k2 in the paper.
+    pub roll: AxisGains<T>,
+    /// Pitch θ (inner loop), k3/k4.
+    pub pitch: AxisGains<T>,
+    /// Yaw ψ (inner loop), k5/k6.
+    pub yaw: AxisGains<T>,
+    /// Altitude z, k7/k8.
+    pub z: AxisGains<T>,
+    /// Position x (outer loop), k9/k10.
+    pub x: AxisGains<T>,
+    /// Position y (outer loop), k11/k12.
+    pub y: AxisGains<T>,
+}
+
+impl<T: Real> Gains<T> {
+    /// Table 2 of the paper, mapped as λ = η = k_odd, κ = k_even.
+    ///
+    /// Meets the 0.5 s claim for attitude (λ = 10 → 0.39 s) but not for
+    /// altitude (λ = 1 → 3.9 s), nor the 3 s claim for x, y (3.9 s).
+    pub fn paper() -> Self {
+        Self {
+            roll: AxisGains::from_paper_pair(10.0, 20.0),
+            pitch: AxisGains::from_paper_pair(10.0, 20.0),
+            yaw: AxisGains::from_paper_pair(10.0, 20.0),
+            z: AxisGains::from_paper_pair(1.0, 2.0),
+            x: AxisGains::from_paper_pair(1.0, 1.2),
+            y: AxisGains::from_paper_pair(1.0, 1.2),
+        }
+    }
+
+    /// Gains that meet the paper's settling claims with margin: attitude
+    /// λ = 15 (0.26 s), yaw λ = 10 (0.39 s), altitude λ = 12 (0.33 s),
+    /// x, y λ = 2.5 (1.6 s); the outer loop is 6 times slower than roll and
+    /// pitch.
+    pub fn tuned() -> Self {
+        Self {
+            roll: AxisGains::new(15.0, 25.0, 10.0),
+            pitch: AxisGains::new(15.0, 25.0, 10.0),
+            yaw: AxisGains::new(10.0, 20.0, 5.0),
+            z: AxisGains::new(12.0, 20.0, 2.0),
+            x: AxisGains::new(2.5, 3.0, 0.5),
+            y: AxisGains::new(2.5, 3.0, 0.5),
+        }
+    }
+}
+
+impl<T: Real> Default for Gains<T> {
+    fn default() -> Self {
+        Self::tuned()
+    }
+}
+
+/// The switching (discontinuous) part of a sliding-mode loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Switching<T> {
+    /// `sign(s)`, the paper's choice (with sign(0) = 0). Chatters at a
+    /// finite loop rate.
+    Sign,
+    /// `sat(s / φ)`: linear inside the boundary layer |s| < φ.
+    Saturation {
+        /// Boundary-layer width φ, in the unit of s (rad/s or m/s), > 0.
+        boundary_layer: T,
+    },
+    /// `tanh(s / φ)`: smooth.
+    Tanh {
+        /// Boundary-layer width φ, in the unit of s (rad/s or m/s), > 0.
+        boundary_layer: T,
+    },
+    /// Super-twisting second-order sliding mode (attitude loops only):
+    /// replaces `−η sw(s)` by `v = −α |s|^½ sign(s) + w`, `ẇ = −β sign(s)`.
+    /// For a matched disturbance with |ḋ| ≤ L: β > L and
+    /// α² ≥ 4 L (β + L) / (β − L) suffice (Levant 1993); α = 1.5 √L,
+    /// β = 1.1 L is the usual practical choice.
+    SuperTwisting {
+        /// α, (unit of s)^½ / s, > 0.
+        alpha: T,
+        /// β, unit of s / s², > 0.
+        beta: T,
+    },
+}
+
+/// Switching function per loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopSwitching<T> {
+    /// Roll, pitch and yaw.
+    pub attitude: Switching<T>,
+    /// Altitude (super-twisting not allowed).
+    pub altitude: Switching<T>,
+    /// x and y (super-twisting not allowed).
+    pub position: Switching<T>,
+}
+
+impl<T: Real> LoopSwitching<T> {
+    /// `sign` everywhere, as in the paper.
+    pub fn paper() -> Self {
+        Self {
+            attitude: Switching::Sign,
+            altitude: Switching::Sign,
+            position: Switching::Sign,
+        }
+    }
+
+    /// Saturation with boundary layers of 0.2 rad/s (attitude), 0.1 m/s
+    /// (altitude, position): no chattering at 100 Hz..1 kHz loop rates.
+    pub fn tuned() -> Self {
+        Self {
+            attitude: Switching::Saturation {
+                boundary_layer: T::lit(0.2),
+            },
+            altitude: Switching::Saturation {
+                boundary_layer: T::lit(0.1),
+            },
+            position: Switching::Saturation {
+                boundary_layer: T::lit(0.1),
+            },
+        }
+    }
+}
+
+/// Where the attitude loop takes φ̇_d, θ̇_d from in position mode (the
+/// position loop gives φ_d, θ_d but not their derivatives).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReferenceDerivative<T> {
+    /// Zero, the paper's `ẋ_d = 0`. The reference accelerations are zero too.
+    Zero,
+    /// A first-order low-pass filtered finite difference of φ_d, θ_d at the
+    /// outer-loop rate; the reference accelerations stay zero.
+    Filtered {
+        /// Filter time constant, s (≥ 0; 0 is the raw difference).
+        time_constant: T,
+    },
+}
+
+/// Everything [`crate::Controller::new`] needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config<T> {
+    /// The controller's model of the vehicle.
+    pub model: ModelParams<T>,
+    /// Gains of the six loops.
+    pub gains: Gains<T>,
+    /// Switching function per loop.
+    pub switching: LoopSwitching<T>,
+    /// Use the reference's velocities, accelerations and yaw rate/acceleration
+    /// (true), or ignore every reference derivative as the paper does
+    /// (false: `ẋ_d = ẍ_d = 0`).
+    pub feedforward: bool,
+    /// Derivative of the position loop's φ_d, θ_d (position mode only).
+    pub attitude_reference_derivative: ReferenceDerivative<T>,
+    /// Largest total tilt the position loop may ask for, rad, in (0, π/2)
+    /// (30°, not in the paper).
+    pub tilt_max: T,
+}
+
+impl<T: Real> Config<T> {
+    /// The paper: Table 1 model, Table 2 gains, `sign` switching, no
+    /// feed-forward, zero reference derivatives. Tilt limit 30°.
+    pub fn paper() -> Self {
+        Self {
+            model: ModelParams::paper(),
+            gains: Gains::paper(),
+            switching: LoopSwitching::paper(),
+            feedforward: false,
+            attitude_reference_derivative: ReferenceDerivative::Zero,
+            tilt_max: T::lit(30.0_f64.to_radians()),
+        }
+    }
+
+    /// Table 1 model with the tuned gains, saturation switching,
+    /// feed-forward, and a filtered φ_d, θ_d derivative (20 ms). Tilt limit
+    /// 30°.
+    pub fn tuned() -> Self {
+        Self {
+            model: ModelParams::paper(),
+            gains: Gains::tuned(),
+            switching: LoopSwitching::tuned(),
+            feedforward: true,
+            attitude_reference_derivative: ReferenceDerivative::Filtered {
+                time_constant: T::lit(0.02),
+            },
+            tilt_max: T::lit(30.0_f64.to_radians()),
+        }
+    }
+
+    /// Checks every field; the first offending one is named in the error.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let m = &self.model;
+        positive("model.mass", m.mass)?;
+        positive("model.gravity", m.gravity)?;
+        positive("model.arm_length", m.arm_length)?;
+        positive("model.ixx", m.ixx)?;
+        positive("model.iyy", m.iyy)?;
+        positive("model.izz", m.izz)?;
+        non_negative("model.rotor_inertia", m.rotor_inertia)?;
+        positive("model.thrust_coefficient", m.thrust_coefficient)?;
+        positive("model.drag_coefficient", m.drag_coefficient)?;
+        non_negative("model.rotor_speed_min", m.rotor_speed_min)?;
+        positive("model.rotor_speed_max", m.rotor_speed_max)?;
+        if m.rotor_speed_min >= m.rotor_speed_max {
+            return Err(ConfigError::RotorSpeedRange {
+                min: m.rotor_speed_min.to_f64_lossy(),
+                max: m.rotor_speed_max.to_f64_lossy(),
+            });
+        }
+        if m.max_thrust() <= m.hover_thrust() {
+            return Err(ConfigError::CannotHover {
+                max_thrust: m.max_thrust().to_f64_lossy(),
+                hover_thrust: m.hover_thrust().to_f64_lossy(),
+            });
+        }
+        let g = &self.gains;
+        for (name, axis) in [
+            ("roll", &g.roll),
+            ("pitch", &g.pitch),
+            ("yaw", &g.yaw),
+            ("z", &g.z),
+            ("x", &g.x),
+            ("y", &g.y),
+        ] {
+            gain(name, "slope", axis.slope)?;
+            gain(name, "linear", axis.linear)?;
+            gain(name, "switching", axis.switching)?;
+        }
+        switching("switching.attitude", &self.switching.attitude, true)?;
+        switching("switching.altitude", &self.switching.altitude, false)?;
+        switching("switching.position", &self.switching.position, false)?;
+        if let ReferenceDerivative::Filtered { time_constant } = self.attitude_reference_derivative
+        {
+            non_negative("attitude_reference_derivative.time_constant", time_constant)?;
+        }
+        let t = self.tilt_max;
+        if !(t.is_finite() && t > T::zero() && t < T::FRAC_PI_2()) {
+            return Err(ConfigError::OutOfRange {
+                field: "tilt_max",
+                value: t.to_f64_lossy(),
+                range: "(0, π/2) rad",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> Default for Config<T> {
+    fn default() -> Self {
+        Self::tuned()
+    }
+}
+
+/// Largest accepted gain: keeps every intermediate product finite in f32.
+pub const MAX_GAIN: f64 = 1.0e4;
+
+/// Why a [`Config`] was rejected. Every variant names the field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// A parameter that must be positive and finite is not.
+    NotPositive {
+        /// The field, e.g. `model.mass`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A parameter that must be non-negative and finite is not.
+    Negative {
+        /// The field, e.g. `model.rotor_inertia`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A gain is not positive (or not finite).
+    GainNotPositive {
+        /// The loop, e.g. `roll`.
+        axis: &'static str,
+        /// The gain, `slope`, `linear` or `switching`.
+        gain: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A gain exceeds [`MAX_GAIN`].
+    GainTooLarge {
+        /// The loop, e.g. `roll`.
+        axis: &'static str,
+        /// The gain, `slope`, `linear` or `switching`.
+        gain: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A value outside its range.
+    OutOfRange {
+        /// The field, e.g. `tilt_max`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The accepted range, in words.
+        range: &'static str,
+    },
+    /// `model.rotor_speed_min` is not below `model.rotor_speed_max`.
+    RotorSpeedRange {
+        /// `model.rotor_speed_min`, rad/s.
+        min: f64,
+        /// `model.rotor_speed_max`, rad/s.
+        max: f64,
+    },
+    /// Four rotors at full speed cannot lift the model's weight.
+    CannotHover {
+        /// 4 b ω_max², N.
+        max_thrust: f64,
+        /// m g, N.
+        hover_thrust: f64,
+    },
+    /// Super-twisting was chosen for a loop other than the attitude loop.
+    SuperTwistingNotAllowed {
+        /// The field, e.g. `switching.altitude`.
+        field: &'static str,
+    },
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NotPositive { field, value } => {
+                write!(f, "`{field}` must be positive and finite, got {value}")
+            }
+            Self::Negative { field, value } => {
+                write!(f, "`{field}` must be non-negative and finite, got {value}")
+            }
+            Self::GainNotPositive { axis, gain, value } => {
+                write!(f, "gain `{axis}.{gain}` must be positive, got {value}")
+            }
+            Self::GainTooLarge { axis, gain, value } => {
+                write!(
+                    f,
+                    "gain `{axis}.{gain}` must be at most {MAX_GAIN}, got {value}"
+                )
+            }
+            Self::OutOfRange {
+                field,
+                value,
+                range,
+            } => write!(f, "`{field}` must be in {range}, got {value}"),
+            Self::RotorSpeedRange { min, max } => write!(
+                f,
+                "`model.rotor_speed_min` ({min} rad/s) must be below `model.rotor_speed_max` ({max} rad/s)"
+            ),
+            Self::CannotHover {
+                max_thrust,
+                hover_thrust,
+            } => write!(
+                f,
+                "`model.rotor_speed_max` too low: maximum thrust {max_thrust} N does not exceed the weight {hover_thrust} N"
+            ),
+            Self::SuperTwistingNotAllowed { field } => write!(
+                f,
+                "`{field}`: super-twisting is only available for the attitude loop"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for ConfigError {}
+
+fn positive<T: Real>(field: &'static str, value: T) -> Result<(), ConfigError> {
+    if value.is_finite() && value > T::zero() {
+        Ok(())
+    } else {
+        Err(ConfigError::NotPositive {
+            field,
+            value: value.to_f64_lossy(),
+        })
+    }
+}
+
+fn non_negative<T: Real>(field: &'static str, value: T) -> Result<(), ConfigError> {
+    if value.is_finite() && value >= T::zero() {
+        Ok(())
+    } else {
+        Err(ConfigError::Negative {
+            field,
+            value: value.to_f64_lossy(),
+        })
+    }
+}
+
+fn gain<T: Real>(axis: &'static str, gain: &'static str, value: T) -> Result<(), ConfigError> {
+    if !(value.is_finite() && value > T::zero()) {
+        return Err(ConfigError::GainNotPositive {
+            axis,
+            gain,
+            value: value.to_f64_lossy(),
+        });
+    }
+    if value > T::lit(MAX_GAIN) {
+        return Err(ConfigError::GainTooLarge {
+            axis,
+            gain,
+            value: value.to_f64_lossy(),
+        });
+    }
+    Ok(())
+}
+
+fn switching<T: Real>(
+    field: &'static str,
+    sw: &Switching<T>,
+    super_twisting_allowed: bool,
+) -> Result<(), ConfigError> {
+    match *sw {
+        Switching::Sign => Ok(()),
+        Switching::Saturation { boundary_layer } | Switching::Tanh { boundary_layer } => {
+            positive(field_boundary(field), boundary_layer)
+        }
+        Switching::SuperTwisting { alpha, beta } => {
+            if !super_twisting_allowed {
+                return Err(ConfigError::SuperTwistingNotAllowed { field });
+            }
+            positive("switching.attitude.alpha", alpha)?;
+            positive("switching.attitude.beta", beta)?;
+            if alpha > T::lit(MAX_GAIN) || beta > T::lit(MAX_GAIN) {
+                return Err(ConfigError::OutOfRange {
+                    field: "switching.attitude",
+                    value: alpha.max(beta).to_f64_lossy(),
+                    range: "alpha, beta ≤ 1e4",
+                });
+            }
+            Ok(())
+        }
+    }
+}
+
+fn field_boundary(field: &'static str) -> &'static str {
+    match field {
+        "switching.attitude" => "switching.attitude.boundary_layer",
+        "switching.altitude" => "switching.altitude.boundary_layer",
+        _ => "switching.position.boundary_layer",
+    }
+}

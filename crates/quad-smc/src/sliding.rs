@@ -1,0 +1,146 @@
+//! One sliding-mode loop for a second-order axis `ẍ = a` (eqs. (17)-(24),
+//! signs made consistent; derivation in `docs/control-law.md`).
+//!
+//! With `e = x_d − x` and `ė = ẋ_d − ẋ`:
+//!
+//! ```text
+//! s    = ẋ − ẋ_d − λ e = −ė − λ e                  (eq. (21))
+//! ṡ    = e − κ s − η sw(s)                         (chosen; eq. (23) corrected)
+//! a    = ẍ_d − λ² e − λ s + e − κ s − η sw(s)      (acceleration command)
+//! V    = ½ (e² + s²),  V̇ = −λ e² − κ s² − η s sw(s) ≤ 0
+//! ```
+
+use crate::Real;
+use crate::config::{AxisGains, Switching};
+
+/// Errors and rates beyond this magnitude are clipped before use, in the
+/// loop's unit (m, m/s, rad, rad/s). Keeps every product finite in f32.
+pub const ERROR_LIMIT: f64 = 1.0e6;
+
+/// Acceleration commands (and reference accelerations) are clipped to this
+/// magnitude, m/s² or rad/s².
+pub const ACCELERATION_LIMIT: f64 = 1.0e6;
+
+/// What one loop computed in one update.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AxisState<T> {
+    /// Tracking error e = x_d − x (m or rad).
+    pub error: T,
+    /// Its rate ė = ẋ_d − ẋ (m/s or rad/s).
+    pub error_rate: T,
+    /// Sliding variable s = ẋ − ẋ_d − λ e (m/s or rad/s), eq. (21).
+    pub sliding: T,
+    /// Lyapunov function V = ½ (e² + s²), eq. (22).
+    pub lyapunov: T,
+    /// Acceleration command ẍ_cmd (m/s² or rad/s²).
+    pub acceleration: T,
+}
+
+/// sign(x) with sign(0) = 0 (`Float::signum` gives ±1 at ±0).
+#[inline]
+pub fn sign<T: Real>(x: T) -> T {
+    if x > T::zero() {
+        T::one()
+    } else if x < T::zero() {
+        -T::one()
+    } else {
+        T::zero()
+    }
+}
+
+/// Clamps to `[-limit, limit]`; NaN maps to `-limit` (never returned for
+/// finite inputs, which is how this crate calls it).
+#[inline]
+pub(crate) fn clip<T: Real>(x: T, limit: T) -> T {
+    x.max(-limit).min(limit)
+}
+
+/// One sliding-mode loop: gains, switching function and (for
+/// super-twisting) its integrator state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlidingAxis<T> {
+    gains: AxisGains<T>,
+    switching: Switching<T>,
+    /// Super-twisting integrator w, unit of ṡ.
+    w: T,
+}
+
+impl<T: Real> SlidingAxis<T> {
+    /// A loop with the given gains and switching function. Gains are assumed
+    /// validated (see [`crate::Config::validate`]).
+    pub fn new(gains: AxisGains<T>, switching: Switching<T>) -> Self {
+        Self {
+            gains,
+            switching,
+            w: T::zero(),
+        }
+    }
+
+    /// The loop's gains.
+    pub fn gains(&self) -> &AxisGains<T> {
+        &self.gains
+    }
+
+    /// Clears the super-twisting integrator.
+    pub fn reset(&mut self) {
+        self.w = T::zero();
+    }
+
+    /// The super-twisting integrator w (zero for the other switching
+    /// functions), unit of ṡ.
+    pub fn integrator(&self) -> T {
+        self.w
+    }
+
+    /// The reaching term that replaces `−η sw(s)` for this loop's switching
+    /// function, without advancing any state.
+    fn reaching(&self, s: T) -> T {
+        let eta = self.gains.switching;
+        match self.switching {
+            Switching::Sign => -eta * sign(s),
+            Switching::Saturation { boundary_layer } => -eta * clip(s / boundary_layer, T::one()),
+            Switching::Tanh { boundary_layer } => -eta * (s / boundary_layer).tanh(),
+            Switching::SuperTwisting { alpha, .. } => -alpha * s.abs().sqrt() * sign(s) + self.w,
+        }
+    }
+
+    /// One update. `error = x_d − x`, `error_rate = ẋ_d − ẋ`,
+    /// `reference_acceleration = ẍ_d`; `dt` (s) only advances the
+    /// super-twisting integrator and is ignored unless finite and positive.
+    /// Finite inputs give finite outputs.
+    pub fn update(
+        &mut self,
+        error: T,
+        error_rate: T,
+        reference_acceleration: T,
+        dt: T,
+    ) -> AxisState<T> {
+        let elim = T::lit(ERROR_LIMIT);
+        let alim = T::lit(ACCELERATION_LIMIT);
+        let e = clip(error, elim);
+        let e_dot = clip(error_rate, elim);
+        let xdd_d = clip(reference_acceleration, alim);
+        let lambda = self.gains.slope;
+        let kappa = self.gains.linear;
+
+        // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
+        let s = -e_dot - lambda * e;
+        let reach = self.reaching(s);
+        // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
+        let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
+
+        if let Switching::SuperTwisting { beta, .. } = self.switching {
+            if dt.is_finite() && dt > T::zero() {
+                self.w = clip(self.w - beta * sign(s) * dt, alim);
+            }
+        }
+
+        AxisState {
+            error: e,
+            error_rate: e_dot,
+            sliding: s,
+            lyapunov: T::lit(0.5) * (e * e + s * s),
+            acceleration: clip(a, alim),
+        }
+    }
+}

@@ -1,0 +1,68 @@
+//! The virtual inputs of the position loop, eq. (15), and their inversion to
+//! desired roll and pitch (missing from the paper, see ERRATA.md).
+//!
+//! `(u_x, u_y)` are the horizontal components of the unit thrust direction
+//! R_WB z_b (Z-Y-X Euler angles, z up); its vertical component is cφ cθ, so
+//! |(u_x, u_y)| is the sine of the total tilt.
+
+use crate::Real;
+
+/// Eq. (15): the horizontal thrust direction `[u_x, u_y]` of the attitude
+/// `(roll φ, pitch θ, yaw ψ)` (rad).
+pub fn virtual_inputs<T: Real>(roll: T, pitch: T, yaw: T) -> [T; 2] {
+    let (s_phi, c_phi) = roll.sin_cos();
+    let s_theta = pitch.sin();
+    let (s_psi, c_psi) = yaw.sin_cos();
+    [
+        c_phi * s_theta * c_psi + s_phi * s_psi,
+        c_phi * s_theta * s_psi - s_phi * c_psi,
+    ]
+}
+
+/// Desired roll and pitch for a horizontal thrust direction.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TiltDemand<T> {
+    /// Desired roll φ_d, rad.
+    pub roll: T,
+    /// Desired pitch θ_d, rad.
+    pub pitch: T,
+    /// The norm of `(u_x, u_y)` was reduced to sin(tilt_max) (or the input
+    /// was not finite and a level attitude was returned).
+    pub limited: bool,
+}
+
+/// Inverts eq. (15) at yaw ψ: φ_d = asin(u_x sψ − u_y cψ),
+/// θ_d = asin((u_x cψ + u_y sψ) / cφ_d), after limiting |(u_x, u_y)| to
+/// sin(`tilt_max`) so that the total tilt never exceeds `tilt_max`
+/// (rad, in (0, π/2)). Never NaN: non-finite inputs give a level attitude.
+pub fn attitude_from_virtual_inputs<T: Real>(u_x: T, u_y: T, yaw: T, tilt_max: T) -> TiltDemand<T> {
+    if !(u_x.is_finite() && u_y.is_finite() && yaw.is_finite() && tilt_max.is_finite()) {
+        return TiltDemand {
+            roll: T::zero(),
+            pitch: T::zero(),
+            limited: true,
+        };
+    }
+    let one = T::one();
+    let s_max = tilt_max.sin().abs().min(one);
+    let norm = u_x.hypot(u_y);
+    let (mut ux, mut uy, mut limited) = (u_x, u_y, false);
+    if norm > s_max {
+        // norm > s_max ≥ 0, so the division is safe.
+        let k = s_max / norm;
+        ux = ux * k;
+        uy = uy * k;
+        limited = true;
+    }
+    let (s_psi, c_psi) = yaw.sin_cos();
+    let a = (ux * s_psi - uy * c_psi).max(-one).min(one);
+    let roll = a.asin();
+    // |a| ≤ s_max < 1, so cφ_d ≥ cos(tilt_max) > 0; floor it for rounding.
+    let c_phi = roll.cos().max(T::lit(1e-6));
+    let b = ((ux * c_psi + uy * s_psi) / c_phi).max(-one).min(one);
+    TiltDemand {
+        roll,
+        pitch: b.asin(),
+        limited,
+    }
+}

@@ -1,0 +1,14 @@
+//! Behaviour of the cascaded sliding-mode controller: signs, hover, the
+//! eq. (15) inversion, allocation, robustness to any input, Lyapunov descent,
+//! super-twisting, configuration errors.
+
+mod allocation;
+mod common;
+mod config_errors;
+mod finite_outputs;
+mod hover;
+mod lyapunov;
+mod rates_and_modes;
+mod signs;
+mod super_twisting;
+mod tilt_inversion;
