@@ -8,12 +8,16 @@
 //! F3 = U1/4b − τθ/2lb − τψ/4d        F4 = U1/4b + τφ/2lb + τψ/4d
 //! ```
 //!
-//! Priority when a rotor would leave [ω_min², ω_max²]: thrust first (U1 is
-//! clamped to [4bω_min², 4bω_max²]), then roll and pitch, then yaw. The yaw
-//! torque is reduced to the largest feasible fraction; if roll and pitch
-//! alone are infeasible, yaw is dropped and roll/pitch are scaled together
-//! (keeping their ratio) to the largest feasible fraction, and whatever yaw
-//! then fits is added back. A final clamp absorbs rounding.
+//! Priority when a rotor would leave [ω_min², ω_max²]: roll and pitch, then
+//! thrust, then yaw, with the thrust only ever lowered for them. U1 is
+//! clamped to [4bω_min², 4bω_max²]; if the roll and pitch torques do not fit
+//! below ω_max² at that collective level, the level is lowered just enough
+//! (full thrust must not cost the attitude). It is never raised: raising it
+//! to make room above ω_min² would let persistent torque demands (noise, a
+//! bad tuning) climb the vehicle away; near zero thrust, roll and pitch are
+//! scaled together instead (keeping their ratio), and the controller's
+//! in-flight thrust floor keeps that rare. Yaw then gets the largest feasible
+//! fraction of its demand. A final clamp absorbs rounding.
 
 use crate::Real;
 use crate::config::ModelParams;
@@ -25,7 +29,9 @@ pub struct Allocation<T> {
     pub rotor_speed: [T; 4],
     /// `[U1 N, τφ, τθ, τψ N·m]` that these rotor speeds produce (eq. (8)).
     pub u: [T; 4],
-    /// U1 was outside [4bω_min², 4bω_max²] and was clamped.
+    /// U1 was not delivered: it was outside [4bω_min², 4bω_max²] and was
+    /// clamped, or the collective level was moved to make room for roll and
+    /// pitch.
     pub thrust_saturated: bool,
     /// The unconstrained inversion asked for a rotor speed outside the limits.
     pub rotor_saturated: bool,
@@ -93,7 +99,7 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
 
     let u1_in = finite_or_zero(u[0]);
     let u1 = u1_in.max(four * b * lo).min(four * b * hi);
-    let thrust_saturated = u1 != u[0];
+    let mut thrust_saturated = u1 != u[0];
 
     // Each torque alone can be at most this (one rotor pair from lo to hi).
     let rp_max = l * b * span;
@@ -112,7 +118,6 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
     let ky = T::one() / (four * d);
     let rp = [t_theta * kr, -t_phi * kr, -t_theta * kr, t_phi * kr];
     let yw = [-t_psi * ky, t_psi * ky, -t_psi * ky, t_psi * ky];
-    let common = [c; 4];
 
     let wanted = [
         c + rp[0] + yw[0],
@@ -129,15 +134,27 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
         let base = if feasible(&with_rp, lo, hi) {
             with_rp
         } else {
-            // `common` is feasible because U1 was clamped.
-            let k_rp = feasible_fraction(common, rp, lo, hi);
-            roll_pitch_reduced = true;
-            [
-                c + k_rp * rp[0],
-                c + k_rp * rp[1],
-                c + k_rp * rp[2],
-                c + k_rp * rp[3],
-            ]
+            // Lower (never raise) the collective level until the roll and
+            // pitch differentials fit under the top: c' = min(c, hi − max r).
+            let rp_hi = rp[0].max(rp[1]).max(rp[2]).max(rp[3]);
+            let lowered = c.min(hi - rp_hi).max(lo);
+            if lowered < c {
+                thrust_saturated = true;
+            }
+            let with_rp = [lowered + rp[0], lowered + rp[1], lowered + rp[2], lowered + rp[3]];
+            if feasible(&with_rp, lo, hi) {
+                with_rp
+            } else {
+                // Not enough room above ω_min²: scale roll and pitch.
+                let k_rp = feasible_fraction([lowered; 4], rp, lo, hi);
+                roll_pitch_reduced = true;
+                [
+                    lowered + k_rp * rp[0],
+                    lowered + k_rp * rp[1],
+                    lowered + k_rp * rp[2],
+                    lowered + k_rp * rp[3],
+                ]
+            }
         };
         let k_y = feasible_fraction(base, yw, lo, hi);
         if k_y < T::one() {

@@ -153,16 +153,16 @@ impl<T: Real> Gains<T> {
         }
     }
 
-    /// Gains that meet the paper's settling claims with margin: attitude
-    /// λ = 15 (0.26 s), yaw λ = 10 (0.39 s), altitude λ = 12 (0.33 s),
-    /// x, y λ = 2.5 (1.6 s); the outer loop is 6 times slower than roll and
-    /// pitch.
+    /// Gains that meet the paper's settling claims: attitude λ = 15
+    /// (0.26 s on the surface), yaw λ = 14 (0.28 s), altitude λ = 10
+    /// (0.39 s), x, y λ = 2.5 (1.6 s); the outer loop is 6 times slower than
+    /// roll and pitch. Closed-loop figures in docs/reproduction.md.
     pub fn tuned() -> Self {
         Self {
             roll: AxisGains::new(15.0, 25.0, 10.0),
             pitch: AxisGains::new(15.0, 25.0, 10.0),
-            yaw: AxisGains::new(10.0, 20.0, 5.0),
-            z: AxisGains::new(12.0, 20.0, 2.0),
+            yaw: AxisGains::new(14.0, 20.0, 10.0),
+            z: AxisGains::new(10.0, 15.0, 2.0),
             x: AxisGains::new(2.5, 3.0, 0.5),
             y: AxisGains::new(2.5, 3.0, 0.5),
         }
@@ -225,15 +225,17 @@ impl<T: Real> LoopSwitching<T> {
         }
     }
 
-    /// Saturation with boundary layers of 0.2 rad/s (attitude), 0.1 m/s
-    /// (altitude, position): no chattering at 100 Hz..1 kHz loop rates.
+    /// Saturation with boundary layers of 0.2 rad/s (attitude), 0.3 m/s
+    /// (altitude) and 0.1 m/s (position): no chattering at 100 Hz..1 kHz
+    /// loop rates; the altitude layer is wider because its sliding variable
+    /// carries the velocity noise plus λ times the position noise.
     pub fn tuned() -> Self {
         Self {
             attitude: Switching::Saturation {
                 boundary_layer: T::lit(0.2),
             },
             altitude: Switching::Saturation {
-                boundary_layer: T::lit(0.1),
+                boundary_layer: T::lit(0.3),
             },
             position: Switching::Saturation {
                 boundary_layer: T::lit(0.1),
@@ -274,6 +276,13 @@ pub struct Config<T> {
     /// Largest total tilt the position loop may ask for, rad, in (0, π/2)
     /// (30°, not in the paper).
     pub tilt_max: T,
+    /// Least thrust the altitude loop commands in flight, as a fraction of
+    /// the model's hover thrust m g, in [0, 1) (default 0.2; not in the
+    /// paper). Near zero thrust the rotors have no room left for the roll and
+    /// pitch torques, so a large downward altitude error would leave the
+    /// attitude uncontrolled; the floor bounds the commanded sink at
+    /// (1 − ratio) g while keeping the attitude authority.
+    pub min_thrust_ratio: T,
 }
 
 impl<T: Real> Config<T> {
@@ -287,22 +296,24 @@ impl<T: Real> Config<T> {
             feedforward: false,
             attitude_reference_derivative: ReferenceDerivative::Zero,
             tilt_max: T::lit(30.0_f64.to_radians()),
+            min_thrust_ratio: T::lit(0.2),
         }
     }
 
-    /// Table 1 model with the tuned gains, saturation switching,
-    /// feed-forward, and a filtered φ_d, θ_d derivative (20 ms). Tilt limit
-    /// 30°.
+    /// Table 1 model with the tuned gains, saturation switching and
+    /// feed-forward of the reference's derivatives; φ̇_d, θ̇_d of the position
+    /// loop are taken as zero, as in the paper (the filtered derivative
+    /// amplifies measurement noise into a pitch bias: docs/control-law.md).
+    /// Tilt limit 30°.
     pub fn tuned() -> Self {
         Self {
             model: ModelParams::paper(),
             gains: Gains::tuned(),
             switching: LoopSwitching::tuned(),
             feedforward: true,
-            attitude_reference_derivative: ReferenceDerivative::Filtered {
-                time_constant: T::lit(0.02),
-            },
+            attitude_reference_derivative: ReferenceDerivative::Zero,
             tilt_max: T::lit(30.0_f64.to_radians()),
+            min_thrust_ratio: T::lit(0.2),
         }
     }
 
@@ -358,6 +369,14 @@ impl<T: Real> Config<T> {
                 field: "tilt_max",
                 value: t.to_f64_lossy(),
                 range: "(0, π/2) rad",
+            });
+        }
+        let r = self.min_thrust_ratio;
+        if !(r.is_finite() && r >= T::zero() && r < T::one()) {
+            return Err(ConfigError::OutOfRange {
+                field: "min_thrust_ratio",
+                value: r.to_f64_lossy(),
+                range: "[0, 1)",
             });
         }
         Ok(())

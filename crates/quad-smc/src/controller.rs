@@ -28,7 +28,9 @@ const ANGLE_DIFF_LIMIT: f64 = 1.0e3;
 /// What happened in an update. Every flag is false in nominal flight.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Status {
-    /// U1 left [4bω_min², 4bω_max²] and was clamped.
+    /// The demanded U1 was not delivered: it was below the in-flight floor
+    /// (`Config::min_thrust_ratio`), outside [4bω_min², 4bω_max²], or lowered
+    /// by the allocation to make room for roll and pitch.
     pub thrust_saturated: bool,
     /// The unconstrained allocation asked for a rotor speed outside the limits.
     pub rotor_saturated: bool,
@@ -388,6 +390,7 @@ impl<T: Real> Controller<T> {
             };
         }
 
+        let mut thrust_floored = false;
         let u = if meas.is_finite() {
             let (meas, clamped) = sanitize(meas);
             status.input_clamped |= clamped;
@@ -425,14 +428,16 @@ impl<T: Real> Controller<T> {
             let cos_tilt = (att[0].cos() * att[1].cos()).max(T::lit(COS_TILT_FLOOR));
             // eq. (27), z up: U1 = m (g + z̈_cmd) / (cφ cθ).
             let u1 = model.mass * (model.gravity + d.vertical_acceleration) / cos_tilt;
-            [u1, tau[0], tau[1], tau[2]]
+            let floor = self.config.min_thrust_ratio * model.hover_thrust();
+            thrust_floored = u1 < floor;
+            [u1.max(floor), tau[0], tau[1], tau[2]]
         } else {
             status.non_finite_input = true;
             [model.hover_thrust(), T::zero(), T::zero(), T::zero()]
         };
 
         let a: Allocation<T> = allocation::allocate(&model, u);
-        status.thrust_saturated = a.thrust_saturated;
+        status.thrust_saturated = a.thrust_saturated || thrust_floored;
         status.rotor_saturated = a.rotor_saturated;
         status.roll_pitch_reduced = a.roll_pitch_reduced;
         status.yaw_reduced = a.yaw_reduced;

@@ -1,5 +1,6 @@
-//! Allocation inverts eq. (8) when feasible; when saturated it keeps thrust,
-//! then roll/pitch, before yaw; it never leaves the rotor limits.
+//! Allocation inverts eq. (8) when feasible; when saturated it keeps roll and
+//! pitch (lowering, never raising, the thrust for them), then thrust, before
+//! yaw; it never leaves the rotor limits.
 
 use approx::assert_relative_eq;
 use proptest::prelude::*;
@@ -60,10 +61,11 @@ proptest! {
 }
 
 #[test]
-fn infeasible_roll_pitch_is_scaled_keeping_thrust_and_ratio() {
+fn roll_pitch_that_do_not_fit_above_zero_speed_are_scaled_keeping_thrust_and_ratio() {
     let m = model();
     let u1 = m.hover_thrust();
-    // 0.9 N·m of roll needs rotor 2 below zero speed at hover thrust.
+    // 0.9 N·m of roll needs rotor 2 below zero speed at hover thrust; the
+    // thrust is never raised to make room, so roll and pitch are scaled.
     let a = allocate(&m, [u1, 0.9, 0.45, -0.05]);
     assert!(a.roll_pitch_reduced && a.yaw_reduced && a.rotor_saturated);
     assert_relative_eq!(a.u[0], u1, max_relative = 1e-9);
@@ -71,6 +73,17 @@ fn infeasible_roll_pitch_is_scaled_keeping_thrust_and_ratio() {
     assert!(a.u[1] > 0.0 && a.u[1] < 0.9);
     // Rotor 2 sits at zero; this yaw would need it lower still.
     assert!(a.u[3].abs() < 1e-12);
+}
+
+#[test]
+fn roll_pitch_at_full_thrust_are_kept_by_lowering_the_thrust() {
+    let m = model();
+    let a = allocate(&m, [m.max_thrust(), 0.5, -0.3, 0.0]);
+    assert!(a.thrust_saturated && !a.roll_pitch_reduced, "{a:?}");
+    assert_relative_eq!(a.u[1], 0.5, max_relative = 1e-9);
+    assert_relative_eq!(a.u[2], -0.3, max_relative = 1e-9);
+    assert!(a.u[0] < m.max_thrust());
+    assert!(a.rotor_speed.iter().any(|w| (*w - m.rotor_speed_max).abs() < 1e-9));
 }
 
 #[test]

@@ -1,0 +1,288 @@
+//! The closed loop: plant, sensors, guidance and controller stepped at fixed
+//! rates. The per-step loop allocates nothing (the log is reserved up front),
+//! does no I/O and formats no strings.
+
+use nalgebra::Vector3;
+use quad_model::sensors::{Measured, SensorError, Sensors};
+use quad_model::wind::{Wind, WindError};
+use quad_model::{Environment, ParamError, Plant};
+use quad_smc::guidance::{Guidance, Phase};
+use quad_smc::{ConfigError, Controller, Measurement, Output, Setpoint, Status};
+
+use crate::channels as ch;
+use crate::disturbance;
+use crate::log::{Log, Row};
+use crate::setup::{MISSION_CAPACITY, Setup};
+use crate::termination::{Divergence, Termination};
+
+/// A run could not be set up.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SetupError {
+    /// The plant's parameters or initial state.
+    #[error("vehicle: {0}")]
+    Plant(#[from] ParamError),
+    /// The controller's configuration.
+    #[error("controller: {0}")]
+    Controller(#[from] ConfigError),
+    /// The wind.
+    #[error("wind: {0}")]
+    Wind(#[from] WindError),
+    /// The sensors.
+    #[error("noise: {0}")]
+    Sensors(#[from] SensorError),
+}
+
+/// The result of a run.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// Every logged row, up to the end or the divergence.
+    pub log: Log,
+    /// Why the run stopped.
+    pub termination: Termination,
+}
+
+/// A closed-loop simulation, ready to step.
+pub struct Simulation {
+    setup: Setup,
+    plant: Plant,
+    controller: Controller<f64>,
+    guidance: Guidance<f64, MISSION_CAPACITY>,
+    wind: Wind,
+    sensors: Sensors,
+    log: Log,
+    step: u64,
+    steps: u64,
+    inner_tick: u64,
+    // Held between controller ticks (zero-order hold).
+    command: [f64; 4],
+    output: Output<f64>,
+    setpoint: Setpoint<f64>,
+    reference_position: [f64; 3],
+    measured: Measured,
+    phase: Phase,
+    segment: Option<usize>,
+    landed: bool,
+    wind_now: Vector3<f64>,
+}
+
+impl Simulation {
+    /// Builds the plant, controller, guidance, wind and sensors of `setup`.
+    pub fn new(setup: Setup) -> Result<Self, SetupError> {
+        let plant = Plant::new(setup.plant, setup.initial)?;
+        let controller = Controller::new(setup.controller)?;
+        let guidance = Guidance::new(setup.mission.clone());
+        let wind = Wind::new(&setup.wind, setup.seed)?;
+        let sensors = Sensors::new(&setup.sensors, setup.seed)?;
+        let steps = setup.timing.steps();
+        let rows = steps / u64::from(setup.timing.log_every) + 2;
+        let initial = setup.initial;
+        Ok(Self {
+            plant,
+            controller,
+            guidance,
+            wind,
+            sensors,
+            log: Log::with_capacity(rows as usize),
+            step: 0,
+            steps,
+            inner_tick: 0,
+            command: [0.0; 4],
+            output: Output::default(),
+            setpoint: Setpoint::MotorsOff,
+            reference_position: [initial.position.x, initial.position.y, initial.position.z],
+            measured: Measured {
+                position: initial.position,
+                velocity: initial.velocity,
+                attitude: Vector3::zeros(),
+                body_rate: initial.body_rate,
+            },
+            phase: Phase::Idle,
+            segment: None,
+            landed: false,
+            wind_now: Vector3::zeros(),
+            setup,
+        })
+    }
+
+    /// The setup this simulation runs.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// The plant (true state, parameters).
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// Simulation time, s.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.setup.timing.plant_dt
+    }
+
+    /// Fraction of the run done, in [0, 1].
+    pub fn progress(&self) -> f64 {
+        if self.steps == 0 { 1.0 } else { self.step as f64 / self.steps as f64 }
+    }
+
+    /// Runs to the end and returns the log and why it stopped.
+    pub fn run(self) -> Outcome {
+        self.run_with_progress(|_| {})
+    }
+
+    /// Runs to the end, calling `progress` with the fraction done about a
+    /// hundred times along the way.
+    pub fn run_with_progress(mut self, mut progress: impl FnMut(f64)) -> Outcome {
+        let every = (self.steps / 100).max(1);
+        loop {
+            if let Some(termination) = self.step() {
+                progress(1.0);
+                return Outcome { log: self.log, termination };
+            }
+            if self.step % every == 0 {
+                progress(self.progress());
+            }
+        }
+    }
+
+    /// Advances one plant step (running the controller on its ticks).
+    /// Returns why the run stopped once it has.
+    pub fn step(&mut self) -> Option<Termination> {
+        let timing = self.setup.timing;
+        let dt = timing.plant_dt;
+        let t = self.time();
+        if self.step % u64::from(timing.inner_every) == 0 {
+            self.control(t);
+        }
+        self.wind_now = self.wind.sample(t, dt);
+        let (force, torque) = disturbance::total(&self.setup.disturbances, t);
+        let env = Environment { wind: self.wind_now, force, torque };
+        if self.step % u64::from(timing.log_every) == 0 {
+            self.log_row(t);
+        }
+        if self.step >= self.steps {
+            return Some(Termination::Completed);
+        }
+        if self.landed && self.setup.stop_when_landed {
+            return Some(Termination::Landed);
+        }
+        self.plant.step(&self.command, &env, dt);
+        self.step += 1;
+        if let Some(divergence) = self.check() {
+            let time = self.time();
+            self.log_row(time);
+            return Some(Termination::Diverged { time, divergence });
+        }
+        None
+    }
+
+    /// One controller tick: measure, guidance and outer loop on their ticks,
+    /// inner loop and allocation.
+    fn control(&mut self, t: f64) {
+        let timing = self.setup.timing;
+        self.measured = self.sensors.measure(self.plant.state());
+        let meas = to_measurement(&self.measured);
+        if self.inner_tick % u64::from(timing.outer_every) == 0 {
+            let g = self.guidance.update(t, &meas);
+            self.setpoint = g.setpoint;
+            self.phase = g.phase;
+            self.segment = g.segment.or(self.segment);
+            self.landed = g.complete && g.phase == Phase::Landed;
+            match &self.setpoint {
+                Setpoint::Position(r) => self.reference_position = r.position,
+                Setpoint::Attitude(r) => self.reference_position[2] = r.z,
+                Setpoint::MotorsOff => {}
+            }
+            self.controller.update_outer(&meas, &self.setpoint, timing.outer_dt());
+        }
+        self.output = self.controller.update_inner(&meas, timing.inner_dt());
+        self.command = self.output.rotor_speed;
+        self.inner_tick += 1;
+    }
+
+    /// Checks the state after a step against the divergence limits.
+    fn check(&self) -> Option<Divergence> {
+        let s = self.plant.state();
+        if !s.is_finite() {
+            return Some(Divergence::NonFinite);
+        }
+        let limits = &self.setup.limits;
+        let up = s.attitude * Vector3::z();
+        let tilt = up.z.clamp(-1.0, 1.0).acos();
+        if tilt > limits.max_tilt {
+            return Some(Divergence::Flip { tilt });
+        }
+        let r = self.reference_position;
+        let distance = (s.position - Vector3::new(r[0], r[1], r[2])).norm();
+        if distance > limits.max_position_error {
+            return Some(Divergence::Runaway { distance });
+        }
+        let speed = s.velocity.norm();
+        if speed > limits.max_speed {
+            return Some(Divergence::Overspeed { speed });
+        }
+        let rate = s.body_rate.norm();
+        if rate > limits.max_body_rate {
+            return Some(Divergence::Spin { rate });
+        }
+        None
+    }
+
+    fn log_row(&mut self, t: f64) {
+        let s = self.plant.state();
+        let e = s.euler();
+        let o = &self.output;
+        let w = s.rotor_speed;
+        let m = &self.measured;
+        let mut row: Row = [0.0; ch::COUNT];
+        row[ch::T] = t;
+        row[ch::X..=ch::Z].copy_from_slice(s.position.as_slice());
+        row[ch::VX..=ch::VZ].copy_from_slice(s.velocity.as_slice());
+        row[ch::ROLL] = e.roll;
+        row[ch::PITCH] = e.pitch;
+        row[ch::YAW] = e.yaw;
+        row[ch::P..=ch::R].copy_from_slice(s.body_rate.as_slice());
+        row[ch::X_REF..=ch::Z_REF].copy_from_slice(&self.reference_position);
+        row[ch::ROLL_REF..=ch::YAW_REF].copy_from_slice(&o.attitude_reference);
+        row[ch::U1..=ch::U4].copy_from_slice(&o.u);
+        row[ch::W1_CMD..=ch::W4_CMD].copy_from_slice(&self.command);
+        row[ch::W1..=ch::W4].copy_from_slice(&w);
+        row[ch::WIND_X..=ch::WIND_Z].copy_from_slice(self.wind_now.as_slice());
+        row[ch::S_ROLL..=ch::S_Y].copy_from_slice(&o.loops.sliding());
+        row[ch::X_MEAS..=ch::Z_MEAS].copy_from_slice(m.position.as_slice());
+        row[ch::ROLL_MEAS..=ch::YAW_MEAS].copy_from_slice(m.attitude.as_slice());
+        row[ch::STATUS] = f64::from(status_bits(&o.status));
+        row[ch::PHASE] = self.phase as u8 as f64;
+        row[ch::SEGMENT] = self.segment.map_or(-1.0, |s| s as f64);
+        self.log.push(row);
+    }
+}
+
+fn to_measurement(m: &Measured) -> Measurement<f64> {
+    Measurement {
+        position: m.position.into(),
+        velocity: m.velocity.into(),
+        attitude: m.attitude.into(),
+        body_rate: m.body_rate.into(),
+    }
+}
+
+/// The controller's status flags as a bit set (bit 0 first, in the order of
+/// the fields of [`Status`]).
+pub fn status_bits(s: &Status) -> u32 {
+    [
+        s.thrust_saturated,
+        s.rotor_saturated,
+        s.roll_pitch_reduced,
+        s.yaw_reduced,
+        s.tilt_limited,
+        s.non_finite_input,
+        s.input_clamped,
+        s.attitude_singular,
+        s.invalid_time_step,
+        s.motors_off,
+    ]
+    .iter()
+    .enumerate()
+    .fold(0, |bits, (i, &on)| bits | (u32::from(on) << i))
+}

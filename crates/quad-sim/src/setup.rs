@@ -1,0 +1,81 @@
+//! Everything a run needs, typed and validated: what a scenario file becomes.
+
+use quad_model::sensors::SensorConfig;
+use quad_model::wind::WindConfig;
+use quad_model::{Params, State};
+use quad_smc::Config;
+use quad_smc::guidance::Mission;
+
+use crate::disturbance::Disturbance;
+use crate::termination::DivergenceLimits;
+
+/// Most segments a mission may have.
+pub const MISSION_CAPACITY: usize = 64;
+
+/// The mission type of a run.
+pub type RunMission = Mission<f64, MISSION_CAPACITY>;
+
+/// Fixed-step timing of a run. The plant is stepped every `plant_dt`; the
+/// attitude (inner) loop runs every `inner_every` plant steps and the
+/// position and altitude (outer) loop, with guidance, every `outer_every`
+/// inner updates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    /// Length of the run, s.
+    pub duration: f64,
+    /// Plant (RK4) step, s.
+    pub plant_dt: f64,
+    /// Plant steps per inner-loop update (≥ 1).
+    pub inner_every: u32,
+    /// Inner-loop updates per outer-loop update (≥ 1).
+    pub outer_every: u32,
+    /// Plant steps per logged row (≥ 1).
+    pub log_every: u32,
+}
+
+impl Timing {
+    /// Number of plant steps in the run.
+    pub fn steps(&self) -> u64 {
+        (self.duration / self.plant_dt).round() as u64
+    }
+
+    /// Inner-loop period, s.
+    pub fn inner_dt(&self) -> f64 {
+        self.plant_dt * f64::from(self.inner_every)
+    }
+
+    /// Outer-loop period, s.
+    pub fn outer_dt(&self) -> f64 {
+        self.inner_dt() * f64::from(self.outer_every)
+    }
+}
+
+/// A complete, validated run description.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    /// Scenario name (output folder, summary).
+    pub name: String,
+    /// Master seed: wind and sensor noise derive their streams from it.
+    pub seed: u64,
+    /// Step sizes and rates.
+    pub timing: Timing,
+    /// The plant's physical parameters.
+    pub plant: Params,
+    /// The plant's initial state.
+    pub initial: State,
+    /// The controller's configuration (its own model of the vehicle).
+    pub controller: Config<f64>,
+    /// What guidance flies.
+    pub mission: RunMission,
+    /// Wind.
+    pub wind: WindConfig,
+    /// Sensor noise and bias.
+    pub sensors: SensorConfig,
+    /// Disturbance forces and torques in time windows.
+    pub disturbances: Vec<Disturbance>,
+    /// When to stop a run as diverged.
+    pub limits: DivergenceLimits,
+    /// Stop the run when the mission has landed (instead of running out the
+    /// duration on the ground).
+    pub stop_when_landed: bool,
+}
