@@ -1,12 +1,19 @@
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![doc = include_str!("../README.md")]
 
+pub mod dynamics;
 pub mod environment;
+pub mod ground;
+pub mod integrator;
+pub mod motor;
 pub mod params;
+pub mod plant;
 pub mod sensors;
 pub mod state;
 pub mod wind;
 
+pub use dynamics::{StateDerivative, Wrench, derivative};
 pub use environment::Environment;
 pub use params::{ParamError, Params};
+pub use plant::Plant;
 pub use state::{Euler, State};

@@ -1,0 +1,70 @@
+//! Motors: rotor-speed command limits and the first-order lag
+//! `ω̇ = (ω_cmd − ω) / τ_m`.
+
+use crate::Params;
+
+/// Clamps a rotor-speed command (rad/s) to `[rotor_speed_min,
+/// rotor_speed_max]`. A NaN command counts as `rotor_speed_min` (the motor
+/// stops rather than poisoning the state).
+#[inline]
+pub fn clamp_command(params: &Params, rotor_command: &[f64; 4]) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    for (o, &c) in out.iter_mut().zip(rotor_command) {
+        *o = clamp_speed(params, c);
+    }
+    out
+}
+
+/// Clamps one rotor speed (rad/s) to the limits; NaN becomes the minimum.
+#[inline]
+pub fn clamp_speed(params: &Params, speed: f64) -> f64 {
+    let (lo, hi) = (params.rotor_speed_min, params.rotor_speed_max);
+    if speed.is_nan() || speed < lo {
+        lo
+    } else if speed > hi {
+        hi
+    } else {
+        speed
+    }
+}
+
+/// Rotor accelerations of the lag, rad/s²: `(clamp(ω_cmd) − ω) / τ_m`, or
+/// zero for ideal motors (`motor_time_constant = 0`).
+#[inline]
+pub fn lag_rate(params: &Params, rotor_speed: &[f64; 4], rotor_command: &[f64; 4]) -> [f64; 4] {
+    let tau = params.motor_time_constant;
+    if tau <= 0.0 {
+        return [0.0; 4];
+    }
+    let inv_tau = 1.0 / tau;
+    let mut out = [0.0; 4];
+    for ((o, &w), &c) in out.iter_mut().zip(rotor_speed).zip(rotor_command) {
+        *o = (clamp_speed(params, c) - w) * inv_tau;
+    }
+    out
+}
+
+/// One RK4 step of the lag alone, for steps where the vehicle rests on the
+/// ground and only the motors evolve. For the linear ODE RK4 is exactly
+/// `ω + (ω_cmd − ω)(1 − P(−dt/τ_m))` with `P` the degree-4 Taylor polynomial
+/// of `exp`, so a resting step and a free-flight step integrate the motors
+/// identically. `rotor_command` must be clamped already; ideal motors take
+/// the command at once. Result saturated to the limits, rad/s.
+#[inline]
+pub(crate) fn lag_step(
+    params: &Params,
+    rotor_speed: &mut [f64; 4],
+    rotor_command: &[f64; 4],
+    dt: f64,
+) {
+    let tau = params.motor_time_constant;
+    if tau <= 0.0 {
+        *rotor_speed = *rotor_command;
+        return;
+    }
+    let z = -dt / tau;
+    let p = 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0))));
+    for (w, &c) in rotor_speed.iter_mut().zip(rotor_command) {
+        *w = clamp_speed(params, c + (*w - c) * p);
+    }
+}

@@ -1,0 +1,14 @@
+//! Physics tests of the plant: one integration-test binary, one module per
+//! behaviour. References are closed forms or an independent integrator
+//! (`common::reference`), never the plant's own captured output.
+
+mod common;
+mod convergence;
+mod drag;
+mod free_fall;
+mod ground;
+mod hover;
+mod motor;
+mod rotation;
+mod torque;
+mod validation;
