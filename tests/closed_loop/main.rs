@@ -1,1 +1,8 @@
-//! Closed-loop tests: the quad-model plant flown by the quad-smc controller.
+//! Closed-loop tests: the quad-model plant flown by the quad-smc controller,
+//! reproducing the paper's four experiments (Figs. 3-6) and checking the
+//! controller's claims against physics.
+
+mod common;
+mod lyapunov;
+mod reproduction;
+mod robustness;

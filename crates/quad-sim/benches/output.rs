@@ -37,13 +37,18 @@ fn bench(c: &mut Criterion) {
             out
         })
     });
-    for (name, compression) in
-        [("none", Compression::None), ("lz4", Compression::Lz4), ("zstd", Compression::Zstd)]
-    {
-        let options = McapOptions { compression, ..McapOptions::default() };
+    for (name, compression) in [
+        ("none", Compression::None),
+        ("lz4", Compression::Lz4),
+        ("zstd", Compression::Zstd),
+    ] {
+        let options = McapOptions {
+            compression,
+            ..McapOptions::default()
+        };
         group.bench_function(format!("mcap_{name}_to_memory"), |b| {
             b.iter(|| {
-                let mut out = Cursor::new(Vec::with_capacity(16 << 20));
+                let mut out = Cursor::new(Vec::with_capacity(32 << 20));
                 mcap::write_to(&mut out, black_box(&log), &options).unwrap();
                 out
             })
@@ -53,16 +58,26 @@ fn bench(c: &mut Criterion) {
     group.bench_function("csv_to_file_atomic", |b| {
         b.iter(|| csv::write(&dir.path().join("run.csv"), black_box(&log)).unwrap())
     });
-    group.bench_function("mcap_lz4_to_file_atomic", |b| {
+    group.bench_function("mcap_to_file_atomic", |b| {
         b.iter(|| mcap::write(&dir.path().join("run.mcap"), black_box(&log)).unwrap())
     });
     group.finish();
 
-    for (name, compression) in
-        [("none", Compression::None), ("lz4", Compression::Lz4), ("zstd", Compression::Zstd)]
-    {
+    for (name, compression) in [
+        ("none", Compression::None),
+        ("lz4", Compression::Lz4),
+        ("zstd", Compression::Zstd),
+    ] {
         let mut out = Cursor::new(Vec::new());
-        mcap::write_to(&mut out, &log, &McapOptions { compression, ..McapOptions::default() }).unwrap();
+        mcap::write_to(
+            &mut out,
+            &log,
+            &McapOptions {
+                compression,
+                ..McapOptions::default()
+            },
+        )
+        .unwrap();
         eprintln!("mcap {name}: {} bytes", out.get_ref().len());
     }
     let mut out = Vec::new();

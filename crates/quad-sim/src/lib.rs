@@ -2,8 +2,19 @@
 //! quad-smc controller, with its logs, metrics and output files.
 
 pub mod channels;
+pub mod disturbance;
 pub mod log;
 pub mod metrics;
 pub mod output;
+pub mod pass;
+pub mod runner;
+pub mod scenario;
+pub mod setup;
+pub mod termination;
 
 pub use log::{Log, Row};
+pub use runner::{Outcome, SetupError, Simulation};
+pub use setup::{Setup, Timing};
+pub use termination::{Divergence, DivergenceLimits, Termination};
+pub use pass::{Failure, PassCriteria};
+pub use scenario::{Plan, Scenario, ScenarioError};

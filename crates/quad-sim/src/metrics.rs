@@ -35,8 +35,8 @@ use std::f64::consts::{PI, TAU};
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::channels::{
-    PITCH, PITCH_REF, ROLL, ROLL_REF, STATUS, T, U1, U2, U3, U4, X, X_REF, Y, Y_REF, YAW,
-    YAW_REF, Z, Z_REF,
+    PITCH, PITCH_REF, ROLL, ROLL_REF, STATUS, T, U1, U2, U3, U4, X, X_REF, Y, Y_REF, YAW, YAW_REF,
+    Z, Z_REF,
 };
 use crate::log::{Log, Row};
 
@@ -130,13 +130,18 @@ pub struct Metrics {
 
 /// Metrics of the six axes, keyed `x`, `y`, `z`, `roll`, `pitch`, `yaw`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[allow(missing_docs)] // the field names are the axes
 pub struct Axes {
+    /// Position x, m.
     pub x: AxisMetrics,
+    /// Position y, m.
     pub y: AxisMetrics,
+    /// Altitude z, m.
     pub z: AxisMetrics,
+    /// Roll φ, rad.
     pub roll: AxisMetrics,
+    /// Pitch θ, rad.
     pub pitch: AxisMetrics,
+    /// Yaw ψ, rad.
     pub yaw: AxisMetrics,
 }
 
@@ -266,7 +271,10 @@ pub fn compute(log: &Log, config: &MetricsConfig) -> Result<Metrics, MetricsErro
     let w = &rows[start..];
     if w.len() < 2 {
         let t_from = config.t_from.or(rows.first().map(|r| r[T])).unwrap_or(0.0);
-        return Err(MetricsError::WindowTooShort { t_from, rows: w.len() });
+        return Err(MetricsError::WindowTooShort {
+            t_from,
+            rows: w.len(),
+        });
     }
     let t_from = w[0][T];
     let t_end = w[w.len() - 1][T];
@@ -283,12 +291,23 @@ pub fn compute(log: &Log, config: &MetricsConfig) -> Result<Metrics, MetricsErro
         yaw: axis(YAW, YAW_REF, true),
     };
 
-    let max_tilt = w.iter().map(|r| tilt(r[ROLL], r[PITCH])).fold(0.0, f64::max);
-    let inputs = |f: &dyn Fn(usize) -> f64| Inputs { u1: f(U1), u2: f(U2), u3: f(U3), u4: f(U4) };
+    let max_tilt = w
+        .iter()
+        .map(|r| tilt(r[ROLL], r[PITCH]))
+        .fold(0.0, f64::max);
+    let inputs = |f: &dyn Fn(usize) -> f64| Inputs {
+        u1: f(U1),
+        u2: f(U2),
+        u3: f(U3),
+        u4: f(U4),
+    };
     let control_effort_rms = inputs(&|c| (w.iter().map(|r| r[c] * r[c]).sum::<f64>() / n).sqrt());
     let chattering =
         inputs(&|c| w.windows(2).map(|p| (p[1][c] - p[0][c]).abs()).sum::<f64>() / duration);
-    let saturated = w.iter().filter(|r| (r[STATUS] as u32) & config.saturated_mask != 0).count();
+    let saturated = w
+        .iter()
+        .filter(|r| (r[STATUS] as u32) & config.saturated_mask != 0)
+        .count();
 
     Ok(Metrics {
         t_from,
@@ -320,7 +339,12 @@ fn axis_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> AxisMetrics {
     let tail = &errors[tail_start..];
     let steady_state_error = tail.iter().sum::<f64>() / tail.len() as f64;
 
-    AxisMetrics { rmse, max_abs_error, steady_state_error, step: step_metrics(w, axis, config) }
+    AxisMetrics {
+        rmse,
+        max_abs_error,
+        steady_state_error,
+        step: step_metrics(w, axis, config),
+    }
 }
 
 /// Index of the last jump of the reference column `c` in `w`, or 0.
@@ -348,8 +372,8 @@ fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMet
     // Error to the final reference; progress from y0 towards r_f is Δ - e.
     let e: Vec<f64> = s.iter().map(|r| axis.error(target, r[axis.y])).collect();
     let amplitude = e[0];
-    if !(amplitude.abs() >= config.min_step) {
-        return None; // also for NaN
+    if amplitude.is_nan() || amplitude.abs() < config.min_step {
+        return None;
     }
     let t = |i: usize| s[i][T];
     // Fraction of the step done, 0 at y0 and 1 at r_f.
@@ -357,12 +381,16 @@ fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMet
 
     let first_reach = |level: f64, from: usize| -> Option<(usize, f64)> {
         (from..done.len()).find(|&i| done[i] >= level).map(|i| {
-            let tc = if i == 0 { t(0) } else { interpolate(t(i - 1), done[i - 1], t(i), done[i], level) };
+            let tc = if i == 0 {
+                t(0)
+            } else {
+                interpolate(t(i - 1), done[i - 1], t(i), done[i], level)
+            };
             (i, tc)
         })
     };
-    let rise_time = first_reach(0.1, 0)
-        .and_then(|(i10, t10)| first_reach(0.9, i10).map(|(_, t90)| t90 - t10));
+    let rise_time =
+        first_reach(0.1, 0).and_then(|(i10, t10)| first_reach(0.9, i10).map(|(_, t90)| t90 - t10));
 
     let overshoot_percent = done.iter().map(|&d| (d - 1.0) * 100.0).fold(0.0, f64::max);
 
@@ -379,7 +407,15 @@ fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMet
         }
     };
 
-    Some(StepMetrics { t_step, initial, target, amplitude, rise_time, overshoot_percent, settling_time })
+    Some(StepMetrics {
+        t_step,
+        initial,
+        target,
+        amplitude,
+        rise_time,
+        overshoot_percent,
+        settling_time,
+    })
 }
 
 /// The time at which the line through `(t0, v0)` and `(t1, v1)` reaches
@@ -390,4 +426,248 @@ fn interpolate(t0: f64, v0: f64, t1: f64, v1: f64, level: f64) -> f64 {
     }
     let a = ((level - v0) / (v1 - v0)).clamp(0.0, 1.0);
     t0 + a * (t1 - t0)
+}
+
+#[cfg(test)]
+mod tests {
+    //! The metrics of synthetic responses match their closed forms.
+
+    use super::*;
+    use crate::channels::COUNT;
+
+    const DT: f64 = 1e-3;
+
+    /// A log of `n` rows at 1 kHz whose column `c` is `f(c, t)`.
+    fn log_of(n: usize, f: impl Fn(usize, f64) -> f64) -> Log {
+        let mut log = Log::with_capacity(n);
+        for k in 0..n {
+            let t = k as f64 * DT;
+            let mut row: Row = [0.0; COUNT];
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = f(c, t);
+            }
+            row[T] = t;
+            log.push(row);
+        }
+        log
+    }
+
+    /// z steps from 0 to `delta` at t = 0 and responds with `y(t)`; every
+    /// other channel is 0.
+    fn z_step(n: usize, delta: f64, y: impl Fn(f64) -> f64) -> Log {
+        log_of(n, |c, t| match c {
+            Z_REF => delta,
+            Z => y(t),
+            _ => 0.0,
+        })
+    }
+
+    fn compute_default(log: &Log) -> Metrics {
+        compute(log, &MetricsConfig::default()).unwrap()
+    }
+
+    #[test]
+    fn first_order_step_rises_in_tau_ln9_and_settles_in_tau_ln50() {
+        let (tau, delta) = (0.2, 1.5);
+        let log = z_step(4001, delta, |t| delta * (1.0 - (-t / tau).exp()));
+        let step = compute_default(&log).axes.z.step.unwrap();
+        assert_eq!(step.t_step, 0.0);
+        assert_eq!(step.initial, 0.0);
+        assert_eq!(step.target, delta);
+        assert_eq!(step.amplitude, delta);
+        // Linear interpolation between rows: error O(DT² / τ).
+        let rise = step.rise_time.unwrap();
+        assert!((rise - tau * 9f64.ln()).abs() < 1e-5, "{rise}");
+        let settle = step.settling_time.unwrap();
+        assert!((settle - tau * 50f64.ln()).abs() < 1e-5, "{settle}");
+        assert_eq!(step.overshoot_percent, 0.0);
+    }
+
+    #[test]
+    fn first_order_step_down_has_the_same_times() {
+        let (tau, y0) = (0.1, 2.0);
+        let log = z_step(3001, 0.0, |t| y0 * (-t / tau).exp());
+        let step = compute_default(&log).axes.z.step.unwrap();
+        assert_eq!(step.amplitude, -y0);
+        assert!((step.rise_time.unwrap() - tau * 9f64.ln()).abs() < 1e-5);
+        assert!((step.settling_time.unwrap() - tau * 50f64.ln()).abs() < 1e-5);
+        assert_eq!(step.overshoot_percent, 0.0);
+    }
+
+    /// Step response of `ωn² / (s² + 2ζωn s + ωn²)`.
+    fn second_order(zeta: f64, wn: f64, t: f64) -> f64 {
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        let phi = zeta.acos();
+        1.0 - (-zeta * wn * t).exp() / (1.0 - zeta * zeta).sqrt() * (wd * t + phi).sin()
+    }
+
+    #[test]
+    fn second_order_step_overshoots_by_the_closed_form() {
+        let (zeta, wn, delta) = (0.3, 8.0, 0.7);
+        let log = z_step(5001, delta, |t| delta * second_order(zeta, wn, t));
+        let step = compute_default(&log).axes.z.step.unwrap();
+        let expected = 100.0 * (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp();
+        // The peak at t = π/ωd falls between rows: relative error O((ωd DT)²).
+        assert!(
+            (step.overshoot_percent - expected).abs() < 1e-3,
+            "{} vs {expected}",
+            step.overshoot_percent
+        );
+
+        // Settling time by brute force on a grid 1000 times finer.
+        let fine = 1e-6;
+        let last_outside = (0..5_000_000)
+            .rev()
+            .map(|k| k as f64 * fine)
+            .find(|&t| (1.0 - second_order(zeta, wn, t)).abs() > 0.02)
+            .unwrap();
+        let settle = step.settling_time.unwrap();
+        assert!(
+            (settle - last_outside).abs() < DT,
+            "{settle} vs {last_outside}"
+        );
+    }
+
+    #[test]
+    fn constant_error_gives_equal_rmse_max_and_steady_state_error() {
+        for e in [0.25, -0.4] {
+            let log = log_of(1001, |c, t| match c {
+                X_REF => 1.0 + t,
+                X => 1.0 + t - e,
+                _ => 0.0,
+            });
+            let x = compute_default(&log).axes.x;
+            assert!((x.rmse - e.abs()).abs() < 1e-12);
+            assert!((x.max_abs_error - e.abs()).abs() < 1e-12);
+            assert!((x.steady_state_error - e).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn total_variation_of_a_sine_is_4af_per_second() {
+        let (a, f) = (2.0, 5.0);
+        // 2 s = 10 whole periods.
+        let log = log_of(2001, |c, t| {
+            if c == U3 {
+                a * (TAU * f * t).sin()
+            } else {
+                0.0
+            }
+        });
+        let m = compute_default(&log);
+        assert!(
+            (m.chattering.u3 - 4.0 * a * f).abs() < 1e-3 * 4.0 * a * f,
+            "{}",
+            m.chattering.u3
+        );
+        assert!((m.control_effort_rms.u3 - a / 2f64.sqrt()).abs() < 1e-3);
+        assert_eq!(m.chattering.u1, 0.0);
+    }
+
+    #[test]
+    fn smooth_reference_has_no_jump_and_the_last_jump_is_the_step() {
+        // A smooth polynomial move from rest, then a held set-point.
+        let smooth = log_of(2001, |c, t| match c {
+            Y_REF => {
+                let s = (t / 1.0).min(1.0);
+                s * s * (3.0 - 2.0 * s)
+            }
+            _ => 0.0,
+        });
+        assert_eq!(last_jump(smooth.rows(), Y_REF, 10.0), 0);
+        // Two steps: the metrics are those of the second.
+        let steps = log_of(3001, |c, t| match c {
+            Y_REF if t >= 2.0 => 3.0,
+            Y_REF if t >= 1.0 => 1.0,
+            Y if t >= 2.0 => 1.0 + 2.0 * (1.0 - (-(t - 2.0) / 0.1).exp()),
+            _ => 0.0,
+        });
+        let step = compute_default(&steps).axes.y.step.unwrap();
+        assert!((step.t_step - 2.0).abs() < 1e-12);
+        assert_eq!(step.initial, 1.0);
+        assert_eq!(step.amplitude, 2.0);
+    }
+
+    #[test]
+    fn no_step_below_min_step_and_window_is_respected() {
+        let hover = log_of(1001, |c, _| if c == Z || c == Z_REF { 1.0 } else { 0.0 });
+        let m = compute_default(&hover);
+        assert!(m.axes.z.step.is_none());
+        assert_eq!(m.axes.z.rmse, 0.0);
+
+        let config = MetricsConfig {
+            t_from: Some(0.5),
+            ..MetricsConfig::default()
+        };
+        let m = compute(&hover, &config).unwrap();
+        assert_eq!(m.t_from, 0.5);
+        assert_eq!(m.t_end, 1.0);
+        assert_eq!(m.samples, 501);
+        let late = MetricsConfig {
+            t_from: Some(5.0),
+            ..MetricsConfig::default()
+        };
+        assert!(matches!(
+            compute(&hover, &late),
+            Err(MetricsError::WindowTooShort { rows: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn never_settling_gives_none() {
+        let log = z_step(1001, 1.0, |t| 0.5 * t);
+        let step = compute_default(&log).axes.z.step.unwrap();
+        assert_eq!(step.settling_time, None);
+        assert_eq!(step.rise_time, None);
+    }
+
+    #[test]
+    fn yaw_error_wraps_across_pi() {
+        let log = log_of(1001, |c, _| match c {
+            YAW => PI - 0.01,
+            YAW_REF => -PI + 0.01,
+            _ => 0.0,
+        });
+        let yaw = compute_default(&log).axes.yaw;
+        assert!((yaw.rmse - 0.02).abs() < 1e-12);
+        assert!((yaw.steady_state_error - 0.02).abs() < 1e-12);
+        let step = yaw.step.unwrap();
+        assert!((step.amplitude - 0.02).abs() < 1e-12);
+        assert!(wrap_angle(PI) == PI && wrap_angle(-PI) == PI);
+        assert!((wrap_angle(3.0 * PI + 0.5) - (-PI + 0.5)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tilt_and_saturation() {
+        let log = log_of(1000, |c, t| match c {
+            ROLL => 0.3,
+            PITCH => -0.4,
+            STATUS => f64::from(u8::from(t >= 0.75) * 0b100 + 0b001),
+            _ => 0.0,
+        });
+        let config = MetricsConfig {
+            saturated_mask: 0b100,
+            ..MetricsConfig::default()
+        };
+        let m = compute(&log, &config).unwrap();
+        assert!((m.max_tilt - (0.3f64.cos() * 0.4f64.cos()).acos()).abs() < 1e-12);
+        assert!((m.saturated_fraction - 0.25).abs() < 1e-12);
+        assert_eq!(compute_default(&log).saturated_fraction, 0.0);
+    }
+
+    #[test]
+    fn metrics_round_trip_through_json_with_nulls() {
+        let log = z_step(1001, 1.0, |t| 0.5 * t);
+        let mut m = compute_default(&log);
+        m.axes.x.rmse = f64::NAN;
+        let text = serde_json::to_string_pretty(&m).unwrap();
+        assert!(text.contains("\"settling_time\": null"), "{text}");
+        assert!(text.contains("\"roll\""));
+        let back: Metrics = serde_json::from_str(&text).unwrap();
+        assert!(back.axes.x.rmse.is_nan());
+        m.axes.x.rmse = 0.0;
+        let mut back = back;
+        back.axes.x.rmse = 0.0;
+        assert_eq!(back, m);
+    }
 }

@@ -45,7 +45,9 @@ pub fn write_atomically<T>(
     let guard = TempGuard(Some(tmp));
     let mut writer = BufWriter::with_capacity(BUFFER_BYTES, file);
     let value = write(&mut writer)?;
-    let file = writer.into_inner().map_err(|e| OutputError::io(path, e.into_error()))?;
+    let file = writer
+        .into_inner()
+        .map_err(|e| OutputError::io(path, e.into_error()))?;
     file.sync_all().map_err(|e| OutputError::io(path, e))?;
     drop(file);
     guard.persist(path).map_err(|e| OutputError::io(path, e))?;
@@ -71,7 +73,10 @@ pub fn write_atomically_with(
 fn temp_path(path: &Path) -> io::Result<PathBuf> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let name = path.file_name().ok_or_else(|| {
-        io::Error::new(io::ErrorKind::InvalidInput, "the output path has no file name")
+        io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "the output path has no file name",
+        )
     })?;
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let mut tmp_name = std::ffi::OsString::from(".");
@@ -85,7 +90,10 @@ struct TempGuard(Option<PathBuf>);
 
 impl TempGuard {
     fn persist(mut self, path: &Path) -> io::Result<()> {
-        let tmp = self.0.as_ref().expect("the guard holds its path until persisted");
+        let tmp = self
+            .0
+            .as_ref()
+            .expect("the guard holds its path until persisted");
         fs::rename(tmp, path)?;
         self.0 = None;
         Ok(())

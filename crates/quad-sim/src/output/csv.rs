@@ -1,23 +1,20 @@
 //! The log as CSV: a header of the channel names of
-//! [`CHANNELS`](crate::channels::CHANNELS) in column order, then one line
+//! [`CHANNELS`] in column order, then one line
 //! per logged row.
 //!
-//! Numbers are printed with `ryu`, the shortest decimal that parses back to
-//! the same `f64` (`1.0`, `0.1`, `1e-7`, `-0.0`); non-finite values are
+//! Numbers are printed with `zmij` (like `ryu`), the shortest decimal that
+//! parses back to the same `f64` (`1.0`, `0.1`, `1e-7`, `1e+21`, `-0.0`); non-finite values are
 //! `NaN`, `inf` and `-inf`, which Rust's `f64::from_str`, Python's `float`,
 //! numpy and pandas all read. Lines end with `\n`. Units are in
-//! [`CHANNELS`](crate::channels::CHANNELS), not in the file.
+//! [`CHANNELS`], not in the file.
 
 use std::io::{self, Write};
 use std::path::Path;
 
-use super::OutputError;
 use super::atomic::write_atomically;
-use crate::channels::CHANNELS;
+use super::{OutputError, blocks};
+use crate::channels::{CHANNELS, COUNT};
 use crate::log::Log;
-
-/// Bytes gathered before they are handed to the writer.
-const CHUNK_BYTES: usize = 128 * 1024;
 
 /// Writes `log` as CSV to the file at `path`, atomically (see
 /// [`atomic`](super::atomic)).
@@ -26,40 +23,54 @@ const CHUNK_BYTES: usize = 128 * 1024;
 ///
 /// [`OutputError::Io`] naming `path`.
 pub fn write(path: &Path, log: &Log) -> Result<(), OutputError> {
-    write_atomically(path, |w| write_to(w, log).map_err(|e| OutputError::io(path, e)))
+    write_atomically(path, |w| {
+        write_to(w, log).map_err(|e| OutputError::io(path, e))
+    })
 }
 
-/// Writes `log` as CSV to `w`. The lines are formatted into an internal
-/// buffer and handed to `w` in chunks of about 128 KiB, so `w` need not be
-/// buffered. `w` is flushed at the end.
+/// Writes `log` as CSV to `w`, then flushes `w`. Rows are formatted in
+/// blocks of 512 rows on worker threads (see `output/blocks.rs`), and each block is handed to `w` in one
+/// `write_all`, so `w` need not be buffered.
 ///
 /// # Errors
 ///
 /// The first error of `w`.
-pub fn write_to(mut w: impl Write, log: &Log) -> io::Result<()> {
-    let mut out = Vec::with_capacity(CHUNK_BYTES + 64 * CHANNELS.len());
-    out.extend_from_slice(header().as_bytes());
-    let mut num = ryu::Buffer::new();
-    for row in log.rows() {
-        for (i, &v) in row.iter().enumerate() {
-            if i > 0 {
-                out.push(b',');
-            }
-            out.extend_from_slice(num.format(v).as_bytes());
-        }
-        out.push(b'\n');
-        if out.len() >= CHUNK_BYTES {
-            w.write_all(&out)?;
+pub fn write_to(w: impl Write, log: &Log) -> io::Result<()> {
+    write_with_workers(w, log, blocks::workers())
+}
+
+fn write_with_workers(mut w: impl Write, log: &Log, workers: usize) -> io::Result<()> {
+    w.write_all(header().as_bytes())?;
+    let rows = log.rows();
+    blocks::for_each_block(
+        rows.len(),
+        workers,
+        || Vec::with_capacity(blocks::BLOCK_ROWS * COUNT * 24),
+        |range, out: &mut Vec<u8>| {
             out.clear();
-        }
-    }
-    w.write_all(&out)?;
+            let mut num = zmij::Buffer::new();
+            for row in &rows[range] {
+                for (i, &v) in row.iter().enumerate() {
+                    if i > 0 {
+                        out.push(b',');
+                    }
+                    out.extend_from_slice(num.format(v).as_bytes());
+                }
+                out.push(b'\n');
+            }
+        },
+        |_, out| w.write_all(out),
+    )?;
     w.flush()
 }
 
 /// The header line, with its `\n`: the channel names, comma separated.
 pub fn header() -> String {
-    let mut line = CHANNELS.iter().map(|c| c.name).collect::<Vec<_>>().join(",");
+    let mut line = CHANNELS
+        .iter()
+        .map(|c| c.name)
+        .collect::<Vec<_>>()
+        .join(",");
     line.push('\n');
     line
 }
@@ -69,7 +80,6 @@ mod tests {
     //! The CSV reads back bit for bit, under the header of `CHANNELS`.
 
     use super::*;
-    use crate::channels::COUNT;
     use crate::log::Row;
 
     /// Rows with awkward values: shortest forms, subnormals, extremes, signed
@@ -117,8 +127,15 @@ mod tests {
 
     fn parse(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
         let mut lines = text.lines();
-        let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
-        let rows = lines.map(|l| l.split(',').map(|f| f.parse().unwrap()).collect()).collect();
+        let header = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_owned)
+            .collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+            .collect();
         (header, rows)
     }
 
@@ -150,6 +167,19 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn output_does_not_depend_on_the_thread_count() {
+        let mut log = Log::with_capacity(5000);
+        for _ in 0..25 {
+            awkward_log().rows().iter().for_each(|r| log.push(*r));
+        }
+        let mut serial = Vec::new();
+        write_with_workers(&mut serial, &log, 1).unwrap();
+        let mut parallel = Vec::new();
+        write_with_workers(&mut parallel, &log, 3).unwrap();
+        assert!(serial == parallel);
     }
 
     #[test]

@@ -36,8 +36,8 @@ use std::path::Path;
 use ::mcap::records::MessageHeader;
 use ::mcap::{McapError, WriteOptions, Writer};
 
-use super::OutputError;
 use super::atomic::write_atomically;
+use super::{OutputError, blocks};
 use crate::channels::{
     CHANNELS, PITCH, PITCH_REF, ROLL, ROLL_REF, T, X, X_REF, Y, Y_REF, YAW, YAW_REF, Z, Z_REF,
 };
@@ -79,15 +79,20 @@ pub mod schemas {
 pub const STATE_SCHEMA_NAME: &str = "quadsim.State";
 
 /// Chunk compression of the MCAP file.
+///
+/// Measured for 10,000 rows (10 s at 1 kHz, full-precision values) on a
+/// 2-vCPU 2.1 GHz Xeon VM: none 23.5 MB, LZ4 14.3 MB in about twice the
+/// time, zstd 8.5 MB in about four times the time. Shortest round-trip
+/// decimals are close to random digits, which is why LZ4 gains little.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Compression {
-    /// No compression: fastest to write, about 10x larger.
-    None,
-    /// LZ4 frames: fast, and the JSON shrinks several times.
+    /// No compression (the default): fastest to write.
     #[default]
+    None,
+    /// LZ4 frames: about 40% smaller, about twice the write time.
     Lz4,
-    /// Zstandard: smallest, slowest to write.
+    /// Zstandard: about 64% smaller, about four times the write time.
     Zstd,
 }
 
@@ -103,13 +108,18 @@ pub struct McapOptions {
     /// Number of `/path` messages, evenly spread over the rows, the last at
     /// the last row; 20 by default. 0 writes no `/path`.
     pub path_updates: usize,
-    /// Chunk compression; LZ4 by default.
+    /// Chunk compression; none by default.
     pub compression: Compression,
 }
 
 impl Default for McapOptions {
     fn default() -> Self {
-        Self { decimation: 1, max_path_poses: 2000, path_updates: 20, compression: Compression::Lz4 }
+        Self {
+            decimation: 1,
+            max_path_poses: 2000,
+            path_updates: 20,
+            compression: Compression::None,
+        }
     }
 }
 
@@ -130,7 +140,10 @@ pub fn write(path: &Path, log: &Log) -> Result<(), OutputError> {
 /// [`OutputError::Mcap`] or [`OutputError::Io`] naming `path`.
 pub fn write_with(path: &Path, log: &Log, options: &McapOptions) -> Result<(), OutputError> {
     write_atomically(path, |w| {
-        write_to(w, log, options).map_err(|source| OutputError::Mcap { path: path.to_owned(), source })
+        write_to(w, log, options).map_err(|source| OutputError::Mcap {
+            path: path.to_owned(),
+            source,
+        })
     })
 }
 
@@ -141,6 +154,15 @@ pub fn write_with(path: &Path, log: &Log, options: &McapOptions) -> Result<(), O
 ///
 /// The MCAP writer's error, which wraps the errors of `w`.
 pub fn write_to<W: Write + Seek>(w: W, log: &Log, options: &McapOptions) -> Result<(), McapError> {
+    write_with_workers(w, log, options, blocks::workers())
+}
+
+fn write_with_workers<W: Write + Seek>(
+    w: W,
+    log: &Log,
+    options: &McapOptions,
+    workers: usize,
+) -> Result<(), McapError> {
     let compression = match options.compression {
         Compression::None => None,
         Compression::Lz4 => Some(::mcap::Compression::Lz4),
@@ -152,10 +174,23 @@ pub fn write_to<W: Write + Seek>(w: W, log: &Log, options: &McapOptions) -> Resu
     let mut out = Writer::with_options(w, write_options)?;
 
     let no_metadata = BTreeMap::new();
-    let tf_schema = out.add_schema("foxglove.FrameTransform", "jsonschema", schemas::FRAME_TRANSFORM.as_bytes())?;
-    let pose_schema = out.add_schema("foxglove.PoseInFrame", "jsonschema", schemas::POSE_IN_FRAME.as_bytes())?;
-    let poses_schema = out.add_schema("foxglove.PosesInFrame", "jsonschema", schemas::POSES_IN_FRAME.as_bytes())?;
-    let state_schema = out.add_schema(STATE_SCHEMA_NAME, "jsonschema", state_schema().as_bytes())?;
+    let tf_schema = out.add_schema(
+        "foxglove.FrameTransform",
+        "jsonschema",
+        schemas::FRAME_TRANSFORM.as_bytes(),
+    )?;
+    let pose_schema = out.add_schema(
+        "foxglove.PoseInFrame",
+        "jsonschema",
+        schemas::POSE_IN_FRAME.as_bytes(),
+    )?;
+    let poses_schema = out.add_schema(
+        "foxglove.PosesInFrame",
+        "jsonschema",
+        schemas::POSES_IN_FRAME.as_bytes(),
+    )?;
+    let state_schema =
+        out.add_schema(STATE_SCHEMA_NAME, "jsonschema", state_schema().as_bytes())?;
     let tf = out.add_channel(tf_schema, topics::TF, "json", &no_metadata)?;
     let ref_pose = out.add_channel(pose_schema, topics::REFERENCE_POSE, "json", &no_metadata)?;
     let ref_path = out.add_channel(poses_schema, topics::REFERENCE_PATH, "json", &no_metadata)?;
@@ -174,6 +209,7 @@ pub fn write_to<W: Write + Seek>(w: W, log: &Log, options: &McapOptions) -> Resu
 
     if let Some(first) = rows.first() {
         let ns = time_ns(first[T]);
+        json.buf.clear();
         json.poses_in_frame(ns, reference.all(), None);
         write_msg(&mut out, ref_path, &mut seq.ref_path, ns, &json.buf)?;
     }
@@ -181,27 +217,84 @@ pub fn write_to<W: Write + Seek>(w: W, log: &Log, options: &McapOptions) -> Resu
     let keys = state_keys();
     let decimation = options.decimation.max(1);
     let last = rows.len().saturating_sub(1);
-    for (i, row) in rows.iter().enumerate() {
-        let ns = time_ns(row[T]);
-        if i % decimation == 0 || i == last {
-            if let Some(pose) = Pose::of(row, FLOWN) {
-                json.frame_transform(ns, &pose);
-                write_msg(&mut out, tf, &mut seq.tf, ns, &json.buf)?;
+    blocks::for_each_block(
+        rows.len(),
+        workers,
+        || RowMessages::with_capacity(blocks::BLOCK_ROWS),
+        |range, block: &mut RowMessages| {
+            block.clear();
+            for i in range {
+                let row = &rows[i];
+                if i % decimation != 0 && i != last {
+                    block.spans.push([(0, 0); 3]);
+                    continue;
+                }
+                let ns = time_ns(row[T]);
+                let json = &mut block.json;
+                let mut span = |f: &mut dyn FnMut(&mut Json)| {
+                    let start = json.buf.len();
+                    f(json);
+                    (start, json.buf.len())
+                };
+                let tf = match Pose::of(row, FLOWN) {
+                    Some(pose) => span(&mut |j| j.frame_transform(ns, &pose)),
+                    None => (0, 0),
+                };
+                let reference = match Pose::of(row, REFERENCE) {
+                    Some(pose) => span(&mut |j| j.pose_in_frame(ns, &pose)),
+                    None => (0, 0),
+                };
+                let state = span(&mut |j| j.state(&keys, row));
+                block.spans.push([tf, reference, state]);
             }
-            if let Some(pose) = Pose::of(row, REFERENCE) {
-                json.pose_in_frame(ns, &pose);
-                write_msg(&mut out, ref_pose, &mut seq.ref_pose, ns, &json.buf)?;
+        },
+        |range, block| {
+            for (i, spans) in range.zip(&block.spans) {
+                let ns = time_ns(rows[i][T]);
+                let channels = [
+                    (tf, &mut seq.tf),
+                    (ref_pose, &mut seq.ref_pose),
+                    (state, &mut seq.state),
+                ];
+                for (&(start, end), (channel, sequence)) in spans.iter().zip(channels) {
+                    if end > start {
+                        write_msg(&mut out, channel, sequence, ns, &block.json.buf[start..end])?;
+                    }
+                }
+                if next_update.next_if_eq(&i).is_some() {
+                    let current = Pose::of(&rows[i], FLOWN).filter(|_| !flown.has(i));
+                    json.buf.clear();
+                    json.poses_in_frame(ns, flown.up_to(i), current);
+                    write_msg(&mut out, path, &mut seq.path, ns, &json.buf)?;
+                }
             }
-            json.state(&keys, row);
-            write_msg(&mut out, state, &mut seq.state, ns, &json.buf)?;
-        }
-        if next_update.next_if_eq(&i).is_some() {
-            json.poses_in_frame(ns, flown.up_to(i), Pose::of(row, FLOWN).filter(|_| !flown.has(i)));
-            write_msg(&mut out, path, &mut seq.path, ns, &json.buf)?;
-        }
-    }
+            Ok::<(), McapError>(())
+        },
+    )?;
     out.finish()?;
     Ok(())
+}
+
+/// The per-row messages of a block of rows, formatted on a worker thread.
+struct RowMessages {
+    json: Json,
+    /// Per row: byte ranges in `json` of its `/tf`, `/reference/pose` and
+    /// `/quadsim/state` messages; an empty range for no message.
+    spans: Vec<[(usize, usize); 3]>,
+}
+
+impl RowMessages {
+    fn with_capacity(rows: usize) -> Self {
+        Self {
+            json: Json::with_capacity(rows * 2048),
+            spans: Vec::with_capacity(rows),
+        }
+    }
+
+    fn clear(&mut self) {
+        self.json.buf.clear();
+        self.spans.clear();
+    }
 }
 
 /// The JSON schema of [`topics::STATE`]: an object with one `number`
@@ -212,7 +305,10 @@ pub fn state_schema() -> String {
         .iter()
         .map(|c| {
             let doc = format!("{} [{}]", c.doc, c.unit);
-            (c.name.to_owned(), serde_json::json!({ "type": "number", "description": doc }))
+            (
+                c.name.to_owned(),
+                serde_json::json!({ "type": "number", "description": doc }),
+            )
         })
         .collect();
     let required: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
@@ -239,7 +335,12 @@ fn write_msg<W: Write + Seek>(
     ns: u64,
     data: &[u8],
 ) -> Result<(), McapError> {
-    let header = MessageHeader { channel_id, sequence: *sequence, log_time: ns, publish_time: ns };
+    let header = MessageHeader {
+        channel_id,
+        sequence: *sequence,
+        log_time: ns,
+        publish_time: ns,
+    };
     *sequence = sequence.wrapping_add(1);
     out.write_to_known_channel(&header, data)
 }
@@ -303,7 +404,9 @@ struct PathPoses {
 
 impl PathPoses {
     fn new(rows: &[Row], columns: PoseColumns, max_poses: usize) -> Self {
-        let valid: Vec<usize> = (0..rows.len()).filter(|&i| Pose::of(&rows[i], columns).is_some()).collect();
+        let valid: Vec<usize> = (0..rows.len())
+            .filter(|&i| Pose::of(&rows[i], columns).is_some())
+            .collect();
         let kept = decimate(&valid, max_poses);
         let mut json = Json::with_capacity(kept.len() * 160);
         let mut ends = Vec::with_capacity(kept.len());
@@ -315,7 +418,11 @@ impl PathPoses {
             json.pose(&pose);
             ends.push(json.buf.len());
         }
-        Self { rows: kept, ends, json: json.buf }
+        Self {
+            rows: kept,
+            ends,
+            json: json.buf,
+        }
     }
 
     /// Every pose, as JSON.
@@ -326,7 +433,11 @@ impl PathPoses {
     /// The poses of rows up to `row`, as JSON.
     fn up_to(&self, row: usize) -> &[u8] {
         let n = self.rows.partition_point(|&r| r <= row);
-        if n == 0 { &[] } else { &self.json[..self.ends[n - 1]] }
+        if n == 0 {
+            &[]
+        } else {
+            &self.json[..self.ends[n - 1]]
+        }
     }
 
     /// Whether the pose of `row` is kept.
@@ -356,7 +467,9 @@ fn path_update_rows(n: usize, updates: usize) -> Vec<usize> {
     if n == 0 || updates == 0 {
         return Vec::new();
     }
-    let mut rows: Vec<usize> = (1..=updates).map(|k| (k * (n - 1)).div_ceil(updates)).collect();
+    let mut rows: Vec<usize> = (1..=updates)
+        .map(|k| (k * (n - 1)).div_ceil(updates))
+        .collect();
     rows.dedup();
     rows
 }
@@ -371,16 +484,19 @@ fn state_keys() -> Vec<String> {
         .collect()
 }
 
-/// A reused buffer in which messages are formatted by hand: serde_json per
-/// message would be several times slower.
+/// A reused buffer in which messages are formatted by hand (serde_json per
+/// message would be several times slower). Every method appends.
 struct Json {
     buf: Vec<u8>,
-    num: ryu::Buffer,
+    num: zmij::Buffer,
 }
 
 impl Json {
     fn with_capacity(capacity: usize) -> Self {
-        Self { buf: Vec::with_capacity(capacity), num: ryu::Buffer::new() }
+        Self {
+            buf: Vec::with_capacity(capacity),
+            num: zmij::Buffer::new(),
+        }
     }
 
     fn raw(&mut self, s: &str) {
@@ -390,7 +506,8 @@ impl Json {
     /// A finite number in its shortest round-trip form; `null` otherwise.
     fn num(&mut self, v: f64) {
         if v.is_finite() {
-            self.buf.extend_from_slice(self.num.format_finite(v).as_bytes());
+            self.buf
+                .extend_from_slice(self.num.format_finite(v).as_bytes());
         } else {
             self.raw("null");
         }
@@ -451,7 +568,6 @@ impl Json {
     }
 
     fn frame_transform(&mut self, ns: u64, pose: &Pose) {
-        self.buf.clear();
         self.buf.push(b'{');
         self.timestamp(ns);
         self.raw(",\"parent_frame_id\":\"");
@@ -466,7 +582,6 @@ impl Json {
     }
 
     fn pose_in_frame(&mut self, ns: u64, pose: &Pose) {
-        self.buf.clear();
         self.buf.push(b'{');
         self.timestamp(ns);
         self.raw(",\"frame_id\":\"");
@@ -478,7 +593,6 @@ impl Json {
 
     /// `poses` is comma-separated pose JSON; `extra` is appended after it.
     fn poses_in_frame(&mut self, ns: u64, poses: &[u8], extra: Option<Pose>) {
-        self.buf.clear();
         self.buf.push(b'{');
         self.timestamp(ns);
         self.raw(",\"frame_id\":\"");
@@ -495,7 +609,6 @@ impl Json {
     }
 
     fn state(&mut self, keys: &[String], row: &Row) {
-        self.buf.clear();
         for (key, &v) in keys.iter().zip(row) {
             self.raw(key);
             self.num(v);
@@ -563,7 +676,10 @@ mod tests {
             let schema = message.channel.schema.as_ref().unwrap();
             assert_eq!(schema.encoding, "jsonschema");
             let value = serde_json::from_slice(&message.data).unwrap();
-            topics.entry(message.channel.topic.clone()).or_default().push((message.log_time, value));
+            topics
+                .entry(message.channel.topic.clone())
+                .or_default()
+                .push((message.log_time, value));
         }
         topics
     }
@@ -589,22 +705,42 @@ mod tests {
 
     fn rotation_of_quaternion([x, y, z, w]: [f64; 4]) -> [[f64; 3]; 3] {
         [
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-            [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-            [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - z * w),
+                2.0 * (x * z + y * w),
+            ],
+            [
+                2.0 * (x * y + z * w),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - x * w),
+            ],
+            [
+                2.0 * (x * z - y * w),
+                2.0 * (y * z + x * w),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
         ]
     }
 
     #[test]
     fn quaternion_is_the_zyx_rotation() {
-        for &(r, p, y) in &[(0.3, -0.2, 2.5), (-1.2, 1.4, -3.0), (3.1, -0.7, 0.1), (0.0, 0.0, 0.0)] {
+        for &(r, p, y) in &[
+            (0.3, -0.2, 2.5),
+            (-1.2, 1.4, -3.0),
+            (3.1, -0.7, 0.1),
+            (0.0, 0.0, 0.0),
+        ] {
             let q = quaternion_zyx(r, p, y);
             assert!((q.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-15);
             let a = rotation_of_quaternion(q);
             let b = rotation_zyx(r, p, y);
             for i in 0..3 {
                 for j in 0..3 {
-                    assert!((a[i][j] - b[i][j]).abs() < 1e-14, "{r} {p} {y}: {a:?} vs {b:?}");
+                    assert!(
+                        (a[i][j] - b[i][j]).abs() < 1e-14,
+                        "{r} {p} {y}: {a:?} vs {b:?}"
+                    );
                 }
             }
         }
@@ -631,9 +767,18 @@ mod tests {
         for schema in summary.schemas.values() {
             by_name.insert(schema.name.clone(), schema.data.to_vec());
         }
-        assert_eq!(by_name["foxglove.FrameTransform"], schemas::FRAME_TRANSFORM.as_bytes());
-        assert_eq!(by_name["foxglove.PoseInFrame"], schemas::POSE_IN_FRAME.as_bytes());
-        assert_eq!(by_name["foxglove.PosesInFrame"], schemas::POSES_IN_FRAME.as_bytes());
+        assert_eq!(
+            by_name["foxglove.FrameTransform"],
+            schemas::FRAME_TRANSFORM.as_bytes()
+        );
+        assert_eq!(
+            by_name["foxglove.PoseInFrame"],
+            schemas::POSE_IN_FRAME.as_bytes()
+        );
+        assert_eq!(
+            by_name["foxglove.PosesInFrame"],
+            schemas::POSES_IN_FRAME.as_bytes()
+        );
         let state: serde_json::Value = serde_json::from_slice(&by_name[STATE_SCHEMA_NAME]).unwrap();
         assert_eq!(state["properties"].as_object().unwrap().len(), COUNT);
         assert_eq!(state["properties"]["z"]["type"], "number");
@@ -689,11 +834,18 @@ mod tests {
     #[test]
     fn paths_are_decimated_and_grow_to_the_last_row() {
         let log = helix_log(10_000);
-        let options = McapOptions { max_path_poses: 2000, path_updates: 20, ..McapOptions::default() };
+        let options = McapOptions {
+            max_path_poses: 2000,
+            path_updates: 20,
+            ..McapOptions::default()
+        };
         let topics = read_back(&to_bytes(&log, &options));
         let paths = &topics[topics::PATH];
         assert_eq!(paths.len(), 20);
-        let lens: Vec<usize> = paths.iter().map(|(_, p)| p["poses"].as_array().unwrap().len()).collect();
+        let lens: Vec<usize> = paths
+            .iter()
+            .map(|(_, p)| p["poses"].as_array().unwrap().len())
+            .collect();
         assert!(lens.windows(2).all(|w| w[0] < w[1]), "{lens:?}");
         assert!(*lens.last().unwrap() <= 2000, "{lens:?}");
         let (time, last) = paths.last().unwrap();
@@ -726,12 +878,27 @@ mod tests {
     fn decimation_and_compression_options() {
         let log = helix_log(1000);
         for compression in [Compression::None, Compression::Lz4, Compression::Zstd] {
-            let options = McapOptions { decimation: 10, compression, ..McapOptions::default() };
+            let options = McapOptions {
+                decimation: 10,
+                compression,
+                ..McapOptions::default()
+            };
             let topics = read_back(&to_bytes(&log, &options));
             // Rows 0, 10, ..., 990 and the last row, 999.
             assert_eq!(topics[topics::TF].len(), 101, "{compression:?}");
             assert_eq!(topics[topics::STATE].len(), 101);
         }
+    }
+
+    #[test]
+    fn output_does_not_depend_on_the_thread_count() {
+        let log = helix_log(3000);
+        let options = McapOptions::default();
+        let mut serial = Cursor::new(Vec::new());
+        write_with_workers(&mut serial, &log, &options, 1).unwrap();
+        let mut parallel = Cursor::new(Vec::new());
+        write_with_workers(&mut parallel, &log, &options, 3).unwrap();
+        assert!(serial.into_inner() == parallel.into_inner());
     }
 
     #[test]

@@ -6,10 +6,14 @@
 //! flushed, so a failed or interrupted run never leaves a truncated file and
 //! never clobbers a previous result with a partial one.
 //!
-//! Numbers are printed with `ryu`, the shortest decimal that parses back to
-//! the same `f64`: reading a CSV or MCAP file back gives bit-identical values.
+//! Numbers are printed with `zmij` (the faster successor of `ryu`, by the same
+//! author), the shortest decimal that parses back to the same `f64`: reading a
+//! CSV or MCAP file back gives bit-identical values. Rows are formatted in
+//! blocks on worker threads (`output/blocks.rs`); the bytes do not depend on the
+//! number of threads.
 
 pub mod atomic;
+mod blocks;
 pub mod csv;
 pub mod mcap;
 pub mod summary;
@@ -59,6 +63,9 @@ impl OutputError {
     }
 
     pub(crate) fn io(path: &Path, source: io::Error) -> Self {
-        Self::Io { path: path.to_owned(), source }
+        Self::Io {
+            path: path.to_owned(),
+            source,
+        }
     }
 }

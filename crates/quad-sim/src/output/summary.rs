@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::OutputError;
 use super::atomic::write_atomically;
 use crate::metrics::Metrics;
+use crate::termination::Termination;
 
 /// The summary of one run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -21,7 +22,7 @@ pub struct Summary {
     /// Seed of the random number generators (wind, sensor noise).
     pub seed: u64,
     /// How and when the run ended.
-    pub termination: Termination,
+    pub termination: TerminationRecord,
     /// Metrics of the run (see [`crate::metrics`]).
     pub metrics: Metrics,
     /// Version of quad-sim that made the run, e.g. `"0.1.0"`.
@@ -30,7 +31,12 @@ pub struct Summary {
 
 impl Summary {
     /// A summary stamped with this crate's version.
-    pub fn new(scenario: impl Into<String>, seed: u64, termination: Termination, metrics: Metrics) -> Self {
+    pub fn new(
+        scenario: impl Into<String>,
+        seed: u64,
+        termination: TerminationRecord,
+        metrics: Metrics,
+    ) -> Self {
         Self {
             scenario: scenario.into(),
             seed,
@@ -41,24 +47,34 @@ impl Summary {
     }
 }
 
-/// How a run ended.
+/// How a run ended, as written in the summary: the serializable form of
+/// [`Termination`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Termination {
-    /// Why it ended, a short snake_case word: `"completed"` (the scenario's
-    /// end time was reached), `"diverged"` (the state left its bounds or
-    /// became non-finite), `"crashed"`, ... as set by the runner.
+pub struct TerminationRecord {
+    /// Why it ended, a short snake_case word: [`Termination::reason`]
+    /// (`"completed"`, `"landed"`, `"diverged"`).
     pub reason: String,
     /// Sim time at which the run ended, s.
+    #[serde(deserialize_with = "nan_if_null")]
     pub time: f64,
-    /// Human-readable detail, empty when there is nothing to add.
+    /// Human-readable detail: the `Display` of [`Termination`].
     pub message: String,
 }
 
-impl Termination {
-    /// The scenario ran to its end at `time` (s).
-    pub fn completed(time: f64) -> Self {
-        Self { reason: "completed".to_owned(), time, message: String::new() }
+impl TerminationRecord {
+    /// The record of `termination`, the run having ended at `time` (s).
+    pub fn new(termination: &Termination, time: f64) -> Self {
+        Self {
+            reason: termination.reason().to_owned(),
+            time,
+            message: termination.to_string(),
+        }
     }
+}
+
+/// serde_json writes NaN as `null`; read it back as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Writes `summary` as pretty JSON to the file at `path`, atomically (see
@@ -71,7 +87,10 @@ pub fn write(path: &Path, summary: &Summary) -> Result<(), OutputError> {
     write_atomically(path, |w| {
         write_to(w, summary).map_err(|source| match source.io_error_kind() {
             Some(_) => OutputError::io(path, source.into()),
-            None => OutputError::Json { path: path.to_owned(), source },
+            None => OutputError::Json {
+                path: path.to_owned(),
+                source,
+            },
         })
     })
 }
@@ -94,4 +113,47 @@ pub fn write_to(mut w: impl Write, summary: &Summary) -> serde_json::Result<()> 
 /// The deserializer's error (I/O or malformed JSON).
 pub fn read_from(r: impl io::Read) -> serde_json::Result<Summary> {
     serde_json::from_reader(r)
+}
+
+#[cfg(test)]
+mod tests {
+    //! The summary is pretty JSON that reads back equal.
+
+    use super::*;
+    use crate::channels::{COUNT, T, Z, Z_REF};
+    use crate::log::{Log, Row};
+    use crate::metrics::{MetricsConfig, compute};
+
+    fn summary() -> Summary {
+        let mut log = Log::with_capacity(1001);
+        for k in 0..1001 {
+            let t = k as f64 * 1e-3;
+            let mut row: Row = [0.0; COUNT];
+            row[T] = t;
+            row[Z_REF] = 1.0;
+            row[Z] = 1.0 - (-t / 0.1).exp();
+            log.push(row);
+        }
+        let metrics = compute(&log, &MetricsConfig::default()).unwrap();
+        Summary::new(
+            "hover",
+            42,
+            TerminationRecord::new(&Termination::Completed, 1.0),
+            metrics,
+        )
+    }
+
+    #[test]
+    fn summary_round_trips_through_a_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("summary.json");
+        let s = summary();
+        write(&path, &s).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.starts_with("{\n  \"scenario\": \"hover\""), "{text}");
+        assert!(text.ends_with("}\n"));
+        assert!(text.contains("\"reason\": \"completed\""), "{text}");
+        assert!(text.contains("\"message\": \"completed: "), "{text}");
+        assert_eq!(read_from(text.as_bytes()).unwrap(), s);
+    }
 }

@@ -1,0 +1,168 @@
+#!/usr/bin/env python3
+"""Check an MCAP file written by quad-sim (`quad_sim::output::mcap`).
+
+Usage: check_mcap.py FILE.mcap [--allow-null] [--schemas DIR] [--quiet]
+
+Reads FILE with the PyPI `mcap` reader and checks that:
+
+- every channel uses message encoding "json" and schema encoding
+  "jsonschema", and the topics /tf, /reference/pose, /path,
+  /reference/path and /quadsim/state are all there with at least one message;
+- every foxglove.* schema in the file is byte for byte the published one
+  kept in DIR (default: crates/quad-sim/src/output/schemas/ of this repo,
+  copied from the npm package @foxglove/schemas), and every message of a
+  foxglove.* schema validates against it (`jsonschema`);
+- foxglove messages have timestamp == log_time, frame ids world /
+  base_link, unit quaternions;
+- every /quadsim/state message validates against the file's quadsim.State
+  schema, has exactly its fields, and every field is a JSON number (not a
+  bool; `null`, written for a non-finite value, fails unless --allow-null);
+- log times never decrease within a topic.
+
+Needs: pip install mcap jsonschema (and zstandard for zstd-compressed files;
+lz4 comes with mcap). Exits 0 when every check passes, 1 when one fails, 2
+on bad usage or an unreadable file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections import Counter
+from pathlib import Path
+
+from jsonschema import Draft202012Validator
+from mcap.reader import make_reader
+
+EXPECTED_TOPICS = ["/tf", "/reference/pose", "/path", "/reference/path", "/quadsim/state"]
+DEFAULT_SCHEMAS = Path(__file__).resolve().parent.parent / "crates/quad-sim/src/output/schemas"
+MAX_REPORTED = 20
+
+
+def is_number(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def stamp_ns(message: dict) -> int:
+    t = message["timestamp"]
+    return t["sec"] * 1_000_000_000 + t["nsec"]
+
+
+def check_quaternion(q: dict) -> str | None:
+    norm = math.sqrt(sum(q[k] ** 2 for k in "xyzw"))
+    return None if abs(norm - 1.0) < 1e-9 else f"quaternion norm {norm!r}, not 1"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("file", type=Path)
+    parser.add_argument("--allow-null", action="store_true",
+                        help="accept null (non-finite) values in /quadsim/state")
+    parser.add_argument("--schemas", type=Path, default=DEFAULT_SCHEMAS,
+                        help="folder of the published foxglove.*.json schemas")
+    parser.add_argument("--quiet", action="store_true", help="print failures only")
+    args = parser.parse_args()
+
+    failures: list[str] = []
+
+    def fail(text: str) -> None:
+        failures.append(text)
+
+    validators: dict[int, Draft202012Validator] = {}
+    counts: Counter[str] = Counter()
+    last_time: dict[str, int] = {}
+    state_fields: set[str] | None = None
+    nulls = 0
+    try:
+        with args.file.open("rb") as f:
+            for schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+                topic = channel.topic
+                counts[topic] += 1
+                where = f"{topic} message {counts[topic] - 1} (log_time {message.log_time})"
+                if channel.message_encoding != "json":
+                    fail(f"{topic}: message encoding {channel.message_encoding!r}, not 'json'")
+                    continue
+                if schema is None or schema.encoding != "jsonschema":
+                    fail(f"{topic}: schema encoding is not 'jsonschema'")
+                    continue
+                if schema.id not in validators:
+                    schema_json = json.loads(schema.data)
+                    Draft202012Validator.check_schema(schema_json)
+                    validators[schema.id] = Draft202012Validator(schema_json)
+                    if schema.name.startswith("foxglove."):
+                        published = args.schemas / f"{schema.name}.json"
+                        if not published.is_file():
+                            fail(f"{schema.name}: no published schema {published}")
+                        elif published.read_bytes() != schema.data:
+                            fail(f"{schema.name}: schema in the file differs from {published}")
+                    if schema.name == "quadsim.State":
+                        state_fields = set(schema_json["properties"])
+                if last_time.get(topic, 0) > message.log_time:
+                    fail(f"{where}: log time goes back from {last_time[topic]}")
+                last_time[topic] = message.log_time
+
+                data = json.loads(message.data)
+                if topic == "/quadsim/state":
+                    for key, value in data.items():
+                        if value is None:
+                            nulls += 1
+                            if not args.allow_null:
+                                fail(f"{where}: field {key!r} is null (a non-finite value)")
+                        elif not is_number(value):
+                            fail(f"{where}: field {key!r} = {value!r} is not a number")
+                    if state_fields is not None and set(data) != state_fields:
+                        fail(f"{where}: fields differ from the schema: {sorted(set(data) ^ state_fields)}")
+                    # nulls are reported above (or allowed); validate the rest
+                    data = {k: (0.0 if v is None else v) for k, v in data.items()}
+                for error in validators[schema.id].iter_errors(data):
+                    fail(f"{where}: {schema.name}: {error.message} at {list(error.absolute_path)}")
+
+                if schema.name.startswith("foxglove."):
+                    try:
+                        if stamp_ns(data) != message.log_time:
+                            fail(f"{where}: timestamp {stamp_ns(data)} ns != log_time")
+                        if schema.name == "foxglove.FrameTransform":
+                            if (data["parent_frame_id"], data["child_frame_id"]) != ("world", "base_link"):
+                                fail(f"{where}: frames {data['parent_frame_id']} -> {data['child_frame_id']}")
+                            problem = check_quaternion(data["rotation"])
+                            if problem:
+                                fail(f"{where}: {problem}")
+                        else:
+                            if data["frame_id"] != "world":
+                                fail(f"{where}: frame_id {data['frame_id']!r}, not 'world'")
+                            poses = [data["pose"]] if "pose" in data else data["poses"]
+                            for pose in poses:
+                                problem = check_quaternion(pose["orientation"])
+                                if problem:
+                                    fail(f"{where}: {problem}")
+                                    break
+                    except (KeyError, TypeError):
+                        pass  # already reported by the schema validation
+    except Exception as e:  # noqa: BLE001 - any reader error means an unreadable file
+        print(f"check_mcap: cannot read {args.file}: {type(e).__name__}: {e}", file=sys.stderr)
+        return 2
+
+    for topic in EXPECTED_TOPICS:
+        if counts[topic] == 0:
+            fail(f"topic {topic} is missing or empty")
+
+    if not args.quiet:
+        for topic, n in sorted(counts.items()):
+            print(f"{topic}: {n} messages")
+        if nulls:
+            print(f"/quadsim/state: {nulls} null values")
+    if failures:
+        for text in failures[:MAX_REPORTED]:
+            print(f"FAIL {text}", file=sys.stderr)
+        if len(failures) > MAX_REPORTED:
+            print(f"... and {len(failures) - MAX_REPORTED} more failures", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(f"{args.file}: OK")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,132 @@
+//! The paper's experiments (Figs. 3-6) with Table 2's gains and with the
+//! tuned preset, against the paper's claims: steady state "within
+//! approximately 0.5 s" for roll, pitch, yaw and altitude (section 4-1) and
+//! "within approximately 3 s" for x and y (section 4-2). Where Table 2 cannot
+//! meet a claim, the measured settling time must match what its surface
+//! slope predicts, ln 50 / λ.
+
+use crate::common::{run, settling, surface_settling};
+
+const PAPER: &str = "controller.preset=\"paper\"";
+const TUNED: &str = "controller.preset=\"tuned\"";
+
+#[test]
+fn fig3_table2_attitude_settles_within_half_a_second() {
+    let (_, m) = run("fig3-inner-loop", &[PAPER]);
+    for (name, axis) in [("roll", &m.axes.roll), ("pitch", &m.axes.pitch), ("yaw", &m.axes.yaw)] {
+        let t = settling(axis, name);
+        // Surface slope k = 10: 0.39 s on the surface, plus the reaching phase.
+        assert!(t > surface_settling(10.0) && t < 0.5, "{name}: {t} s");
+        assert!(axis.steady_state_error.abs() < 1e-3, "{name}: {axis:?}");
+    }
+}
+
+#[test]
+fn fig3_table2_altitude_settles_as_slowly_as_its_slope_k7_predicts() {
+    let (_, m) = run("fig3-inner-loop", &[PAPER]);
+    let t = settling(&m.axes.z, "z");
+    // k7 = 1: ln 50 = 3.9 s on the surface, far from the 0.5 s claim.
+    let predicted = surface_settling(1.0);
+    assert!(t > predicted && t < predicted + 0.4, "z settles in {t} s, surface predicts {predicted} s");
+}
+
+#[test]
+fn fig3_tuned_preset_meets_the_inner_loop_claim() {
+    let (_, m) = run("fig3-inner-loop", &[TUNED]);
+    for (name, axis, limit) in [
+        ("roll", &m.axes.roll, 0.55),
+        ("pitch", &m.axes.pitch, 0.55),
+        ("z", &m.axes.z, 0.55),
+        // The yaw torque is at most 2 d ω_max² = 0.24 N m and the 0.5 m
+        // altitude step takes the rotors' headroom first (docs/reproduction.md).
+        ("yaw", &m.axes.yaw, 0.7),
+    ] {
+        let t = settling(axis, name);
+        assert!(t < limit, "{name}: {t} s");
+        assert!(axis.step.as_ref().unwrap().overshoot_percent < 10.0, "{name}: {axis:?}");
+    }
+}
+
+#[test]
+fn fig4_disturbed_inner_loops_still_settle_with_the_tuned_preset() {
+    let (_, m) = run("fig4-inner-loop-disturbed", &[TUNED]);
+    for (name, axis, limit) in [
+        ("roll", &m.axes.roll, 0.6),
+        ("pitch", &m.axes.pitch, 0.6),
+        ("z", &m.axes.z, 0.7),
+        ("yaw", &m.axes.yaw, 0.7),
+    ] {
+        let t = settling(axis, name);
+        assert!(t < limit, "{name}: {t} s");
+    }
+    assert!(m.axes.z.steady_state_error.abs() < 0.01, "{:?}", m.axes.z);
+}
+
+#[test]
+fn fig4_table2_altitude_error_under_mass_mismatch_matches_its_closed_form() {
+    // A plant 15 % heavier than the model needs a commanded acceleration
+    // g (m_p / m_c − 1) at rest. At steady state the law gives
+    // z̈_cmd = (1 + λκ) e + η sign(e), so e = (g (m_p/m_c − 1) − η) / (1 + λκ).
+    let quiet = [
+        PAPER,
+        "wind.mean=[0,0,0]",
+        "wind.gust=[]",
+        "wind.dryden.wind_speed_20ft=0",
+        "noise.position.sigma=[0,0,0]",
+        "noise.velocity.sigma=[0,0,0]",
+        "noise.attitude.sigma=[0,0,0]",
+        "noise.body_rate.sigma=[0,0,0]",
+        "sim.duration=12",
+        "mission[1].duration=11",
+    ];
+    let (_, m) = run("fig4-inner-loop-disturbed", &quiet);
+    let (g, mp, mc, lambda, kappa, eta) = (9.8, 0.75, 0.65, 1.0, 2.0, 1.0);
+    let expected = (g * (mp / mc - 1.0) - eta) / (1.0 + lambda * kappa);
+    let sse = m.axes.z.steady_state_error;
+    assert!((sse - expected).abs() < 0.02 * expected, "z error {sse} m, closed form {expected} m");
+}
+
+#[test]
+fn fig5_table2_position_settles_as_slowly_as_its_slope_k9_predicts() {
+    let (_, m) = run("fig5-outer-loop", &[PAPER]);
+    let predicted = surface_settling(1.0);
+    for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
+        let t = settling(axis, name);
+        // k9 = k11 = 1: 3.9 s on the surface; the claim of 3 s is not met.
+        assert!(t > 3.0 && (t - predicted).abs() < 0.4, "{name}: {t} s, surface predicts {predicted} s");
+        assert!(axis.step.as_ref().unwrap().overshoot_percent < 2.0, "{name}: {axis:?}");
+    }
+}
+
+#[test]
+fn fig5_tuned_preset_meets_the_outer_loop_claim() {
+    let (_, m) = run("fig5-outer-loop", &[TUNED]);
+    for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
+        let t = settling(axis, name);
+        assert!(t < 3.0, "{name}: {t} s");
+        assert!(axis.steady_state_error.abs() < 1e-3, "{name}: {axis:?}");
+    }
+    // Time-scale separation: the attitude loop is the fast inner loop.
+    assert!(m.max_tilt <= 30f64.to_radians() + 0.01, "tilt limit: {}", m.max_tilt);
+}
+
+#[test]
+fn fig6_disturbed_position_steps_settle_within_three_seconds_with_the_tuned_preset() {
+    let (_, m) = run("fig6-outer-loop-disturbed", &[TUNED]);
+    for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
+        let t = settling(axis, name);
+        assert!(t < 3.0, "{name}: {t} s");
+        assert!(axis.steady_state_error.abs() < 0.02, "{name}: {axis:?}");
+    }
+    assert!(m.axes.z.max_abs_error < 0.05, "{:?}", m.axes.z);
+}
+
+#[test]
+fn fig6_table2_gains_reject_the_disturbances_but_settle_slowly() {
+    let (_, m) = run("fig6-outer-loop-disturbed", &[PAPER]);
+    for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
+        let t = settling(axis, name);
+        assert!(t > 3.0 && t < 5.0, "{name}: {t} s");
+        assert!(axis.steady_state_error.abs() < 0.02, "{name}: {axis:?}");
+    }
+}
