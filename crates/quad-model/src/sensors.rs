@@ -23,7 +23,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::State;
+use crate::{Euler, State};
 
 /// The ChaCha stream number of the sensor noise.
 pub const RNG_STREAM: u64 = 2;
@@ -168,6 +168,9 @@ pub struct Measured {
 pub struct Sensors {
     config: SensorConfig,
     rng: ChaCha8Rng,
+    /// Every σ is zero: no draws are needed (the stream is this model's
+    /// own, so skipping them changes no other series).
+    noiseless: bool,
 }
 
 impl Sensors {
@@ -177,9 +180,13 @@ impl Sensors {
         config.validate()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(RNG_STREAM);
+        let noiseless = [config.position, config.velocity, config.attitude, config.body_rate]
+            .iter()
+            .all(|n| n.sigma == Vector3::zeros());
         Ok(Self {
             config: *config,
             rng,
+            noiseless,
         })
     }
 
@@ -191,7 +198,14 @@ impl Sensors {
     /// Measures `state`. With every σ and bias zero this returns the true
     /// values exactly (attitude from [`State::euler`], yaw −π reported as π).
     pub fn measure(&mut self, state: &State) -> Measured {
-        let e = state.euler();
+        self.measure_with_euler(state, &state.euler())
+    }
+
+    /// [`Sensors::measure`] with the state's Euler angles already computed
+    /// (`euler` must be `state.euler()`), so that a caller that needs them
+    /// too extracts them from the quaternion once.
+    #[inline]
+    pub fn measure_with_euler(&mut self, state: &State, e: &Euler) -> Measured {
         let c = self.config;
         let attitude = self.corrupt(&Vector3::new(e.roll, e.pitch, e.yaw), &c.attitude);
         Measured {
@@ -202,7 +216,11 @@ impl Sensors {
         }
     }
 
+    #[inline]
     fn corrupt(&mut self, value: &Vector3<f64>, noise: &Noise) -> Vector3<f64> {
+        if self.noiseless {
+            return value + noise.bias;
+        }
         let mut out = *value;
         for i in 0..3 {
             let n: f64 = StandardNormal.sample(&mut self.rng);

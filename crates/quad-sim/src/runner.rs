@@ -5,7 +5,7 @@
 use nalgebra::Vector3;
 use quad_model::sensors::{Measured, SensorError, Sensors};
 use quad_model::wind::{Wind, WindError};
-use quad_model::{Environment, ParamError, Plant};
+use quad_model::{Environment, Euler, ParamError, Plant};
 use quad_smc::guidance::{Guidance, Phase};
 use quad_smc::{ConfigError, Controller, Measurement, Output, Setpoint, Status};
 
@@ -64,6 +64,7 @@ pub struct Simulation {
     segment: Option<usize>,
     landed: bool,
     wind_now: Vector3<f64>,
+    cos_max_tilt: f64,
 }
 
 impl Simulation {
@@ -101,6 +102,7 @@ impl Simulation {
             segment: None,
             landed: false,
             wind_now: Vector3::zeros(),
+            cos_max_tilt: setup.limits.max_tilt.cos(),
             setup,
         })
     }
@@ -151,14 +153,19 @@ impl Simulation {
         let timing = self.setup.timing;
         let dt = timing.plant_dt;
         let t = self.time();
-        if self.step % u64::from(timing.inner_every) == 0 {
-            self.control(t);
+        let control_tick = self.step % u64::from(timing.inner_every) == 0;
+        let log_tick = self.step % u64::from(timing.log_every) == 0;
+        // The quaternion's Euler angles cost two atan2 and an asin: extract
+        // them once for the sensors and the log.
+        let euler = if control_tick || log_tick { self.plant.state().euler() } else { Euler::default() };
+        if control_tick {
+            self.control(t, &euler);
         }
         self.wind_now = self.wind.sample(t, dt);
         let (force, torque) = disturbance::total(&self.setup.disturbances, t);
         let env = Environment { wind: self.wind_now, force, torque };
-        if self.step % u64::from(timing.log_every) == 0 {
-            self.log_row(t);
+        if log_tick {
+            self.log_row(t, &euler);
         }
         if self.step >= self.steps {
             return Some(Termination::Completed);
@@ -170,7 +177,8 @@ impl Simulation {
         self.step += 1;
         if let Some(divergence) = self.check() {
             let time = self.time();
-            self.log_row(time);
+            let euler = self.plant.state().euler();
+            self.log_row(time, &euler);
             return Some(Termination::Diverged { time, divergence });
         }
         None
@@ -178,9 +186,9 @@ impl Simulation {
 
     /// One controller tick: measure, guidance and outer loop on their ticks,
     /// inner loop and allocation.
-    fn control(&mut self, t: f64) {
+    fn control(&mut self, t: f64, euler: &Euler) {
         let timing = self.setup.timing;
-        self.measured = self.sensors.measure(self.plant.state());
+        self.measured = self.sensors.measure_with_euler(self.plant.state(), euler);
         let meas = to_measurement(&self.measured);
         if self.inner_tick % u64::from(timing.outer_every) == 0 {
             let g = self.guidance.update(t, &meas);
@@ -207,10 +215,10 @@ impl Simulation {
             return Some(Divergence::NonFinite);
         }
         let limits = &self.setup.limits;
-        let up = s.attitude * Vector3::z();
-        let tilt = up.z.clamp(-1.0, 1.0).acos();
-        if tilt > limits.max_tilt {
-            return Some(Divergence::Flip { tilt });
+        // cos(tilt) is the z component of the body z axis in the world frame.
+        let cos_tilt = (s.attitude * Vector3::z()).z;
+        if cos_tilt < self.cos_max_tilt {
+            return Some(Divergence::Flip { tilt: cos_tilt.clamp(-1.0, 1.0).acos() });
         }
         let r = self.reference_position;
         let distance = (s.position - Vector3::new(r[0], r[1], r[2])).norm();
@@ -228,9 +236,8 @@ impl Simulation {
         None
     }
 
-    fn log_row(&mut self, t: f64) {
+    fn log_row(&mut self, t: f64, e: &Euler) {
         let s = self.plant.state();
-        let e = s.euler();
         let o = &self.output;
         let w = s.rotor_speed;
         let m = &self.measured;

@@ -18,14 +18,43 @@ use crate::config::ModelParams;
 /// |cos θ| is floored at this value in eq. (7) (gimbal lock at θ = ±90°).
 pub const COS_PITCH_FLOOR: f64 = 1.0e-3;
 
+/// Sines and cosines of roll and pitch, computed once per update and shared
+/// by eqs. (2), (7) and (27).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trig<T> {
+    /// sin φ.
+    pub s_phi: T,
+    /// cos φ.
+    pub c_phi: T,
+    /// sin θ.
+    pub s_theta: T,
+    /// cos θ.
+    pub c_theta: T,
+}
+
+impl<T: Real> Trig<T> {
+    /// The trigonometry of `attitude = [φ, θ, ψ]` (rad).
+    #[inline]
+    pub fn of(attitude: [T; 3]) -> Self {
+        let (s_phi, c_phi) = attitude[0].sin_cos();
+        let (s_theta, c_theta) = attitude[1].sin_cos();
+        Self { s_phi, c_phi, s_theta, c_theta }
+    }
+}
+
 /// Euler-angle rates from body rates, eq. (7). `attitude = [φ, θ, ψ]` (rad),
 /// `body_rate = [p, q, r]` (rad/s). Returns `([φ̇, θ̇, ψ̇], singular)`, where
 /// `singular` says that |cos θ| was floored at [`COS_PITCH_FLOOR`].
 pub fn euler_rates<T: Real>(attitude: [T; 3], body_rate: [T; 3]) -> ([T; 3], bool) {
-    let [phi, theta, _] = attitude;
+    euler_rates_at(&Trig::of(attitude), body_rate)
+}
+
+/// [`euler_rates`] with the trigonometry already computed.
+#[inline]
+pub fn euler_rates_at<T: Real>(t: &Trig<T>, body_rate: [T; 3]) -> ([T; 3], bool) {
     let [p, q, r] = body_rate;
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_theta, mut c_theta) = theta.sin_cos();
+    let (s_phi, c_phi, s_theta) = (t.s_phi, t.c_phi, t.s_theta);
+    let mut c_theta = t.c_theta;
     let floor = T::lit(COS_PITCH_FLOOR);
     let singular = c_theta.abs() < floor;
     if singular {
@@ -44,14 +73,17 @@ pub fn euler_rates<T: Real>(attitude: [T; 3], body_rate: [T; 3]) -> ([T; 3], boo
 
 /// Body rates from Euler-angle rates, eq. (2): ω = W(η) η̇.
 pub fn body_rates<T: Real>(attitude: [T; 3], euler_rate: [T; 3]) -> [T; 3] {
-    let [phi, theta, _] = attitude;
+    body_rates_at(&Trig::of(attitude), euler_rate)
+}
+
+/// [`body_rates`] with the trigonometry already computed.
+#[inline]
+pub fn body_rates_at<T: Real>(t: &Trig<T>, euler_rate: [T; 3]) -> [T; 3] {
     let [dphi, dtheta, dpsi] = euler_rate;
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
     [
-        dphi - s_theta * dpsi,
-        c_phi * dtheta + s_phi * c_theta * dpsi,
-        -s_phi * dtheta + c_phi * c_theta * dpsi,
+        dphi - t.s_theta * dpsi,
+        t.c_phi * dtheta + t.s_phi * t.c_theta * dpsi,
+        -t.s_phi * dtheta + t.c_phi * t.c_theta * dpsi,
     ]
 }
 
@@ -63,11 +95,15 @@ pub fn body_acceleration<T: Real>(
     euler_rate: [T; 3],
     euler_acc: [T; 3],
 ) -> [T; 3] {
-    let [phi, theta, _] = attitude;
+    body_acceleration_at(&Trig::of(attitude), euler_rate, euler_acc)
+}
+
+/// [`body_acceleration`] with the trigonometry already computed.
+#[inline]
+pub fn body_acceleration_at<T: Real>(t: &Trig<T>, euler_rate: [T; 3], euler_acc: [T; 3]) -> [T; 3] {
     let [dphi, dtheta, dpsi] = euler_rate;
-    let (s_phi, c_phi) = phi.sin_cos();
-    let (s_theta, c_theta) = theta.sin_cos();
-    let w_acc = body_rates(attitude, euler_acc);
+    let (s_phi, c_phi, s_theta, c_theta) = (t.s_phi, t.c_phi, t.s_theta, t.c_theta);
+    let w_acc = body_rates_at(t, euler_acc);
     // Ẇ η̇, row by row of d/dt W(φ, θ).
     let wd0 = -c_theta * dtheta * dpsi;
     let wd1 = -s_phi * dphi * dtheta + (c_phi * c_theta * dphi - s_phi * s_theta * dtheta) * dpsi;

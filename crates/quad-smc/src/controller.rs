@@ -395,7 +395,8 @@ impl<T: Real> Controller<T> {
             let (meas, clamped) = sanitize(meas);
             status.input_clamped |= clamped;
             let att = meas.attitude;
-            let (rate, singular) = attitude::euler_rates(att, meas.body_rate);
+            let trig = attitude::Trig::of(att);
+            let (rate, singular) = attitude::euler_rates_at(&trig, meas.body_rate);
             status.attitude_singular = singular;
 
             // eqs. (17)-(26): one law per Euler angle, errors wrapped.
@@ -422,10 +423,10 @@ impl<T: Real> Controller<T> {
             ];
             [loops.roll, loops.pitch, loops.yaw] = st;
             let euler_acc = [st[0].acceleration, st[1].acceleration, st[2].acceleration];
-            let body_acc = attitude::body_acceleration(att, rate, euler_acc);
+            let body_acc = attitude::body_acceleration_at(&trig, rate, euler_acc);
             let omega_r = allocation::residual_rotor_speed(self.rotor_speed);
             let tau = attitude::torques(&model, meas.body_rate, body_acc, omega_r);
-            let cos_tilt = (att[0].cos() * att[1].cos()).max(T::lit(COS_TILT_FLOOR));
+            let cos_tilt = (trig.c_phi * trig.c_theta).max(T::lit(COS_TILT_FLOOR));
             // eq. (27), z up: U1 = m (g + z̈_cmd) / (cφ cθ).
             let u1 = model.mass * (model.gravity + d.vertical_acceleration) / cos_tilt;
             let floor = self.config.min_thrust_ratio * model.hover_thrust();
