@@ -6,25 +6,43 @@ use std::path::PathBuf;
 
 /// The shipped scenario `scenarios/<name>.toml`.
 pub fn scenario_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios").join(format!("{name}.toml"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios")
+        .join(format!("{name}.toml"))
 }
 
 /// Runs a shipped scenario with `overrides` (`KEY=VALUE`).
 pub fn run(name: &str, overrides: &[&str]) -> (Outcome, Metrics) {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let plan = scenario::plan_file(&scenario_path(name), &overrides).unwrap_or_else(|e| panic!("{e}"));
+    let plan =
+        scenario::plan_file(&scenario_path(name), &overrides).unwrap_or_else(|e| panic!("{e}"));
     let from = plan.output.metrics_from;
     let outcome = Simulation::new(plan.setup).unwrap().run();
-    assert!(!outcome.termination.is_diverged(), "{name} {overrides:?}: {}", outcome.termination);
-    let m = metrics::compute(&outcome.log, &MetricsConfig { t_from: Some(from), ..Default::default() }).unwrap();
+    assert!(
+        !outcome.termination.is_diverged(),
+        "{name} {overrides:?}: {}",
+        outcome.termination
+    );
+    let m = metrics::compute(
+        &outcome.log,
+        &MetricsConfig {
+            t_from: Some(from),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     (outcome, m)
 }
 
 /// The 2 % settling time of an axis' step, s; panics if it has no step or
 /// never settles.
 pub fn settling(axis: &AxisMetrics, name: &str) -> f64 {
-    let step = axis.step.as_ref().unwrap_or_else(|| panic!("{name}: no step"));
-    step.settling_time.unwrap_or_else(|| panic!("{name}: never settles ({axis:?})"))
+    let step = axis
+        .step
+        .as_ref()
+        .unwrap_or_else(|| panic!("{name}: no step"));
+    step.settling_time
+        .unwrap_or_else(|| panic!("{name}: never settles ({axis:?})"))
 }
 
 /// 2 % settling time on a sliding surface of slope λ: e(t) = e0 exp(−λ t).

@@ -7,7 +7,8 @@
 use nalgebra::Vector3;
 use quad_model::{Environment, Params, Plant, State};
 use quad_smc::{
-    AttitudeReference, AxisState, Config, Controller, Measurement, PositionReference, Setpoint, Status, Switching,
+    AttitudeReference, AxisState, Config, Controller, Measurement, PositionReference, Setpoint,
+    Status, Switching,
 };
 
 const DT: f64 = 1e-3;
@@ -26,7 +27,10 @@ fn measure(s: &State) -> Measurement<f64> {
 /// Flies `setpoint` for `seconds` from hover at 2 m; returns every inner
 /// update's six loop states `[roll, pitch, yaw, z, x, y]` and status.
 fn fly(setpoint: Setpoint<f64>, seconds: f64) -> Vec<([AxisState<f64>; 6], Status)> {
-    let params = Params { ground_effect: false, ..Params::paper() };
+    let params = Params {
+        ground_effect: false,
+        ..Params::paper()
+    };
     let w = params.hover_rotor_speed();
     let mut initial = State::at_rest(Vector3::new(0.0, 0.0, 2.0));
     initial.rotor_speed = [w; 4];
@@ -49,7 +53,9 @@ fn fly(setpoint: Setpoint<f64>, seconds: f64) -> Vec<([AxisState<f64>; 6], Statu
 
 fn boundary_layer(s: &Switching<f64>) -> f64 {
     match s {
-        Switching::Saturation { boundary_layer } | Switching::Tanh { boundary_layer } => *boundary_layer,
+        Switching::Saturation { boundary_layer } | Switching::Tanh { boundary_layer } => {
+            *boundary_layer
+        }
         _ => 0.0,
     }
 }
@@ -66,8 +72,17 @@ fn delivered(status: &Status, axis: usize) -> bool {
 /// Counts the steps where V did not decrease although |s| was outside the
 /// layer `phi` (with a margin) and the demand was delivered, for loop
 /// `axis`; also returns how many steps were checked.
-fn violations(history: &[([AxisState<f64>; 6], Status)], axis: usize, phi: f64, every: usize) -> (usize, usize) {
-    let samples: Vec<_> = history.iter().step_by(every).map(|(h, st)| (h[axis], *st)).collect();
+fn violations(
+    history: &[([AxisState<f64>; 6], Status)],
+    axis: usize,
+    phi: f64,
+    every: usize,
+) -> (usize, usize) {
+    let samples: Vec<_> = history
+        .iter()
+        .step_by(every)
+        .map(|(h, st)| (h[axis], *st))
+        .collect();
     let mut bad = 0;
     let mut checked = 0;
     for pair in samples.windows(2) {
@@ -94,10 +109,21 @@ fn attitude_and_altitude_lyapunov_functions_decrease_outside_the_boundary_layer(
     let att = boundary_layer(&config.switching.attitude);
     let alt = boundary_layer(&config.switching.altitude);
     // The altitude law runs at the outer rate: check it there.
-    for (axis, name, phi, every) in [(0, "roll", att, 1), (1, "pitch", att, 1), (2, "yaw", att, 1), (3, "z", alt, OUTER_EVERY)] {
+    for (axis, name, phi, every) in [
+        (0, "roll", att, 1),
+        (1, "pitch", att, 1),
+        (2, "yaw", att, 1),
+        (3, "z", alt, OUTER_EVERY),
+    ] {
         let (bad, checked) = violations(&history, axis, phi, every);
-        assert!(checked > 10, "{name}: only {checked} samples outside the layer");
-        assert_eq!(bad, 0, "{name}: V rose at {bad} of {checked} samples outside the boundary layer");
+        assert!(
+            checked > 10,
+            "{name}: only {checked} samples outside the layer"
+        );
+        assert_eq!(
+            bad, 0,
+            "{name}: V rose at {bad} of {checked} samples outside the boundary layer"
+        );
     }
 }
 
@@ -106,14 +132,23 @@ fn position_lyapunov_functions_decrease_outside_the_boundary_layer() {
     // The x and y laws assume the attitude loop delivers the demanded tilt
     // (time-scale separation): check at the outer rate.
     let config = Config::<f64>::tuned();
-    let setpoint = Setpoint::Position(PositionReference { position: [1.5, -1.0, 2.0], ..Default::default() });
+    let setpoint = Setpoint::Position(PositionReference {
+        position: [1.5, -1.0, 2.0],
+        ..Default::default()
+    });
     let history = fly(setpoint, 4.0);
     let phi = boundary_layer(&config.switching.position);
     for (axis, name) in [(4, "x"), (5, "y")] {
         let (bad, checked) = violations(&history, axis, phi, OUTER_EVERY);
-        assert!(checked > 20, "{name}: only {checked} samples outside the layer");
+        assert!(
+            checked > 20,
+            "{name}: only {checked} samples outside the layer"
+        );
         // The attitude lags the demand by its own time constant (~0.1 s), so
         // a few samples right after the step may not decrease.
-        assert!(bad * 50 <= checked, "{name}: V rose at {bad} of {checked} samples outside the boundary layer");
+        assert!(
+            bad * 50 <= checked,
+            "{name}: V rose at {bad} of {checked} samples outside the boundary layer"
+        );
     }
 }

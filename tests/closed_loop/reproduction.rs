@@ -13,7 +13,11 @@ const TUNED: &str = "controller.preset=\"tuned\"";
 #[test]
 fn fig3_table2_attitude_settles_within_half_a_second() {
     let (_, m) = run("fig3-inner-loop", &[PAPER]);
-    for (name, axis) in [("roll", &m.axes.roll), ("pitch", &m.axes.pitch), ("yaw", &m.axes.yaw)] {
+    for (name, axis) in [
+        ("roll", &m.axes.roll),
+        ("pitch", &m.axes.pitch),
+        ("yaw", &m.axes.yaw),
+    ] {
         let t = settling(axis, name);
         // Surface slope k = 10: 0.39 s on the surface, plus the reaching phase.
         assert!(t > surface_settling(10.0) && t < 0.5, "{name}: {t} s");
@@ -27,7 +31,10 @@ fn fig3_table2_altitude_settles_as_slowly_as_its_slope_k7_predicts() {
     let t = settling(&m.axes.z, "z");
     // k7 = 1: ln 50 = 3.9 s on the surface, far from the 0.5 s claim.
     let predicted = surface_settling(1.0);
-    assert!(t > predicted && t < predicted + 0.4, "z settles in {t} s, surface predicts {predicted} s");
+    assert!(
+        t > predicted && t < predicted + 0.4,
+        "z settles in {t} s, surface predicts {predicted} s"
+    );
 }
 
 #[test]
@@ -43,7 +50,10 @@ fn fig3_tuned_preset_meets_the_inner_loop_claim() {
     ] {
         let t = settling(axis, name);
         assert!(t < limit, "{name}: {t} s");
-        assert!(axis.step.as_ref().unwrap().overshoot_percent < 10.0, "{name}: {axis:?}");
+        assert!(
+            axis.step.as_ref().unwrap().overshoot_percent < 10.0,
+            "{name}: {axis:?}"
+        );
     }
 }
 
@@ -83,7 +93,10 @@ fn fig4_table2_altitude_error_under_mass_mismatch_matches_its_closed_form() {
     let (g, mp, mc, lambda, kappa, eta) = (9.8, 0.75, 0.65, 1.0, 2.0, 1.0);
     let expected = (g * (mp / mc - 1.0) - eta) / (1.0 + lambda * kappa);
     let sse = m.axes.z.steady_state_error;
-    assert!((sse - expected).abs() < 0.02 * expected, "z error {sse} m, closed form {expected} m");
+    assert!(
+        (sse - expected).abs() < 0.02 * expected,
+        "z error {sse} m, closed form {expected} m"
+    );
 }
 
 #[test]
@@ -93,8 +106,14 @@ fn fig5_table2_position_settles_as_slowly_as_its_slope_k9_predicts() {
     for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
         let t = settling(axis, name);
         // k9 = k11 = 1: 3.9 s on the surface; the claim of 3 s is not met.
-        assert!(t > 3.0 && (t - predicted).abs() < 0.4, "{name}: {t} s, surface predicts {predicted} s");
-        assert!(axis.step.as_ref().unwrap().overshoot_percent < 2.0, "{name}: {axis:?}");
+        assert!(
+            t > 3.0 && (t - predicted).abs() < 0.4,
+            "{name}: {t} s, surface predicts {predicted} s"
+        );
+        assert!(
+            axis.step.as_ref().unwrap().overshoot_percent < 2.0,
+            "{name}: {axis:?}"
+        );
     }
 }
 
@@ -107,7 +126,11 @@ fn fig5_tuned_preset_meets_the_outer_loop_claim() {
         assert!(axis.steady_state_error.abs() < 1e-3, "{name}: {axis:?}");
     }
     // Time-scale separation: the attitude loop is the fast inner loop.
-    assert!(m.max_tilt <= 30f64.to_radians() + 0.01, "tilt limit: {}", m.max_tilt);
+    assert!(
+        m.max_tilt <= 30f64.to_radians() + 0.01,
+        "tilt limit: {}",
+        m.max_tilt
+    );
 }
 
 #[test]

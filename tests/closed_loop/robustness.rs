@@ -12,7 +12,11 @@ fn worst_error_after(outcome: &quad_sim::Outcome, after: f64) -> f64 {
         .iter()
         .filter(|r| r[ch::T] >= after)
         .map(|r| {
-            let d = [r[ch::X_REF] - r[ch::X], r[ch::Y_REF] - r[ch::Y], r[ch::Z_REF] - r[ch::Z]];
+            let d = [
+                r[ch::X_REF] - r[ch::X],
+                r[ch::Y_REF] - r[ch::Y],
+                r[ch::Z_REF] - r[ch::Z],
+            ];
             (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
         })
         .fold(0.0, f64::max)
@@ -24,8 +28,12 @@ fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gus
     for mass in [0.7, 1.3] {
         for inertia in [0.7, 1.3] {
             let vehicle_mass = format!("vehicle.mass={}", 0.65 * mass);
-            let vehicle_inertia =
-                format!("vehicle.inertia=[{}, {}, {}]", 0.0075 * inertia, 0.007 * inertia, 0.013 * inertia);
+            let vehicle_inertia = format!(
+                "vehicle.inertia=[{}, {}, {}]",
+                0.0075 * inertia,
+                0.007 * inertia,
+                0.013 * inertia
+            );
             let (outcome, m) = run(
                 "fig6-outer-loop-disturbed",
                 &[
@@ -41,20 +49,33 @@ fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gus
             // against the gust at t = 5 s and the turbulence.
             let e = worst_error_after(&outcome, 4.0);
             for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y), ("z", &m.axes.z)] {
-                assert!(axis.steady_state_error.abs() < 0.05, "mass x{mass} inertia x{inertia} {name}: {axis:?}");
+                assert!(
+                    axis.steady_state_error.abs() < 0.05,
+                    "mass x{mass} inertia x{inertia} {name}: {axis:?}"
+                );
             }
-            assert!(e < 0.25, "mass x{mass} inertia x{inertia}: position error {e} m after 4 s");
+            assert!(
+                e < 0.25,
+                "mass x{mass} inertia x{inertia}: position error {e} m after 4 s"
+            );
             if e > worst.0 {
                 worst = (e, format!("mass x{mass}, inertia x{inertia}"));
             }
         }
     }
-    println!("worst position error after settling: {:.3} m ({})", worst.0, worst.1);
+    println!(
+        "worst position error after settling: {:.3} m ({})",
+        worst.0, worst.1
+    );
 }
 
 #[test]
 fn boundary_layer_and_super_twisting_chatter_less_than_sign_under_noise() {
-    let base = ["controller.preset=\"tuned\"", "controller.model.mass=0.75", "controller.model.inertia=[0.0085, 0.008, 0.015]"];
+    let base = [
+        "controller.preset=\"tuned\"",
+        "controller.model.mass=0.75",
+        "controller.model.inertia=[0.0085, 0.008, 0.015]",
+    ];
     let chatter = |switching: &str| {
         let mut o: Vec<&str> = base.to_vec();
         o.push(switching);
@@ -64,11 +85,21 @@ fn boundary_layer_and_super_twisting_chatter_less_than_sign_under_noise() {
     };
     let sign = chatter("controller.switching.attitude={kind=\"sign\"}");
     let sat = chatter("controller.switching.attitude={kind=\"sat\", boundary_layer=0.2}");
-    let st = chatter("controller.switching.attitude={kind=\"super_twisting\", alpha=10.0, beta=50.0}");
-    println!("torque total variation per second: sign {:.2}, sat {:.2}, super-twisting {:.2} N m/s", sign.0, sat.0, st.0);
-    println!("roll + pitch RMSE: sign {:.4}, sat {:.4}, super-twisting {:.4} rad", sign.1, sat.1, st.1);
+    let st =
+        chatter("controller.switching.attitude={kind=\"super_twisting\", alpha=10.0, beta=50.0}");
+    println!(
+        "torque total variation per second: sign {:.2}, sat {:.2}, super-twisting {:.2} N m/s",
+        sign.0, sat.0, st.0
+    );
+    println!(
+        "roll + pitch RMSE: sign {:.4}, sat {:.4}, super-twisting {:.4} rad",
+        sign.1, sat.1, st.1
+    );
     assert!(sat.0 < 0.5 * sign.0, "sat {sat:?} vs sign {sign:?}");
     assert!(st.0 < sign.0, "super-twisting {st:?} vs sign {sign:?}");
     // Smoothing the switch must not cost tracking.
-    assert!(sat.1 < 1.2 * sign.1 && st.1 < 1.2 * sign.1, "{sign:?} {sat:?} {st:?}");
+    assert!(
+        sat.1 < 1.2 * sign.1 && st.1 < 1.2 * sign.1,
+        "{sign:?} {sat:?} {st:?}"
+    );
 }

@@ -180,9 +180,14 @@ impl Sensors {
         config.validate()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(RNG_STREAM);
-        let noiseless = [config.position, config.velocity, config.attitude, config.body_rate]
-            .iter()
-            .all(|n| n.sigma == Vector3::zeros());
+        let noiseless = [
+            config.position,
+            config.velocity,
+            config.attitude,
+            config.body_rate,
+        ]
+        .iter()
+        .all(|n| n.sigma == Vector3::zeros());
         Ok(Self {
             config: *config,
             rng,

@@ -9,7 +9,11 @@ use std::path::Path;
 
 fn closed_loop(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig5-outer-loop.toml");
-    let overrides = ["controller.preset=\"tuned\"".to_string(), "sim.duration=10".to_string(), "mission[1].duration=9".to_string()];
+    let overrides = [
+        "controller.preset=\"tuned\"".to_string(),
+        "sim.duration=10".to_string(),
+        "mission[1].duration=9".to_string(),
+    ];
     let plan = scenario::plan_file(&path, &overrides).unwrap();
     let steps = plan.setup.timing.steps();
     let mut group = c.benchmark_group("closed_loop");

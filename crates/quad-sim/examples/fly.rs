@@ -7,7 +7,10 @@ use std::time::Instant;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let path = PathBuf::from(args.next().unwrap_or_else(|| "scenarios/fig5-outer-loop.toml".into()));
+    let path = PathBuf::from(
+        args.next()
+            .unwrap_or_else(|| "scenarios/fig5-outer-loop.toml".into()),
+    );
     let overrides: Vec<String> = args.collect();
     let plan = match scenario::plan_file(&path, &overrides) {
         Ok(plan) => plan,
@@ -20,5 +23,11 @@ fn main() {
     let start = Instant::now();
     let outcome = Simulation::new(plan.setup).expect("validated").run();
     let elapsed = start.elapsed().as_secs_f64();
-    println!("{}: {} rows, {steps} plant steps in {:.2} ms ({:.2} M steps/s)", outcome.termination, outcome.log.len(), elapsed * 1e3, steps as f64 / elapsed / 1e6);
+    println!(
+        "{}: {} rows, {steps} plant steps in {:.2} ms ({:.2} M steps/s)",
+        outcome.termination,
+        outcome.log.len(),
+        elapsed * 1e3,
+        steps as f64 / elapsed / 1e6
+    );
 }

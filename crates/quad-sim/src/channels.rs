@@ -35,14 +35,30 @@ pub const CHANNELS: [Channel; COUNT] = [
     ch("q", "rad/s", "body pitch rate"),
     ch("r", "rad/s", "body yaw rate"),
     // References given to the controller.
-    ch("x_ref", "m", "reference position x (NaN-free; held when the mode has none)"),
+    ch(
+        "x_ref",
+        "m",
+        "reference position x (NaN-free; held when the mode has none)",
+    ),
     ch("y_ref", "m", "reference position y"),
     ch("z_ref", "m", "reference altitude z"),
-    ch("roll_ref", "rad", "roll reference phi_d (from the position loop or the set-point)"),
-    ch("pitch_ref", "rad", "pitch reference theta_d (from the position loop or the set-point)"),
+    ch(
+        "roll_ref",
+        "rad",
+        "roll reference phi_d (from the position loop or the set-point)",
+    ),
+    ch(
+        "pitch_ref",
+        "rad",
+        "pitch reference theta_d (from the position loop or the set-point)",
+    ),
     ch("yaw_ref", "rad", "yaw reference psi_d"),
     // Inputs.
-    ch("u1", "N", "total thrust U1 applied (after allocation limits)"),
+    ch(
+        "u1",
+        "N",
+        "total thrust U1 applied (after allocation limits)",
+    ),
     ch("u2", "N*m", "roll torque (l * U2 of the paper)"),
     ch("u3", "N*m", "pitch torque (l * U3 of the paper)"),
     ch("u4", "N*m", "yaw torque (U4 of the paper, with d)"),
@@ -73,8 +89,16 @@ pub const CHANNELS: [Channel; COUNT] = [
     ch("pitch_meas", "rad", "measured pitch"),
     ch("yaw_meas", "rad", "measured yaw"),
     // Status.
-    ch("status", "1", "controller status flags (bit set, see quad-smc)"),
-    ch("phase", "1", "guidance phase (index, see quad-smc guidance)"),
+    ch(
+        "status",
+        "1",
+        "controller status flags (bit set, see quad-smc)",
+    ),
+    ch(
+        "phase",
+        "1",
+        "guidance phase (index, see quad-smc guidance)",
+    ),
     ch("segment", "1", "index of the active mission segment"),
 ];
 

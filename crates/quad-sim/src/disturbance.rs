@@ -30,5 +30,7 @@ pub fn total(disturbances: &[Disturbance], t: f64) -> (Vector3<f64>, Vector3<f64
     disturbances
         .iter()
         .filter(|d| d.is_active(t))
-        .fold((Vector3::zeros(), Vector3::zeros()), |(f, m), d| (f + d.force, m + d.torque))
+        .fold((Vector3::zeros(), Vector3::zeros()), |(f, m), d| {
+            (f + d.force, m + d.torque)
+        })
 }

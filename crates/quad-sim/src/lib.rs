@@ -3,6 +3,7 @@
 
 pub mod channels;
 pub mod disturbance;
+pub mod evaluation;
 pub mod log;
 pub mod metrics;
 pub mod output;
@@ -13,8 +14,8 @@ pub mod setup;
 pub mod termination;
 
 pub use log::{Log, Row};
+pub use pass::{Failure, PassCriteria};
 pub use runner::{Outcome, SetupError, Simulation};
+pub use scenario::{Plan, Scenario, ScenarioError};
 pub use setup::{Setup, Timing};
 pub use termination::{Divergence, DivergenceLimits, Termination};
-pub use pass::{Failure, PassCriteria};
-pub use scenario::{Plan, Scenario, ScenarioError};

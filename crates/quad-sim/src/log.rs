@@ -15,7 +15,9 @@ pub struct Log {
 impl Log {
     /// An empty log with room for `capacity` rows.
     pub fn with_capacity(capacity: usize) -> Self {
-        Self { rows: Vec::with_capacity(capacity) }
+        Self {
+            rows: Vec::with_capacity(capacity),
+        }
     }
 
     /// Appends a row. Does not allocate while `len() < capacity`.

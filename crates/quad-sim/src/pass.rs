@@ -39,14 +39,22 @@ impl std::fmt::Display for Failure {
         if self.criterion == "pass.landed" {
             write!(f, "{}: the mission did not end landed", self.criterion)
         } else {
-            write!(f, "{}: {:.4} at t = {:.3} s exceeds {}", self.criterion, self.worst, self.time, self.bound)
+            write!(
+                f,
+                "{}: {:.4} at t = {:.3} s exceeds {}",
+                self.criterion, self.worst, self.time, self.bound
+            )
         }
     }
 }
 
 fn wrap(a: f64) -> f64 {
     let a = a.rem_euclid(std::f64::consts::TAU);
-    if a > std::f64::consts::PI { a - std::f64::consts::TAU } else { a }
+    if a > std::f64::consts::PI {
+        a - std::f64::consts::TAU
+    } else {
+        a
+    }
 }
 
 impl PassCriteria {
@@ -65,14 +73,26 @@ impl PassCriteria {
         type Measure = fn(&[f64; ch::COUNT]) -> f64;
         let checks: [(&'static str, Option<f64>, Measure); 4] = [
             ("pass.max_position_error", self.max_position_error, |r| {
-                let d = [r[ch::X_REF] - r[ch::X], r[ch::Y_REF] - r[ch::Y], r[ch::Z_REF] - r[ch::Z]];
+                let d = [
+                    r[ch::X_REF] - r[ch::X],
+                    r[ch::Y_REF] - r[ch::Y],
+                    r[ch::Z_REF] - r[ch::Z],
+                ];
                 (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
             }),
-            ("pass.max_altitude_error", self.max_altitude_error, |r| (r[ch::Z_REF] - r[ch::Z]).abs()),
-            ("pass.max_attitude_error", self.max_attitude_error, |r| {
-                (0..3).map(|i| wrap(r[ch::ROLL_REF + i] - r[ch::ROLL + i]).abs()).fold(0.0, f64::max)
+            ("pass.max_altitude_error", self.max_altitude_error, |r| {
+                (r[ch::Z_REF] - r[ch::Z]).abs()
             }),
-            ("pass.max_tilt", self.max_tilt, |r| (r[ch::ROLL].cos() * r[ch::PITCH].cos()).clamp(-1.0, 1.0).acos()),
+            ("pass.max_attitude_error", self.max_attitude_error, |r| {
+                (0..3)
+                    .map(|i| wrap(r[ch::ROLL_REF + i] - r[ch::ROLL + i]).abs())
+                    .fold(0.0, f64::max)
+            }),
+            ("pass.max_tilt", self.max_tilt, |r| {
+                (r[ch::ROLL].cos() * r[ch::PITCH].cos())
+                    .clamp(-1.0, 1.0)
+                    .acos()
+            }),
         ];
         let mut failures = Vec::new();
         for (criterion, bound, measure) in checks {
@@ -82,15 +102,30 @@ impl PassCriteria {
                 .iter()
                 .filter(|r| r[ch::T] >= self.after)
                 .map(|r| (measure(r), r[ch::T]))
-                .fold((0.0, self.after), |a, b| if b.0 > a.0 || b.0.is_nan() { b } else { a });
+                .fold((0.0, self.after), |a, b| {
+                    if b.0 > a.0 || b.0.is_nan() { b } else { a }
+                });
             if worst.0 > bound || worst.0.is_nan() {
-                failures.push(Failure { criterion, bound, worst: worst.0, time: worst.1 });
+                failures.push(Failure {
+                    criterion,
+                    bound,
+                    worst: worst.0,
+                    time: worst.1,
+                });
             }
         }
         if self.landed && !matches!(termination, Termination::Landed) {
-            let landed_at_end = log.rows().last().is_some_and(|r| r[ch::PHASE] == quad_smc::guidance::Phase::Landed as u8 as f64);
+            let landed_at_end = log
+                .rows()
+                .last()
+                .is_some_and(|r| r[ch::PHASE] == quad_smc::guidance::Phase::Landed as u8 as f64);
             if !landed_at_end {
-                failures.push(Failure { criterion: "pass.landed", bound: f64::NAN, worst: f64::NAN, time: log.rows().last().map_or(0.0, |r| r[ch::T]) });
+                failures.push(Failure {
+                    criterion: "pass.landed",
+                    bound: f64::NAN,
+                    worst: f64::NAN,
+                    time: log.rows().last().map_or(0.0, |r| r[ch::T]),
+                });
             }
         }
         failures

@@ -72,7 +72,7 @@ impl Simulation {
     pub fn new(setup: Setup) -> Result<Self, SetupError> {
         let plant = Plant::new(setup.plant, setup.initial)?;
         let controller = Controller::new(setup.controller)?;
-        let guidance = Guidance::new(setup.mission.clone());
+        let guidance = Guidance::new(setup.mission);
         let wind = Wind::new(&setup.wind, setup.seed)?;
         let sensors = Sensors::new(&setup.sensors, setup.seed)?;
         let steps = setup.timing.steps();
@@ -124,7 +124,11 @@ impl Simulation {
 
     /// Fraction of the run done, in [0, 1].
     pub fn progress(&self) -> f64 {
-        if self.steps == 0 { 1.0 } else { self.step as f64 / self.steps as f64 }
+        if self.steps == 0 {
+            1.0
+        } else {
+            self.step as f64 / self.steps as f64
+        }
     }
 
     /// Runs to the end and returns the log and why it stopped.
@@ -139,7 +143,10 @@ impl Simulation {
         loop {
             if let Some(termination) = self.step() {
                 progress(1.0);
-                return Outcome { log: self.log, termination };
+                return Outcome {
+                    log: self.log,
+                    termination,
+                };
             }
             if self.step % every == 0 {
                 progress(self.progress());
@@ -157,13 +164,21 @@ impl Simulation {
         let log_tick = self.step % u64::from(timing.log_every) == 0;
         // The quaternion's Euler angles cost two atan2 and an asin: extract
         // them once for the sensors and the log.
-        let euler = if control_tick || log_tick { self.plant.state().euler() } else { Euler::default() };
+        let euler = if control_tick || log_tick {
+            self.plant.state().euler()
+        } else {
+            Euler::default()
+        };
         if control_tick {
             self.control(t, &euler);
         }
         self.wind_now = self.wind.sample(t, dt);
         let (force, torque) = disturbance::total(&self.setup.disturbances, t);
-        let env = Environment { wind: self.wind_now, force, torque };
+        let env = Environment {
+            wind: self.wind_now,
+            force,
+            torque,
+        };
         if log_tick {
             self.log_row(t, &euler);
         }
@@ -201,7 +216,8 @@ impl Simulation {
                 Setpoint::Attitude(r) => self.reference_position[2] = r.z,
                 Setpoint::MotorsOff => {}
             }
-            self.controller.update_outer(&meas, &self.setpoint, timing.outer_dt());
+            self.controller
+                .update_outer(&meas, &self.setpoint, timing.outer_dt());
         }
         self.output = self.controller.update_inner(&meas, timing.inner_dt());
         self.command = self.output.rotor_speed;
@@ -218,7 +234,9 @@ impl Simulation {
         // cos(tilt) is the z component of the body z axis in the world frame.
         let cos_tilt = (s.attitude * Vector3::z()).z;
         if cos_tilt < self.cos_max_tilt {
-            return Some(Divergence::Flip { tilt: cos_tilt.clamp(-1.0, 1.0).acos() });
+            return Some(Divergence::Flip {
+                tilt: cos_tilt.clamp(-1.0, 1.0).acos(),
+            });
         }
         let r = self.reference_position;
         let distance = (s.position - Vector3::new(r[0], r[1], r[2])).norm();

@@ -92,12 +92,21 @@ impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Divergence::NonFinite => write!(f, "the state became non-finite (NaN or infinite)"),
-            Divergence::Flip { tilt } => write!(f, "the vehicle flipped (tilt {:.1} deg)", tilt.to_degrees()),
-            Divergence::Runaway { distance } => {
-                write!(f, "the vehicle ran away from its reference ({distance:.1} m)")
+            Divergence::Flip { tilt } => {
+                write!(f, "the vehicle flipped (tilt {:.1} deg)", tilt.to_degrees())
             }
-            Divergence::Overspeed { speed } => write!(f, "the speed exceeded its limit ({speed:.1} m/s)"),
-            Divergence::Spin { rate } => write!(f, "the body rate exceeded its limit ({rate:.1} rad/s)"),
+            Divergence::Runaway { distance } => {
+                write!(
+                    f,
+                    "the vehicle ran away from its reference ({distance:.1} m)"
+                )
+            }
+            Divergence::Overspeed { speed } => {
+                write!(f, "the speed exceeded its limit ({speed:.1} m/s)")
+            }
+            Divergence::Spin { rate } => {
+                write!(f, "the body rate exceeded its limit ({rate:.1} rad/s)")
+            }
         }
     }
 }
@@ -107,7 +116,9 @@ impl fmt::Display for Termination {
         match self {
             Termination::Completed => write!(f, "completed: the scenario's duration elapsed"),
             Termination::Landed => write!(f, "landed: the mission ended on the ground"),
-            Termination::Diverged { time, divergence } => write!(f, "diverged at t = {time:.3} s: {divergence}"),
+            Termination::Diverged { time, divergence } => {
+                write!(f, "diverged at t = {time:.3} s: {divergence}")
+            }
         }
     }
 }

@@ -141,7 +141,12 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
             if lowered < c {
                 thrust_saturated = true;
             }
-            let with_rp = [lowered + rp[0], lowered + rp[1], lowered + rp[2], lowered + rp[3]];
+            let with_rp = [
+                lowered + rp[0],
+                lowered + rp[1],
+                lowered + rp[2],
+                lowered + rp[3],
+            ];
             if feasible(&with_rp, lo, hi) {
                 with_rp
             } else {

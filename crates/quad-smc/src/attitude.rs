@@ -38,7 +38,12 @@ impl<T: Real> Trig<T> {
     pub fn of(attitude: [T; 3]) -> Self {
         let (s_phi, c_phi) = attitude[0].sin_cos();
         let (s_theta, c_theta) = attitude[1].sin_cos();
-        Self { s_phi, c_phi, s_theta, c_theta }
+        Self {
+            s_phi,
+            c_phi,
+            s_theta,
+            c_theta,
+        }
     }
 }
 

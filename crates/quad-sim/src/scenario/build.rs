@@ -51,7 +51,12 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn invalid(&self, key: impl Into<String>, value: impl ToString, allowed: impl Into<String>) -> ScenarioError {
+    fn invalid(
+        &self,
+        key: impl Into<String>,
+        value: impl ToString,
+        allowed: impl Into<String>,
+    ) -> ScenarioError {
         ScenarioError::Invalid {
             origin: self.origin.to_string(),
             key: key.into(),
@@ -61,15 +66,27 @@ impl Ctx<'_> {
     }
 
     fn positive(&self, key: &str, v: f64) -> Result<f64, ScenarioError> {
-        if v.is_finite() && v > 0.0 { Ok(v) } else { Err(self.invalid(key, v, "must be a positive, finite number")) }
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, v, "must be a positive, finite number"))
+        }
     }
 
     fn non_negative(&self, key: &str, v: f64) -> Result<f64, ScenarioError> {
-        if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(self.invalid(key, v, "must be a finite number ≥ 0")) }
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, v, "must be a finite number ≥ 0"))
+        }
     }
 
     fn finite(&self, key: &str, v: f64) -> Result<f64, ScenarioError> {
-        if v.is_finite() { Ok(v) } else { Err(self.invalid(key, v, "must be a finite number")) }
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, v, "must be a finite number"))
+        }
     }
 
     fn finite3(&self, key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
@@ -82,7 +99,10 @@ impl Ctx<'_> {
 
 /// Maps a library field name (`inertia.x`) to its TOML form (`inertia[0]`).
 fn toml_field(field: &str) -> String {
-    field.replace(".x", "[0]").replace(".y", "[1]").replace(".z", "[2]")
+    field
+        .replace(".x", "[0]")
+        .replace(".y", "[1]")
+        .replace(".z", "[2]")
 }
 
 impl Scenario {
@@ -91,10 +111,18 @@ impl Scenario {
     pub fn plan(&self, origin: &str) -> Result<Plan, ScenarioError> {
         let cx = Ctx { origin };
         if self.name.trim().is_empty() {
-            return Err(cx.invalid("name", "\"\"", "must be a non-empty name (it names the output folder)"));
+            return Err(cx.invalid(
+                "name",
+                "\"\"",
+                "must be a non-empty name (it names the output folder)",
+            ));
         }
         if self.name.contains(['/', '\\']) || self.name == "." || self.name == ".." {
-            return Err(cx.invalid("name", format!("{:?}", self.name), "must not contain path separators"));
+            return Err(cx.invalid(
+                "name",
+                format!("{:?}", self.name),
+                "must not contain path separators",
+            ));
         }
         let timing = self.timing(&cx)?;
         let plant = self.vehicle(&cx)?;
@@ -121,7 +149,11 @@ impl Scenario {
             limits,
             stop_when_landed: self.sim.stop_when_landed,
         };
-        Ok(Plan { setup, output, pass })
+        Ok(Plan {
+            setup,
+            output,
+            pass,
+        })
     }
 
     fn timing(&self, cx: &Ctx) -> Result<Timing, ScenarioError> {
@@ -129,15 +161,27 @@ impl Scenario {
         let duration = cx.positive("sim.duration", s.duration)?;
         let dt = cx.positive("sim.plant_dt", s.plant_dt)?;
         if dt > 0.05 {
-            return Err(cx.invalid("sim.plant_dt", dt, "must be at most 0.05 s (20 Hz): RK4 on the attitude dynamics needs small steps"));
+            return Err(cx.invalid(
+                "sim.plant_dt",
+                dt,
+                "must be at most 0.05 s (20 Hz): RK4 on the attitude dynamics needs small steps",
+            ));
         }
         if duration / dt > 1e9 {
-            return Err(cx.invalid("sim.duration", duration, "gives more than 1e9 plant steps; shorten it or raise sim.plant_dt"));
+            return Err(cx.invalid(
+                "sim.duration",
+                duration,
+                "gives more than 1e9 plant steps; shorten it or raise sim.plant_dt",
+            ));
         }
         let plant_rate = 1.0 / dt;
         let inner = cx.positive("sim.inner_rate", s.inner_rate)?;
         let outer = cx.positive("sim.outer_rate", s.outer_rate)?;
-        let divides = |key: &str, rate: f64, base: f64, base_name: &str| -> Result<u32, ScenarioError> {
+        let divides = |key: &str,
+                       rate: f64,
+                       base: f64,
+                       base_name: &str|
+         -> Result<u32, ScenarioError> {
             let ratio = base / rate;
             let n = ratio.round();
             if n < 1.0 || (ratio - n).abs() > 1e-6 * ratio {
@@ -154,12 +198,45 @@ impl Scenario {
             }
             Ok(n as u32)
         };
-        let inner_every = divides("sim.inner_rate", inner, plant_rate, "plant rate 1/sim.plant_dt")?;
-        let outer_every = divides("sim.outer_rate", outer, plant_rate / f64::from(inner_every), "inner rate sim.inner_rate")?;
+        let inner_every = divides(
+            "sim.inner_rate",
+            inner,
+            plant_rate,
+            "plant rate 1/sim.plant_dt",
+        )?;
+        let outer_every = divides(
+            "sim.outer_rate",
+            outer,
+            plant_rate / f64::from(inner_every),
+            "inner rate sim.inner_rate",
+        )?;
         if self.output.decimation == 0 {
-            return Err(cx.invalid("output.decimation", 0, "must be at least 1 (log every n-th plant step)"));
+            return Err(cx.invalid(
+                "output.decimation",
+                0,
+                "must be at least 1 (log every n-th plant step)",
+            ));
         }
-        Ok(Timing { duration, plant_dt: dt, inner_every, outer_every, log_every: self.output.decimation })
+        // NOTE: at least two logged rows (t = 0 and one more), or there is
+        // nothing to compute metrics over.
+        let decimation = f64::from(self.output.decimation);
+        if (duration / dt).round() < decimation {
+            return Err(cx.invalid(
+                "sim.duration",
+                duration,
+                format!(
+                    "must be at least one logged step, sim.plant_dt x output.decimation = {} s",
+                    dt * decimation
+                ),
+            ));
+        }
+        Ok(Timing {
+            duration,
+            plant_dt: dt,
+            inner_every,
+            outer_every,
+            log_every: self.output.decimation,
+        })
     }
 
     fn vehicle(&self, cx: &Ctx) -> Result<Params, ScenarioError> {
@@ -171,9 +248,22 @@ impl Scenario {
         macro_rules! set {
             ($($field:ident),*) => { $( if let Some(x) = v.$field { p.$field = x.into(); } )* };
         }
-        set!(mass, gravity, arm_length, rotor_inertia, thrust_coeff, drag_coeff, rotor_speed_min,
-             rotor_speed_max, motor_time_constant, drag_area, air_density, rotor_radius,
-             ground_effect, ground_effect_max_gain);
+        set!(
+            mass,
+            gravity,
+            arm_length,
+            rotor_inertia,
+            thrust_coeff,
+            drag_coeff,
+            rotor_speed_min,
+            rotor_speed_max,
+            motor_time_constant,
+            drag_area,
+            air_density,
+            rotor_radius,
+            ground_effect,
+            ground_effect_max_gain
+        );
         if let Some(i) = v.inertia {
             p.inertia = Vector3::from(i);
         }
@@ -187,7 +277,11 @@ impl Scenario {
                 | quad_model::ParamError::Inconsistent { field, value, .. } => (field, value),
                 _ => ("", f64::NAN),
             };
-            cx.invalid(format!("vehicle.{}", toml_field(field)), value, e.to_string())
+            cx.invalid(
+                format!("vehicle.{}", toml_field(field)),
+                value,
+                e.to_string(),
+            )
         })?;
         Ok(p)
     }
@@ -204,7 +298,10 @@ impl Scenario {
         if let Some(t) = c.tilt_max {
             config.tilt_max = t;
         }
-        match (c.attitude_reference_derivative, c.attitude_reference_time_constant) {
+        match (
+            c.attitude_reference_derivative,
+            c.attitude_reference_time_constant,
+        ) {
             (Some(ReferenceDerivativeKind::Zero), Some(_)) => {
                 return Err(cx.invalid(
                     "controller.attitude_reference_time_constant",
@@ -218,7 +315,8 @@ impl Scenario {
             (Some(ReferenceDerivativeKind::Filtered), tc) | (None, tc @ Some(_)) => {
                 let time_constant = tc.unwrap_or(0.02);
                 cx.non_negative("controller.attitude_reference_time_constant", time_constant)?;
-                config.attitude_reference_derivative = ReferenceDerivative::Filtered { time_constant };
+                config.attitude_reference_derivative =
+                    ReferenceDerivative::Filtered { time_constant };
             }
             (None, None) => {}
         }
@@ -244,16 +342,30 @@ impl Scenario {
         }
         let sw = &c.switching;
         for (key, spec, slot) in [
-            ("controller.switching.attitude", &sw.attitude, &mut config.switching.attitude),
-            ("controller.switching.altitude", &sw.altitude, &mut config.switching.altitude),
-            ("controller.switching.position", &sw.position, &mut config.switching.position),
+            (
+                "controller.switching.attitude",
+                &sw.attitude,
+                &mut config.switching.attitude,
+            ),
+            (
+                "controller.switching.altitude",
+                &sw.altitude,
+                &mut config.switching.altitude,
+            ),
+            (
+                "controller.switching.position",
+                &sw.position,
+                &mut config.switching.position,
+            ),
         ] {
             if let Some(spec) = spec {
                 *slot = switching(cx, key, spec)?;
             }
         }
         let m = &c.model;
-        let inertia = m.inertia.unwrap_or([plant.inertia.x, plant.inertia.y, plant.inertia.z]);
+        let inertia = m
+            .inertia
+            .unwrap_or([plant.inertia.x, plant.inertia.y, plant.inertia.z]);
         config.model = ModelParams {
             mass: m.mass.unwrap_or(plant.mass),
             gravity: m.gravity.unwrap_or(plant.gravity),
@@ -270,16 +382,24 @@ impl Scenario {
         config.validate().map_err(|e| {
             use quad_smc::ConfigError as E;
             let (key, value) = match e {
-                E::NotPositive { field, value } | E::Negative { field, value } => (map_model_field(field), value.to_string()),
+                E::NotPositive { field, value } | E::Negative { field, value } => {
+                    (map_model_field(field), value.to_string())
+                }
                 E::OutOfRange { field, value, .. } => (map_model_field(field), value.to_string()),
-                E::GainNotPositive { axis, gain, value } | E::GainTooLarge { axis, gain, value } => {
+                E::GainNotPositive { axis, gain, value }
+                | E::GainTooLarge { axis, gain, value } => {
                     (format!("controller.gains.{axis}.{gain}"), value.to_string())
                 }
-                E::RotorSpeedRange { min, .. } => ("controller.model.rotor_speed_min".into(), min.to_string()),
-                E::CannotHover { max_thrust, .. } => {
-                    ("controller.model.rotor_speed_max".into(), format!("(max thrust {max_thrust:.3} N)"))
+                E::RotorSpeedRange { min, .. } => {
+                    ("controller.model.rotor_speed_min".into(), min.to_string())
                 }
-                E::SuperTwistingNotAllowed { field } => (format!("controller.{field}"), "\"super_twisting\"".into()),
+                E::CannotHover { max_thrust, .. } => (
+                    "controller.model.rotor_speed_max".into(),
+                    format!("(max thrust {max_thrust:.3} N)"),
+                ),
+                E::SuperTwistingNotAllowed { field } => {
+                    (format!("controller.{field}"), "\"super_twisting\"".into())
+                }
                 _ => ("controller".into(), String::new()),
             };
             cx.invalid(key, value, e.to_string())
@@ -291,7 +411,11 @@ impl Scenario {
         let i = &self.initial;
         let position = cx.finite3("initial.position", i.position)?;
         if position.z < 0.0 {
-            return Err(cx.invalid("initial.position[2]", position.z, "must be ≥ 0: the ground is z = 0 and z points up"));
+            return Err(cx.invalid(
+                "initial.position[2]",
+                position.z,
+                "must be ≥ 0: the ground is z = 0 and z points up",
+            ));
         }
         let velocity = cx.finite3("initial.velocity", i.velocity)?;
         let a = cx.finite3("initial.attitude", i.attitude)?;
@@ -312,7 +436,13 @@ impl Scenario {
             let key = |field: &str| format!("mission[{i}].{field}");
             check_keys(cx, i, spec)?;
             let req = |name: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
-                v.ok_or_else(|| cx.invalid(key(name), "missing", format!("is required for a `{}` segment", kind_name(spec.kind))))
+                v.ok_or_else(|| {
+                    cx.invalid(
+                        key(name),
+                        "missing",
+                        format!("is required for a `{}` segment", kind_name(spec.kind)),
+                    )
+                })
             };
             let limits = || {
                 let d = MotionLimits::<f64>::default();
@@ -322,12 +452,23 @@ impl Scenario {
                     max_yaw_rate: spec.yaw_rate.unwrap_or(d.max_yaw_rate),
                 }
             };
-            let push = |mission: &mut RunMission, segment: Segment<f64>| -> Result<(), ScenarioError> {
-                mission.push(segment).map_err(|e| mission_error(cx, i, e))
-            };
+            let push =
+                |mission: &mut RunMission, segment: Segment<f64>| -> Result<(), ScenarioError> {
+                    mission.push(segment).map_err(|e| mission_error(cx, i, e))
+                };
             match spec.kind {
-                SegmentKind::Idle => push(&mut mission, Segment::Idle { duration: req("duration", spec.duration)? })?,
-                SegmentKind::Hover => push(&mut mission, Segment::Hover { duration: req("duration", spec.duration)? })?,
+                SegmentKind::Idle => push(
+                    &mut mission,
+                    Segment::Idle {
+                        duration: req("duration", spec.duration)?,
+                    },
+                )?,
+                SegmentKind::Hover => push(
+                    &mut mission,
+                    Segment::Hover {
+                        duration: req("duration", spec.duration)?,
+                    },
+                )?,
                 SegmentKind::Takeoff => {
                     let mut t = TakeOff::to(req("altitude", spec.altitude)?);
                     if let Some(v) = spec.climb_rate {
@@ -350,7 +491,15 @@ impl Scenario {
                 SegmentKind::Land => {
                     let mut l = Land::default();
                     macro_rules! set { ($($f:ident),*) => { $( if let Some(v) = spec.$f { l.$f = v; } )* }; }
-                    set!(descent_rate, final_descent_rate, final_height, acceleration, touchdown_height, touchdown_speed, touchdown_time);
+                    set!(
+                        descent_rate,
+                        final_descent_rate,
+                        final_height,
+                        acceleration,
+                        touchdown_height,
+                        touchdown_speed,
+                        touchdown_time
+                    );
                     if let Some(v) = spec.max_lead {
                         l.max_lag = v;
                     }
@@ -358,17 +507,36 @@ impl Scenario {
                 }
                 SegmentKind::Waypoints => {
                     let points = spec.points.as_ref().ok_or_else(|| {
-                        cx.invalid(key("points"), "missing", "is required for a `waypoints` segment: [[x, y, z], ...] in m")
+                        cx.invalid(
+                            key("points"),
+                            "missing",
+                            "is required for a `waypoints` segment: [[x, y, z], ...] in m",
+                        )
                     })?;
                     if points.is_empty() {
-                        return Err(cx.invalid(key("points"), "[]", "must list at least one [x, y, z] point"));
+                        return Err(cx.invalid(
+                            key("points"),
+                            "[]",
+                            "must list at least one [x, y, z] point",
+                        ));
                     }
                     let yaws: Vec<Option<f64>> = match &spec.yaw {
-                        None | Some(YawSpec::Policy(YawPolicyKind::Keep)) => vec![None; points.len()],
+                        None | Some(YawSpec::Policy(YawPolicyKind::Keep)) => {
+                            vec![None; points.len()]
+                        }
                         Some(YawSpec::Angle(a)) => vec![Some(*a); points.len()],
-                        Some(YawSpec::List(l)) if l.len() == points.len() => l.iter().map(|a| Some(*a)).collect(),
+                        Some(YawSpec::List(l)) if l.len() == points.len() => {
+                            l.iter().map(|a| Some(*a)).collect()
+                        }
                         Some(YawSpec::List(l)) => {
-                            return Err(cx.invalid(key("yaw"), format!("{} angles", l.len()), format!("must give one yaw per point ({} points), or one angle for all", points.len())));
+                            return Err(cx.invalid(
+                                key("yaw"),
+                                format!("{} angles", l.len()),
+                                format!(
+                                    "must give one yaw per point ({} points), or one angle for all",
+                                    points.len()
+                                ),
+                            ));
                         }
                         Some(YawSpec::Policy(YawPolicyKind::Velocity)) => {
                             return Err(cx.invalid(key("yaw"), "\"velocity\"", "is for trajectories; waypoints take an angle (rad), a list, or \"keep\""));
@@ -376,7 +544,14 @@ impl Scenario {
                     };
                     let dwell = spec.dwell.unwrap_or(0.0);
                     for (p, yaw) in points.iter().zip(yaws) {
-                        push(&mut mission, Segment::GoTo { waypoint: Waypoint { position: *p, yaw }, limits: limits(), dwell })?;
+                        push(
+                            &mut mission,
+                            Segment::GoTo {
+                                waypoint: Waypoint { position: *p, yaw },
+                                limits: limits(),
+                                dwell,
+                            },
+                        )?;
                     }
                 }
                 SegmentKind::Trajectory => {
@@ -388,13 +563,20 @@ impl Scenario {
                     let radius = req("radius", spec.radius)?;
                     let period = req("period", spec.period)?;
                     if !period.is_finite() || period == 0.0 {
-                        return Err(cx.invalid(key("period"), period, "must be a finite, non-zero time in s (negative turns clockwise)"));
+                        return Err(cx.invalid(
+                            key("period"),
+                            period,
+                            "must be a finite, non-zero time in s (negative turns clockwise)",
+                        ));
                     }
                     let phase = spec.phase.unwrap_or(0.0);
                     let circle = Circle::with_period(centre, altitude, radius, period, phase);
                     let trajectory = match shape {
                         Shape::Circle => Trajectory::Circle(circle),
-                        Shape::Helix => Trajectory::Helix(Helix { circle, climb_rate: req("climb_rate", spec.climb_rate)? }),
+                        Shape::Helix => Trajectory::Helix(Helix {
+                            circle,
+                            climb_rate: req("climb_rate", spec.climb_rate)?,
+                        }),
                         Shape::Lemniscate => Trajectory::Lemniscate(Lemniscate {
                             centre,
                             altitude,
@@ -413,24 +595,61 @@ impl Scenario {
                     };
                     let duration = req("duration", spec.duration)?;
                     let ramp_time = spec.ramp_time.unwrap_or((duration / 4.0).min(2.0));
-                    push(&mut mission, Segment::Trajectory { trajectory, yaw, duration, ramp_time, approach: limits() })?;
+                    push(
+                        &mut mission,
+                        Segment::Trajectory {
+                            trajectory,
+                            yaw,
+                            duration,
+                            ramp_time,
+                            approach: limits(),
+                        },
+                    )?;
                 }
                 SegmentKind::AttitudeStep => {
                     let attitude = spec.attitude.ok_or_else(|| {
-                        cx.invalid(key("attitude"), "missing", "is required for an `attitude_step` segment: [roll, pitch, yaw] in rad")
+                        cx.invalid(
+                            key("attitude"),
+                            "missing",
+                            "is required for an `attitude_step` segment: [roll, pitch, yaw] in rad",
+                        )
                     })?;
-                    push(&mut mission, Segment::AttitudeStep { attitude, z: req("z", spec.z)?, duration: req("duration", spec.duration)? })?;
+                    push(
+                        &mut mission,
+                        Segment::AttitudeStep {
+                            attitude,
+                            z: req("z", spec.z)?,
+                            duration: req("duration", spec.duration)?,
+                        },
+                    )?;
                 }
                 SegmentKind::PositionStep => {
                     let position = spec.position.ok_or_else(|| {
-                        cx.invalid(key("position"), "missing", "is required for a `position_step` segment: [x, y, z] in m")
+                        cx.invalid(
+                            key("position"),
+                            "missing",
+                            "is required for a `position_step` segment: [x, y, z] in m",
+                        )
                     })?;
                     let yaw = match spec.yaw {
                         None => 0.0,
                         Some(YawSpec::Angle(a)) => a,
-                        Some(_) => return Err(cx.invalid(key("yaw"), "not an angle", "must be one angle in rad for a position step")),
+                        Some(_) => {
+                            return Err(cx.invalid(
+                                key("yaw"),
+                                "not an angle",
+                                "must be one angle in rad for a position step",
+                            ));
+                        }
                     };
-                    push(&mut mission, Segment::PositionStep { position, yaw, duration: req("duration", spec.duration)? })?;
+                    push(
+                        &mut mission,
+                        Segment::PositionStep {
+                            position,
+                            yaw,
+                            duration: req("duration", spec.duration)?,
+                        },
+                    )?;
                 }
             }
         }
@@ -446,16 +665,26 @@ impl Scenario {
             cx.finite(&key("start"), g.start)?;
             cx.positive(&key("duration"), g.duration)?;
             let peak = cx.finite3(&key("peak"), g.peak)?;
-            gusts.push(Gust { start: g.start, duration: g.duration, peak }).map_err(|e| {
-                cx.invalid(format!("wind.gust[{i}]"), "", e.to_string())
-            })?;
+            gusts
+                .push(Gust {
+                    start: g.start,
+                    duration: g.duration,
+                    peak,
+                })
+                .map_err(|e| cx.invalid(format!("wind.gust[{i}]"), "", e.to_string()))?;
         }
         let turbulence = match &w.dryden {
             None => None,
             Some(d) => Some(dryden(cx, d, &mean)?),
         };
-        let config = WindConfig { mean, gusts, turbulence };
-        config.validate().map_err(|e| cx.invalid("wind", "", e.to_string()))?;
+        let config = WindConfig {
+            mean,
+            gusts,
+            turbulence,
+        };
+        config
+            .validate()
+            .map_err(|e| cx.invalid("wind", "", e.to_string()))?;
         Ok(config)
     }
 
@@ -466,7 +695,10 @@ impl Scenario {
             for (i, s) in c.sigma.iter().enumerate() {
                 cx.non_negative(&format!("noise.{name}.sigma[{i}]"), *s)?;
             }
-            Ok(Noise { sigma, bias: cx.finite3(&format!("noise.{name}.bias"), c.bias)? })
+            Ok(Noise {
+                sigma,
+                bias: cx.finite3(&format!("noise.{name}.bias"), c.bias)?,
+            })
         };
         Ok(SensorConfig {
             position: channel("position", &n.position)?,
@@ -485,7 +717,11 @@ impl Scenario {
                 cx.finite(&key("start"), d.start)?;
                 cx.finite(&key("end"), d.end)?;
                 if d.end <= d.start {
-                    return Err(cx.invalid(key("end"), d.end, format!("must be after disturbance[{i}].start = {} s", d.start)));
+                    return Err(cx.invalid(
+                        key("end"),
+                        d.end,
+                        format!("must be after disturbance[{i}].start = {} s", d.start),
+                    ));
                 }
                 Ok(Disturbance {
                     start: d.start,
@@ -536,9 +772,18 @@ impl Scenario {
                 let mut cols = vec![channels::T];
                 for (i, name) in names.iter().enumerate() {
                     let index = channels::index_of(name).ok_or_else(|| {
-                        let all: Vec<String> = channels::CHANNELS.iter().map(|c| c.name.to_string()).collect();
-                        let hint = super::parse::nearest(name, &all).map(|n| format!("did you mean `{n}`? ")).unwrap_or_default();
-                        cx.invalid(format!("output.channels[{i}]"), format!("{name:?}"), format!("is not a channel; {hint}channels: {}", all.join(", ")))
+                        let all: Vec<String> = channels::CHANNELS
+                            .iter()
+                            .map(|c| c.name.to_string())
+                            .collect();
+                        let hint = super::parse::nearest(name, &all)
+                            .map(|n| format!("did you mean `{n}`? "))
+                            .unwrap_or_default();
+                        cx.invalid(
+                            format!("output.channels[{i}]"),
+                            format!("{name:?}"),
+                            format!("is not a channel; {hint}channels: {}", all.join(", ")),
+                        )
                     })?;
                     if !cols.contains(&index) {
                         cols.push(index);
@@ -558,7 +803,9 @@ impl Scenario {
 }
 
 fn map_model_field(field: &str) -> String {
-    let f = field.replace("thrust_coefficient", "thrust_coeff").replace("drag_coefficient", "drag_coeff");
+    let f = field
+        .replace("thrust_coefficient", "thrust_coeff")
+        .replace("drag_coefficient", "drag_coeff");
     let f = match f.as_str() {
         "model.ixx" => "model.inertia[0]".to_string(),
         "model.iyy" => "model.inertia[1]".to_string(),
@@ -571,13 +818,21 @@ fn map_model_field(field: &str) -> String {
 fn switching(cx: &Ctx, key: &str, spec: &SwitchingSpec) -> Result<Switching<f64>, ScenarioError> {
     let layer = || -> Result<f64, ScenarioError> {
         let v = spec.boundary_layer.ok_or_else(|| {
-            cx.invalid(format!("{key}.boundary_layer"), "missing", "is required for \"sat\" and \"tanh\" (in the unit of s, > 0)")
+            cx.invalid(
+                format!("{key}.boundary_layer"),
+                "missing",
+                "is required for \"sat\" and \"tanh\" (in the unit of s, > 0)",
+            )
         })?;
         cx.positive(&format!("{key}.boundary_layer"), v)
     };
     let extra = |name: &str, present: bool| -> Result<(), ScenarioError> {
         if present {
-            Err(cx.invalid(format!("{key}.{name}"), "set", format!("does not apply to kind = \"{}\"", switching_name(spec.kind))))
+            Err(cx.invalid(
+                format!("{key}.{name}"),
+                "set",
+                format!("does not apply to kind = \"{}\"", switching_name(spec.kind)),
+            ))
         } else {
             Ok(())
         }
@@ -602,10 +857,19 @@ fn switching(cx: &Ctx, key: &str, spec: &SwitchingSpec) -> Result<Switching<f64>
         SwitchingKind::SuperTwisting => {
             extra("boundary_layer", spec.boundary_layer.is_some())?;
             let get = |name: &str, v: Option<f64>| {
-                v.ok_or_else(|| cx.invalid(format!("{key}.{name}"), "missing", "is required for \"super_twisting\" (> 0)"))
-                    .and_then(|v| cx.positive(&format!("{key}.{name}"), v))
+                v.ok_or_else(|| {
+                    cx.invalid(
+                        format!("{key}.{name}"),
+                        "missing",
+                        "is required for \"super_twisting\" (> 0)",
+                    )
+                })
+                .and_then(|v| cx.positive(&format!("{key}.{name}"), v))
             };
-            Switching::SuperTwisting { alpha: get("alpha", spec.alpha)?, beta: get("beta", spec.beta)? }
+            Switching::SuperTwisting {
+                alpha: get("alpha", spec.alpha)?,
+                beta: get("beta", spec.beta)?,
+            }
         }
     })
 }
@@ -673,15 +937,46 @@ fn kind_name(kind: SegmentKind) -> &'static str {
 fn allowed_keys(kind: SegmentKind) -> &'static [&'static str] {
     match kind {
         SegmentKind::Idle | SegmentKind::Hover => &["duration"],
-        SegmentKind::Takeoff => &["altitude", "climb_rate", "acceleration", "max_lead", "tolerance", "settle_time"],
-        SegmentKind::Land => &[
-            "descent_rate", "final_descent_rate", "final_height", "acceleration", "max_lead",
-            "touchdown_height", "touchdown_speed", "touchdown_time",
+        SegmentKind::Takeoff => &[
+            "altitude",
+            "climb_rate",
+            "acceleration",
+            "max_lead",
+            "tolerance",
+            "settle_time",
         ],
-        SegmentKind::Waypoints => &["points", "yaw", "speed", "acceleration", "yaw_rate", "dwell"],
+        SegmentKind::Land => &[
+            "descent_rate",
+            "final_descent_rate",
+            "final_height",
+            "acceleration",
+            "max_lead",
+            "touchdown_height",
+            "touchdown_speed",
+            "touchdown_time",
+        ],
+        SegmentKind::Waypoints => &[
+            "points",
+            "yaw",
+            "speed",
+            "acceleration",
+            "yaw_rate",
+            "dwell",
+        ],
         SegmentKind::Trajectory => &[
-            "shape", "centre", "altitude", "radius", "period", "phase", "climb_rate", "duration",
-            "ramp_time", "yaw", "speed", "acceleration", "yaw_rate",
+            "shape",
+            "centre",
+            "altitude",
+            "radius",
+            "period",
+            "phase",
+            "climb_rate",
+            "duration",
+            "ramp_time",
+            "yaw",
+            "speed",
+            "acceleration",
+            "yaw_rate",
         ],
         SegmentKind::AttitudeStep => &["attitude", "z", "duration"],
         SegmentKind::PositionStep => &["position", "yaw", "duration"],
@@ -726,12 +1021,21 @@ fn check_keys(cx: &Ctx, i: usize, s: &SegmentSpec) -> Result<(), ScenarioError> 
             return Err(cx.invalid(
                 format!("mission[{i}].{name}"),
                 "set",
-                format!("does not apply to a `{}` segment; its keys are: type, {}", kind_name(s.kind), allowed.join(", ")),
+                format!(
+                    "does not apply to a `{}` segment; its keys are: type, {}",
+                    kind_name(s.kind),
+                    allowed.join(", ")
+                ),
             ));
         }
     }
-    if s.kind == SegmentKind::Trajectory && s.climb_rate.is_some() && s.shape != Some(Shape::Helix) {
-        return Err(cx.invalid(format!("mission[{i}].climb_rate"), "set", "applies to shape = \"helix\" only"));
+    if s.kind == SegmentKind::Trajectory && s.climb_rate.is_some() && s.shape != Some(Shape::Helix)
+    {
+        return Err(cx.invalid(
+            format!("mission[{i}].climb_rate"),
+            "set",
+            "applies to shape = \"helix\" only",
+        ));
     }
     Ok(())
 }

@@ -20,7 +20,7 @@ pub enum ScenarioError {
         /// Where the text came from (a path, or `<string>`).
         origin: String,
         /// Position of the error.
-        at: Option<Location>,
+        at: Option<Box<Location>>,
         /// The parser's message.
         message: String,
     },
@@ -29,7 +29,7 @@ pub enum ScenarioError {
         /// Where the text came from.
         origin: String,
         /// Position of the key.
-        at: Option<Location>,
+        at: Option<Box<Location>>,
         /// Dotted path of the key, e.g. `vehicle.masss`.
         key: String,
         /// The valid key nearest to it, as a dotted path.
@@ -43,7 +43,7 @@ pub enum ScenarioError {
         /// Where the text came from.
         origin: String,
         /// Position of the value.
-        at: Option<Location>,
+        at: Option<Box<Location>>,
         /// Dotted path of the key.
         key: String,
         /// What was wrong and what is allowed.
@@ -83,17 +83,32 @@ pub struct Location {
 }
 
 impl Location {
+    /// The location of byte range `span` in `source`, boxed (it travels in
+    /// errors, which stay small).
+    pub fn boxed(source: &str, span: Range<usize>) -> Box<Self> {
+        Box::new(Self::of(source, span))
+    }
+
     /// The location of byte range `span` in `source`.
     pub fn of(source: &str, span: Range<usize>) -> Self {
         let start = span.start.min(source.len());
         let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = source[start..].find('\n').map_or(source.len(), |i| start + i);
-        let text = source[line_start..line_end].trim_end_matches('\r').to_string();
+        let line_end = source[start..]
+            .find('\n')
+            .map_or(source.len(), |i| start + i);
+        let text = source[line_start..line_end]
+            .trim_end_matches('\r')
+            .to_string();
         let line = source[..start].matches('\n').count() + 1;
         let column = source[line_start..start].chars().count() + 1;
         let end = span.end.clamp(start, line_end);
         let width = source[start..end].chars().count().max(1);
-        Self { line, column, text, width }
+        Self {
+            line,
+            column,
+            text,
+            width,
+        }
     }
 }
 
@@ -109,19 +124,33 @@ impl ScenarioError {
     }
 }
 
-fn write_place(f: &mut fmt::Formatter<'_>, origin: &str, at: &Option<Location>) -> fmt::Result {
+fn write_place(
+    f: &mut fmt::Formatter<'_>,
+    origin: &str,
+    at: &Option<Box<Location>>,
+) -> fmt::Result {
     match at {
         Some(l) => write!(f, "{origin}:{}:{}", l.line, l.column),
         None => write!(f, "{origin}"),
     }
 }
 
-fn write_snippet(f: &mut fmt::Formatter<'_>, at: &Option<Location>) -> fmt::Result {
+fn write_snippet(f: &mut fmt::Formatter<'_>, at: &Option<Box<Location>>) -> fmt::Result {
     if let Some(l) = at {
         let n = l.line.to_string();
         let pad = " ".repeat(n.len());
-        let lead: String = l.text.chars().take(l.column - 1).map(|c| if c == '\t' { '\t' } else { ' ' }).collect();
-        write!(f, "\n{pad} |\n{n} | {}\n{pad} | {lead}{}", l.text, "^".repeat(l.width))?;
+        let lead: String = l
+            .text
+            .chars()
+            .take(l.column - 1)
+            .map(|c| if c == '\t' { '\t' } else { ' ' })
+            .collect();
+        write!(
+            f,
+            "\n{pad} |\n{n} | {}\n{pad} | {lead}{}",
+            l.text,
+            "^".repeat(l.width)
+        )?;
     }
     Ok(())
 }
@@ -129,13 +158,25 @@ fn write_snippet(f: &mut fmt::Formatter<'_>, at: &Option<Location>) -> fmt::Resu
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ScenarioError::Io { path, message } => write!(f, "{path}: cannot read the scenario: {message}"),
-            ScenarioError::Syntax { origin, at, message } => {
+            ScenarioError::Io { path, message } => {
+                write!(f, "{path}: cannot read the scenario: {message}")
+            }
+            ScenarioError::Syntax {
+                origin,
+                at,
+                message,
+            } => {
                 write_place(f, origin, at)?;
                 write!(f, ": TOML syntax error: {message}")?;
                 write_snippet(f, at)
             }
-            ScenarioError::UnknownKey { origin, at, key, suggestion, allowed } => {
+            ScenarioError::UnknownKey {
+                origin,
+                at,
+                key,
+                suggestion,
+                allowed,
+            } => {
                 write_place(f, origin, at)?;
                 write!(f, ": unknown key `{key}`")?;
                 write_snippet(f, at)?;
@@ -147,13 +188,26 @@ impl fmt::Display for ScenarioError {
                 }
                 Ok(())
             }
-            ScenarioError::Type { origin, at, key, message } => {
+            ScenarioError::Type {
+                origin,
+                at,
+                key,
+                message,
+            } => {
                 write_place(f, origin, at)?;
                 write!(f, ": bad value for `{key}`: {message}")?;
                 write_snippet(f, at)
             }
-            ScenarioError::Invalid { origin, key, value, allowed } => {
-                write!(f, "{origin}: invalid value for `{key}` = {value}: {allowed}")
+            ScenarioError::Invalid {
+                origin,
+                key,
+                value,
+                allowed,
+            } => {
+                write!(
+                    f,
+                    "{origin}: invalid value for `{key}` = {value}: {allowed}"
+                )
             }
             ScenarioError::Override { arg, message } => write!(f, "--set {arg}: {message}"),
         }

@@ -17,8 +17,10 @@ pub use schema::Scenario;
 /// (`KEY=VALUE`, dotted keys).
 pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ScenarioError> {
     let origin = path.display().to_string();
-    let source = std::fs::read_to_string(path)
-        .map_err(|e| ScenarioError::Io { path: origin.clone(), message: e.to_string() })?;
+    let source = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+        path: origin.clone(),
+        message: e.to_string(),
+    })?;
     parse(&source, &origin, overrides)
 }
 

@@ -32,7 +32,7 @@ pub fn parse_document<D: DeserializeOwned>(source: &str, origin: &str) -> Result
 fn syntax(origin: &str, source: &str, e: &toml::de::Error) -> ScenarioError {
     ScenarioError::Syntax {
         origin: origin.to_string(),
-        at: e.span().map(|s| Location::of(source, s)),
+        at: e.span().map(|s| Location::boxed(source, s)),
         message: e.message().trim().to_string(),
     }
 }
@@ -45,18 +45,23 @@ where
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
-        let at = source.zip(inner.span()).map(|(s, span)| Location::of(s, span));
+        let at = source
+            .zip(inner.span())
+            .map(|(s, span)| Location::boxed(s, span));
         classify(origin, at, &path, inner.message())
     })
 }
 
 /// Turns serde's message into an unknown-key or a type error.
-fn classify(origin: &str, at: Option<Location>, path: &str, message: &str) -> ScenarioError {
+fn classify(origin: &str, at: Option<Box<Location>>, path: &str, message: &str) -> ScenarioError {
     let origin = origin.to_string();
     if let Some(rest) = message.strip_prefix("unknown field `") {
         let (field, expected) = rest.split_once('`').unwrap_or((rest, ""));
         let allowed = backticked(expected);
-        let parent = path.rsplit_once('.').map(|(p, _)| p).filter(|_| path.ends_with(field));
+        let parent = path
+            .rsplit_once('.')
+            .map(|(p, _)| p)
+            .filter(|_| path.ends_with(field));
         let parent = match parent {
             Some(p) => Some(p.to_string()),
             None if path == field || path == "." || path.is_empty() => None,
@@ -66,21 +71,49 @@ fn classify(origin: &str, at: Option<Location>, path: &str, message: &str) -> Sc
             Some(p) => format!("{p}.{k}"),
             None => k.to_string(),
         };
-        let suggestion = nearest(field, &allowed).map(|k| join(k));
-        return ScenarioError::UnknownKey { origin, at, key: join(field), suggestion, allowed };
+        let suggestion = nearest(field, &allowed).map(join);
+        return ScenarioError::UnknownKey {
+            origin,
+            at,
+            key: join(field),
+            suggestion,
+            allowed,
+        };
     }
-    let key = if path == "." { String::new() } else { path.to_string() };
+    let key = if path == "." {
+        String::new()
+    } else {
+        path.to_string()
+    };
     if let Some(rest) = message.strip_prefix("missing field `") {
         let field = rest.split('`').next().unwrap_or(rest);
-        let key = if key.is_empty() { field.to_string() } else { format!("{key}.{field}") };
-        return ScenarioError::Type { origin, at, key, message: "this key is required".to_string() };
+        let key = if key.is_empty() {
+            field.to_string()
+        } else {
+            format!("{key}.{field}")
+        };
+        return ScenarioError::Type {
+            origin,
+            at,
+            key,
+            message: "this key is required".to_string(),
+        };
     }
-    ScenarioError::Type { origin, at, key, message: message.trim().to_string() }
+    ScenarioError::Type {
+        origin,
+        at,
+        key,
+        message: message.trim().to_string(),
+    }
 }
 
 /// The backticked words of serde's "expected one of `a`, `b`" text.
 fn backticked(text: &str) -> Vec<String> {
-    text.split('`').skip(1).step_by(2).map(str::to_string).collect()
+    text.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
 }
 
 /// The candidate closest to `word`, if reasonably close.
@@ -97,9 +130,13 @@ pub(crate) fn nearest<'a>(word: &str, candidates: &'a [String]) -> Option<&'a st
 /// TOML value (`0.8`, `true`, `[1, 2, 3]`, `"sat"`); anything that is not
 /// valid TOML is taken as a string.
 fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioError> {
-    let err = |message: String| ScenarioError::Override { arg: arg.to_string(), message };
-    let (key, value) =
-        arg.split_once('=').ok_or_else(|| err("expected KEY=VALUE, e.g. vehicle.mass=0.8".into()))?;
+    let err = |message: String| ScenarioError::Override {
+        arg: arg.to_string(),
+        message,
+    };
+    let (key, value) = arg
+        .split_once('=')
+        .ok_or_else(|| err("expected KEY=VALUE, e.g. vehicle.mass=0.8".into()))?;
     let key = key.trim();
     if key.is_empty() {
         return Err(err("the key is empty".into()));
@@ -121,10 +158,15 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
                 let array = node
                     .get_mut(part.name)
                     .and_then(toml::Value::as_array_mut)
-                    .ok_or_else(|| err(format!("`{}` is not an array in the scenario", part.name)))?;
+                    .ok_or_else(|| {
+                        err(format!("`{}` is not an array in the scenario", part.name))
+                    })?;
                 let len = array.len();
                 let item = array.get_mut(index).ok_or_else(|| {
-                    err(format!("`{}[{index}]` does not exist: the array has {len} entries", part.name))
+                    err(format!(
+                        "`{}[{index}]` does not exist: the array has {len} entries",
+                        part.name
+                    ))
                 })?;
                 if last {
                     *item = value;
@@ -134,7 +176,10 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
             }
         };
         node = slot.as_table_mut().ok_or_else(|| {
-            err(format!("`{}` is a value, not a table: cannot set a key below it", part.name))
+            err(format!(
+                "`{}` is a value, not a table: cannot set a key below it",
+                part.name
+            ))
         })?;
     }
     Ok(())
@@ -143,7 +188,9 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
 fn parse_value(text: &str) -> toml::Value {
     let doc = format!("v = {text}");
     match toml::from_str::<toml::Table>(&doc) {
-        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(text.to_string())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(text.to_string())),
         Err(_) => toml::Value::String(text.to_string()),
     }
 }
@@ -159,13 +206,21 @@ fn split_key(key: &str) -> Result<Vec<KeyPart<'_>>, String> {
             let part = part.trim();
             match part.split_once('[') {
                 None if part.is_empty() => Err(format!("`{key}` has an empty part")),
-                None => Ok(KeyPart { name: part, index: None }),
+                None => Ok(KeyPart {
+                    name: part,
+                    index: None,
+                }),
                 Some((name, rest)) => {
                     let index = rest
                         .strip_suffix(']')
                         .and_then(|i| i.parse().ok())
-                        .ok_or_else(|| format!("`{part}`: expected name[index], e.g. mission[0]"))?;
-                    Ok(KeyPart { name, index: Some(index) })
+                        .ok_or_else(|| {
+                            format!("`{part}`: expected name[index], e.g. mission[0]")
+                        })?;
+                    Ok(KeyPart {
+                        name,
+                        index: Some(index),
+                    })
                 }
             }
         })
@@ -180,7 +235,12 @@ mod tests {
     fn unknown_key_names_path_and_nearest() {
         let e = parse("name = \"a\"\n[vehicle]\nmasss = 1.0\n", "s.toml", &[]).unwrap_err();
         match &e {
-            ScenarioError::UnknownKey { key, suggestion, at, .. } => {
+            ScenarioError::UnknownKey {
+                key,
+                suggestion,
+                at,
+                ..
+            } => {
                 assert_eq!(key, "vehicle.masss");
                 assert_eq!(suggestion.as_deref(), Some("vehicle.mass"));
                 let at = at.as_ref().unwrap();
@@ -188,13 +248,20 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-        assert!(e.to_string().starts_with("s.toml:3:1: unknown key `vehicle.masss`"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("s.toml:3:1: unknown key `vehicle.masss`"),
+            "{e}"
+        );
     }
 
     #[test]
     fn syntax_error_has_line_and_column() {
         let e = parse("name = \"a\"\n[sim]\nduration = 1.0.0\n", "s.toml", &[]).unwrap_err();
-        assert!(matches!(e, ScenarioError::Syntax { at: Some(Location { line: 3, .. }), .. }), "{e:?}");
+        assert!(
+            matches!(&e, ScenarioError::Syntax { at: Some(l), .. } if l.line == 3),
+            "{e:?}"
+        );
     }
 
     #[test]
@@ -203,7 +270,11 @@ mod tests {
         let s = parse(
             src,
             "s.toml",
-            &["vehicle.mass=0.8".into(), "mission[0].altitude=2".into(), "sim.seed=7".into()],
+            &[
+                "vehicle.mass=0.8".into(),
+                "mission[0].altitude=2".into(),
+                "sim.seed=7".into(),
+            ],
         )
         .unwrap();
         assert_eq!(s.vehicle.mass, Some(0.8));
@@ -214,7 +285,10 @@ mod tests {
     #[test]
     fn override_of_unknown_key_is_an_unknown_key_error() {
         let e = parse("name = \"a\"\n", "s.toml", &["vehicle.mas=0.8".into()]).unwrap_err();
-        assert!(matches!(&e, ScenarioError::UnknownKey { key, .. } if key == "vehicle.mas"), "{e:?}");
+        assert!(
+            matches!(&e, ScenarioError::UnknownKey { key, .. } if key == "vehicle.mas"),
+            "{e:?}"
+        );
     }
 
     #[test]

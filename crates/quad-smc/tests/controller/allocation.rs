@@ -83,7 +83,11 @@ fn roll_pitch_at_full_thrust_are_kept_by_lowering_the_thrust() {
     assert_relative_eq!(a.u[1], 0.5, max_relative = 1e-9);
     assert_relative_eq!(a.u[2], -0.3, max_relative = 1e-9);
     assert!(a.u[0] < m.max_thrust());
-    assert!(a.rotor_speed.iter().any(|w| (*w - m.rotor_speed_max).abs() < 1e-9));
+    assert!(
+        a.rotor_speed
+            .iter()
+            .any(|w| (*w - m.rotor_speed_max).abs() < 1e-9)
+    );
 }
 
 #[test]

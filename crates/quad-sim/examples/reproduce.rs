@@ -1,0 +1,72 @@
+//! Prints the tables of docs/reproduction.md: the paper's four experiments
+//! (Figs. 3-6) with Table 2's gains and with the tuned preset, per axis the
+//! 2 % settling time, overshoot and steady-state error.
+//!
+//! `cargo run --release -p quad-sim --example reproduce`
+
+use quad_sim::metrics::{self, AxisMetrics, MetricsConfig};
+use quad_sim::{Simulation, scenario};
+use std::path::Path;
+
+fn fmt_axis(a: &AxisMetrics, unit: &str) -> String {
+    match &a.step {
+        Some(s) => format!(
+            "{} | {:.1} % | {:+.4} {unit}",
+            s.settling_time
+                .map_or("never".to_string(), |t| format!("{t:.2} s")),
+            s.overshoot_percent,
+            a.steady_state_error
+        ),
+        None => format!("no step | – | {:+.4} {unit}", a.steady_state_error),
+    }
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let experiments = [
+        (
+            "fig3-inner-loop",
+            "Fig. 3",
+            &["roll", "pitch", "yaw", "z"][..],
+        ),
+        (
+            "fig4-inner-loop-disturbed",
+            "Fig. 4",
+            &["roll", "pitch", "yaw", "z"][..],
+        ),
+        ("fig5-outer-loop", "Fig. 5", &["x", "y"][..]),
+        ("fig6-outer-loop-disturbed", "Fig. 6", &["x", "y"][..]),
+    ];
+    println!("| experiment | gains | axis | settling (2 %) | overshoot | steady-state error |");
+    println!("|---|---|---|---|---|---|");
+    for (file, label, axes) in experiments {
+        for preset in ["paper", "tuned"] {
+            let path = root.join(format!("scenarios/{file}.toml"));
+            let plan =
+                scenario::plan_file(&path, &[format!("controller.preset=\"{preset}\"")]).unwrap();
+            let from = plan.output.metrics_from;
+            let outcome = Simulation::new(plan.setup).unwrap().run();
+            let m = metrics::compute(
+                &outcome.log,
+                &MetricsConfig {
+                    t_from: Some(from),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let gains = if preset == "paper" {
+                "Table 2"
+            } else {
+                "tuned"
+            };
+            for (name, a) in m.axes.iter().filter(|(n, _)| axes.contains(n)) {
+                let unit = if matches!(name, "x" | "y" | "z") {
+                    "m"
+                } else {
+                    "rad"
+                };
+                println!("| {label} | {gains} | {name} | {} |", fmt_axis(a, unit));
+            }
+        }
+    }
+}
