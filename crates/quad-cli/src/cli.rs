@@ -1,0 +1,217 @@
+//! The command line: clap definitions, help texts, and the `quad
+//! SCENARIO.toml` shortcut for `quad run SCENARIO.toml`.
+
+use std::ffi::{OsStr, OsString};
+use std::path::{Path, PathBuf};
+
+use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
+
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  success: the command did its job; a run completed and met its pass criteria
+  1  the run diverged or failed a pass criterion (its files are still written)
+  2  bad input or usage: unreadable or invalid scenario, bad --set, bad
+     arguments, an output folder or file that cannot be written";
+
+const MAIN_EXAMPLES: &str = "\
+Examples:
+  quad scenarios/fig3-inner-loop.toml      run a scenario (short for `quad run ...`)
+  quad run mission.toml --out results/     write the files into results/
+  quad run mission.toml --set vehicle.mass=0.8 --set 'mission[1].altitude=2'
+  quad check mission.toml                  validate a scenario without running it
+  quad init hover                          write a commented starter, hover.toml
+
+From the workspace root: cargo run --release -- scenarios/full-mission.toml";
+
+const RUN_EXAMPLES: &str = "\
+Examples:
+  quad run scenarios/full-mission.toml
+  quad run mission.toml --out /tmp/run1 --format csv,summary
+  quad run mission.toml --set sim.seed=7 --set vehicle.mass=0.8 --quiet
+  quad run mission.toml --set 'mission[1].points=[[1, 0, 1], [1, 1, 1]]'
+
+Output files (in --out DIR, by default out/<scenario name>/):
+  run.csv       every logged channel, one row per logged step, header = channel names
+  run.mcap      the same log for Foxglove: vehicle and reference poses, paths, /quadsim/state
+  summary.json  scenario, seed, termination (reason, time, message) and metrics
+
+Each file is written to a temporary name and renamed when complete, so an
+interrupted run never leaves a truncated file.";
+
+const CHECK_EXAMPLES: &str = "\
+Examples:
+  quad check scenarios/full-mission.toml
+  quad check mission.toml --set controller.gains.z.slope=4
+
+Prints one line on success, e.g.
+  OK full-mission: 60 s, plant 1000 Hz, inner 1000 Hz, outer 200 Hz, 6 mission segments";
+
+const INIT_EXAMPLES: &str = "\
+Examples:
+  quad init                 writes scenario.toml
+  quad init hover           writes hover.toml, with name = \"hover\"
+  quad init hover --force   overwrites an existing hover.toml
+
+The starter flies take-off, hover and landing; every section is shown with its
+keys commented (units, defaults, allowed values). Then: quad run hover.toml";
+
+/// `quad`: quadrotor scenarios on the quad-sim closed loop.
+#[derive(Debug, Parser)]
+#[command(
+    name = "quad",
+    version,
+    about = "Run, check and start quadrotor simulation scenarios",
+    long_about = "Run, check and start quadrotor simulation scenarios.\n\n\
+                  A scenario is a TOML file: vehicle, controller, mission, wind, noise, outputs and \
+                  pass criteria. `quad SCENARIO.toml` is short for `quad run SCENARIO.toml`.",
+    after_help = format!("{MAIN_EXAMPLES}\n\n{EXIT_CODES}"),
+    arg_required_else_help = true,
+    propagate_version = true
+)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario, write its files and print a summary
+    #[command(after_help = format!("{RUN_EXAMPLES}\n\n{EXIT_CODES}"))]
+    Run(RunArgs),
+    /// Validate a scenario without running it or writing anything
+    #[command(after_help = format!("{CHECK_EXAMPLES}\n\n{EXIT_CODES}"))]
+    Check(CheckArgs),
+    /// Write a commented starter scenario
+    #[command(after_help = format!("{INIT_EXAMPLES}\n\n{EXIT_CODES}"))]
+    Init(InitArgs),
+}
+
+/// `--set KEY=VALUE`, repeatable.
+#[derive(Debug, Args)]
+pub struct Overrides {
+    /// Override a scenario key, dotted TOML path = TOML value (repeatable),
+    /// e.g. vehicle.mass=0.8, 'mission[1].altitude=2', controller.preset=paper
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Arguments of `quad run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The scenario file
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+    /// Folder of the output files [default: out/<scenario name>/]
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Overrides.
+    #[command(flatten)]
+    pub overrides: Overrides,
+    /// Files to write, comma separated; overrides the scenario's [output]
+    /// flags [default: the scenario's, all three unless it says otherwise]
+    #[arg(long, value_name = "FORMATS", value_delimiter = ',', num_args = 1)]
+    pub format: Option<Vec<Format>>,
+    /// No progress bar and no summary table (errors and failures still go to
+    /// stderr)
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Print how long each phase took (load, simulate, metrics, each file) on
+    /// stderr
+    #[arg(long, hide = true)]
+    pub timings: bool,
+}
+
+/// Arguments of `quad check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The scenario file
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+    /// Overrides.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Arguments of `quad init`.
+#[derive(Debug, Args)]
+pub struct InitArgs {
+    /// Name of the scenario; writes NAME.toml (a path is allowed: dir/NAME)
+    #[arg(value_name = "NAME", default_value = "scenario")]
+    pub name: String,
+    /// Overwrite the file if it exists
+    #[arg(short, long)]
+    pub force: bool,
+}
+
+/// An output file of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// run.csv
+    Csv,
+    /// run.mcap
+    Mcap,
+    /// summary.json
+    Summary,
+}
+
+/// Parses the process arguments (exits with clap's message, and code 2 for a
+/// usage error, on failure). A first argument that is not a subcommand but
+/// names a scenario (ends in `.toml` or is an existing file) gets `run`
+/// inserted before it.
+pub fn parse(args: impl IntoIterator<Item = OsString>) -> Cli {
+    Cli::parse_from(with_run_shortcut(args.into_iter().collect()))
+}
+
+fn with_run_shortcut(mut args: Vec<OsString>) -> Vec<OsString> {
+    if args.get(1).is_some_and(|a| names_a_scenario(a)) {
+        args.insert(1, OsString::from("run"));
+    }
+    args
+}
+
+fn names_a_scenario(arg: &OsStr) -> bool {
+    let text = arg.to_string_lossy();
+    if text.starts_with('-') || text == "help" {
+        return false;
+    }
+    let is_subcommand = Cli::command()
+        .get_subcommands()
+        .any(|c| c.get_name() == text);
+    !is_subcommand && (text.ends_with(".toml") || Path::new(arg).is_file())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(list: &[&str]) -> Vec<OsString> {
+        list.iter().map(OsString::from).collect()
+    }
+
+    #[test]
+    fn definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn scenario_file_as_first_argument_means_run() {
+        assert_eq!(
+            with_run_shortcut(args(&["quad", "a.toml", "-q"])),
+            args(&["quad", "run", "a.toml", "-q"])
+        );
+    }
+
+    #[test]
+    fn subcommands_and_flags_are_left_alone() {
+        for list in [
+            &["quad", "check", "a.toml"][..],
+            &["quad", "--help"],
+            &["quad", "help"],
+            &["quad", "init"],
+        ] {
+            assert_eq!(with_run_shortcut(args(list)), args(list));
+        }
+    }
+}

@@ -1,0 +1,75 @@
+//! Everything that makes a command exit with code 2 (bad input or usage),
+//! said so that the user can fix it.
+
+use std::io;
+use std::path::PathBuf;
+
+use quad_sim::metrics::MetricsError;
+use quad_sim::output::OutputError;
+use quad_sim::{ScenarioError, SetupError};
+
+/// A command could not do its job. Every variant exits with code 2.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The scenario could not be read, parsed or validated (its message
+    /// names the file, line and column or the key, and what is allowed).
+    #[error("{0}")]
+    Scenario(Box<ScenarioError>),
+    /// The validated scenario was still refused when the run was built.
+    #[error("{origin}: {source}")]
+    Setup {
+        /// The scenario file.
+        origin: String,
+        /// Why.
+        #[source]
+        source: SetupError,
+    },
+    /// The output folder could not be created.
+    #[error(
+        "cannot create the output folder `{}`: {source}\nhelp: choose a writable folder with --out DIR",
+        path.display()
+    )]
+    CreateDir {
+        /// The folder.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: io::Error,
+    },
+    /// An output file could not be written (its message names the file).
+    #[error("{0}\nhelp: check that the folder is writable, or choose another with --out DIR")]
+    Output(#[from] OutputError),
+    /// The run logged too few rows for metrics, so no summary can be written.
+    #[error("no metrics: {0}\nhelp: lengthen sim.duration (at least two logged rows are needed)")]
+    Metrics(#[from] MetricsError),
+    /// `quad init` would overwrite a file.
+    #[error("`{}` already exists; pass --force to overwrite it", path.display())]
+    InitExists {
+        /// The file.
+        path: PathBuf,
+    },
+    /// `quad init` could not write its file.
+    #[error("cannot write `{}`: {source}", path.display())]
+    InitWrite {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: io::Error,
+    },
+    /// `quad init` was given a name that cannot name a scenario.
+    #[error("`{name}` cannot name a scenario: {reason}")]
+    InitName {
+        /// The name as given.
+        name: String,
+        /// Why not.
+        reason: &'static str,
+    },
+}
+
+impl From<ScenarioError> for CliError {
+    fn from(e: ScenarioError) -> Self {
+        // NOTE: boxed: a ScenarioError is large, and so would every Result be.
+        Self::Scenario(Box::new(e))
+    }
+}

@@ -1,0 +1,51 @@
+//! `quad`: runs, checks and starts quadrotor scenarios (TOML files) on the
+//! quad-sim closed loop. See `quad --help` and the README's "quad CLI"
+//! section.
+//!
+//! `main` is thin: parse the arguments, dispatch to a command, map the result
+//! to an exit code. The commands return typed errors ([`error::CliError`]);
+//! anyhow appears only here, at the top.
+
+mod check;
+mod cli;
+mod error;
+mod init;
+mod progress;
+mod report;
+mod run;
+
+use std::process::ExitCode;
+
+use cli::{Cli, Command};
+
+/// What a command concluded, as the process exit code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Exit 0: the command succeeded (and a run met its pass criteria).
+    Success,
+    /// Exit 1: the run diverged or failed its pass criteria.
+    Failed,
+}
+
+/// Exit code of bad input or usage (clap uses it for usage errors too).
+pub const EXIT_BAD_INPUT: u8 = 2;
+
+fn main() -> ExitCode {
+    let cli = cli::parse(std::env::args_os());
+    match dispatch(cli) {
+        Ok(Verdict::Success) => ExitCode::SUCCESS,
+        Ok(Verdict::Failed) => ExitCode::from(1),
+        Err(err) => {
+            eprintln!("error: {err}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}
+
+fn dispatch(cli: Cli) -> anyhow::Result<Verdict> {
+    Ok(match cli.command {
+        Command::Run(args) => run::run(&args)?,
+        Command::Check(args) => check::check(&args)?,
+        Command::Init(args) => init::init(&args)?,
+    })
+}

@@ -1,0 +1,177 @@
+//! Every class of bad input exits with code 2, says what is wrong and where
+//! (snapshots pin the messages), and writes nothing.
+
+use crate::common::{HOVER, code, entries, folder_with, run_in, stderr, stdout};
+
+/// Runs `quad run bad.toml --out out ARGS` in a folder holding `bad.toml`
+/// (or nothing when `text` is `None`); asserts exit code 2, an `error:`
+/// message and no file written; returns the message.
+fn rejected(text: Option<&str>, args: &[&str]) -> String {
+    let files: Vec<(&str, &str)> = text.map(|t| ("bad.toml", t)).into_iter().collect();
+    let dir = folder_with(&files);
+    let before = entries(dir.path());
+    let mut all = vec!["run", "bad.toml", "--out", "out"];
+    all.extend_from_slice(args);
+    let out = run_in(dir.path(), &all);
+    let message = stderr(&out);
+    assert_eq!(code(&out), 2, "stdout: {}\nstderr: {message}", stdout(&out));
+    assert!(message.starts_with("error: "), "{message}");
+    assert!(stdout(&out).is_empty(), "{}", stdout(&out));
+    assert_eq!(entries(dir.path()), before, "something was written");
+
+    // `quad check` rejects it the same way.
+    let mut check = vec!["check", "bad.toml"];
+    check.extend_from_slice(args);
+    let checked = run_in(dir.path(), &check);
+    assert_eq!(code(&checked), 2);
+    assert_eq!(stderr(&checked), message);
+    message
+}
+
+/// `HOVER` with `from` replaced by `to` (which must occur).
+fn hover_with(from: &str, to: &str) -> String {
+    assert!(HOVER.contains(from), "`{from}` not in the test scenario");
+    HOVER.replacen(from, to, 1)
+}
+
+#[test]
+fn toml_syntax_error_points_at_line_and_column() {
+    let message = rejected(Some(&hover_with("duration = 3.0", "duration = 3.0.0")), &[]);
+    assert!(message.contains("bad.toml:5:"), "{message}");
+    assert!(message.contains('^'), "{message}");
+    insta::assert_snapshot!("error_syntax", message);
+}
+
+#[test]
+fn unknown_key_names_its_path_and_the_nearest_key() {
+    let message = rejected(
+        Some(&hover_with(
+            "preset = \"paper\"",
+            "preset = \"paper\"\nmasss = 0.7",
+        )),
+        &[],
+    );
+    assert!(
+        message.contains("vehicle.masss") && message.contains("did you mean `vehicle.mass`"),
+        "{message}"
+    );
+    insta::assert_snapshot!("error_unknown_key", message);
+}
+
+#[test]
+fn wrong_type_names_the_key_and_the_allowed_values() {
+    let message = rejected(
+        Some(&hover_with("preset = \"tuned\"", "preset = \"fast\"")),
+        &[],
+    );
+    assert!(
+        message.contains("controller.preset") && message.contains("tuned"),
+        "{message}"
+    );
+    insta::assert_snapshot!("error_wrong_type", message);
+}
+
+#[test]
+fn negative_mass_is_rejected() {
+    let message = rejected(
+        Some(&hover_with(
+            "preset = \"paper\"",
+            "preset = \"paper\"\nmass = -0.65",
+        )),
+        &[],
+    );
+    assert!(message.contains("vehicle.mass"), "{message}");
+    insta::assert_snapshot!("error_negative_mass", message);
+}
+
+#[test]
+fn zero_plant_step_is_rejected() {
+    let message = rejected(Some(&hover_with("plant_dt = 0.001", "plant_dt = 0")), &[]);
+    assert!(message.contains("sim.plant_dt"), "{message}");
+    insta::assert_snapshot!("error_plant_dt_zero", message);
+}
+
+#[test]
+fn inner_rate_that_does_not_divide_the_plant_rate_is_rejected() {
+    let message = rejected(
+        Some(&hover_with("inner_rate = 1000.0", "inner_rate = 300.0")),
+        &[],
+    );
+    assert!(
+        message.contains("sim.inner_rate") && message.contains("must divide"),
+        "{message}"
+    );
+    insta::assert_snapshot!("error_inner_rate", message);
+}
+
+#[test]
+fn rotors_too_weak_to_lift_the_vehicle_are_rejected() {
+    let message = rejected(
+        Some(&hover_with(
+            "preset = \"paper\"",
+            "preset = \"paper\"\nrotor_speed_max = 150.0",
+        )),
+        &[],
+    );
+    assert!(message.contains("rotor_speed_max"), "{message}");
+    insta::assert_snapshot!("error_rotors_cannot_lift", message);
+}
+
+#[test]
+fn segment_key_of_another_type_is_rejected() {
+    let message = rejected(
+        Some(&hover_with(
+            "altitude = 0.5",
+            "altitude = 0.5\nduration = 2.0",
+        )),
+        &[],
+    );
+    assert!(
+        message.contains("mission[0].duration") && message.contains("takeoff"),
+        "{message}"
+    );
+    insta::assert_snapshot!("error_segment_key", message);
+}
+
+#[test]
+fn set_without_a_value_is_rejected() {
+    let message = rejected(Some(HOVER), &["--set", "vehicle.mass"]);
+    assert!(message.contains("--set vehicle.mass"), "{message}");
+    insta::assert_snapshot!("error_set_no_value", message);
+}
+
+#[test]
+fn set_of_a_missing_array_entry_is_rejected() {
+    let message = rejected(Some(HOVER), &["--set", "mission[5].altitude=2"]);
+    assert!(message.contains("mission[5]"), "{message}");
+    insta::assert_snapshot!("error_set_index", message);
+}
+
+#[test]
+fn set_of_an_unknown_key_suggests_the_nearest() {
+    let message = rejected(Some(HOVER), &["--set", "vehicle.mas=0.8"]);
+    assert!(
+        message.contains("vehicle.mas") && message.contains("vehicle.mass"),
+        "{message}"
+    );
+    insta::assert_snapshot!("error_set_unknown_key", message);
+}
+
+#[test]
+fn set_of_an_invalid_value_is_rejected() {
+    let message = rejected(Some(HOVER), &["--set", "vehicle.mass=-1"]);
+    assert!(message.contains("vehicle.mass"), "{message}");
+}
+
+#[test]
+fn missing_scenario_file_is_rejected() {
+    let message = rejected(None, &[]);
+    assert!(message.contains("bad.toml"), "{message}");
+    insta::assert_snapshot!("error_missing_file", message);
+}
+
+#[test]
+fn run_shorter_than_one_logged_step_is_rejected() {
+    let message = rejected(Some(HOVER), &["--set", "sim.duration=0.0001"]);
+    assert!(message.contains("sim.duration"), "{message}");
+}

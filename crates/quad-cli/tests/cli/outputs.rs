@@ -1,0 +1,182 @@
+//! The files: the CSV header is the channel names, the MCAP file reads back
+//! with the `mcap` crate, a run is reproducible byte for byte, and an output
+//! folder that cannot be written fails cleanly (exit 2, a clear message, no
+//! panic, no stray file).
+
+use std::collections::BTreeMap;
+use std::fs;
+
+use crate::common::{HOVER, code, entries, folder_with, run_in, stderr, stdout, workspace};
+
+#[test]
+fn csv_header_is_the_channel_names() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out = run_in(
+        dir.path(),
+        &["run", "hover.toml", "--out", "out", "--format", "csv"],
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = fs::read_to_string(dir.path().join("out/run.csv")).unwrap();
+    let header = text.lines().next().unwrap();
+    assert_eq!(header.split(',').count(), 49);
+    insta::assert_snapshot!("csv_header", header.replace(',', "\n"));
+}
+
+#[test]
+fn mcap_reads_back_with_messages_on_every_topic() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out = run_in(
+        dir.path(),
+        &["run", "hover.toml", "--out", "out", "--format", "mcap"],
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let bytes = fs::read(dir.path().join("out/run.mcap")).unwrap();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        *counts.entry(message.channel.topic.clone()).or_default() += 1;
+    }
+    for topic in [
+        "/tf",
+        "/reference/pose",
+        "/reference/path",
+        "/path",
+        "/quadsim/state",
+    ] {
+        assert!(
+            counts.get(topic).is_some_and(|&n| n > 0),
+            "no message on {topic}: {counts:?}"
+        );
+    }
+    // One state message per logged row: 3 s at 1 kHz.
+    assert_eq!(counts["/quadsim/state"], 3001, "{counts:?}");
+}
+
+#[test]
+fn same_scenario_and_seed_give_identical_files() {
+    // The full mission has Dryden turbulence and sensor noise: both seeded.
+    let scenario = workspace().join("scenarios/full-mission.toml");
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["first", "second"] {
+        let out = run_in(
+            dir.path(),
+            &[
+                "run",
+                scenario.to_str().unwrap(),
+                "--out",
+                name,
+                "--format",
+                "csv,summary",
+            ],
+        );
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+    }
+    for file in ["run.csv", "summary.json"] {
+        let a = fs::read(dir.path().join("first").join(file)).unwrap();
+        let b = fs::read(dir.path().join("second").join(file)).unwrap();
+        assert!(
+            a == b,
+            "{file} differs between two runs of the same scenario and seed"
+        );
+    }
+    let other = run_in(
+        dir.path(),
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            "other",
+            "--format",
+            "csv",
+            "--set",
+            "sim.seed=8",
+        ],
+    );
+    assert_eq!(code(&other), 0, "{}", stderr(&other));
+    assert!(
+        fs::read(dir.path().join("first/run.csv")).unwrap()
+            != fs::read(dir.path().join("other/run.csv")).unwrap()
+    );
+}
+
+#[test]
+fn missing_parent_folders_of_out_are_created() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out = run_in(
+        dir.path(),
+        &["run", "hover.toml", "--out", "a/b/c", "--format", "summary"],
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("files:\n  a/b/c/summary.json\n"),
+        "{}",
+        stdout(&out)
+    );
+    assert_eq!(entries(&dir.path().join("a/b/c")), ["summary.json"]);
+}
+
+#[test]
+fn out_path_that_is_a_file_fails_before_running() {
+    let dir = folder_with(&[("hover.toml", HOVER), ("taken", "a file")]);
+    for out_dir in ["taken", "taken/sub"] {
+        let out = run_in(dir.path(), &["run", "hover.toml", "--out", out_dir]);
+        assert_eq!(code(&out), 2, "{out_dir}: {}", stderr(&out));
+        let message = stderr(&out);
+        assert!(
+            message.starts_with(&format!(
+                "error: cannot create the output folder `{out_dir}`"
+            )),
+            "{message}"
+        );
+        assert!(!message.contains("panicked"), "{message}");
+        assert!(stdout(&out).is_empty());
+    }
+    assert_eq!(entries(dir.path()), ["hover.toml", "taken"]);
+}
+
+#[test]
+fn unwritable_output_file_fails_cleanly_without_a_stray_file() {
+    // A folder where run.csv should go: the rename onto it fails, even for root.
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    fs::create_dir_all(dir.path().join("out/run.csv")).unwrap();
+    let out = run_in(
+        dir.path(),
+        &["run", "hover.toml", "--out", "out", "--format", "csv"],
+    );
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let message = stderr(&out);
+    assert!(
+        message.starts_with("error: cannot write `out/run.csv`"),
+        "{message}"
+    );
+    assert!(!message.contains("panicked"), "{message}");
+    assert_eq!(
+        entries(&dir.path().join("out")),
+        ["run.csv"],
+        "a temporary file was left behind"
+    );
+}
+
+#[test]
+fn read_only_output_folder_fails_cleanly() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let locked = dir.path().join("locked");
+    fs::create_dir(&locked).unwrap();
+    fs::set_permissions(&locked, fs::Permissions::from_mode(0o555)).unwrap();
+    if fs::write(locked.join("probe"), "x").is_ok() {
+        // Running as root: permissions do not stop writes; the test above
+        // covers the failure path.
+        fs::remove_file(locked.join("probe")).unwrap();
+        eprintln!("skipped: running as root");
+        return;
+    }
+    let out = run_in(dir.path(), &["run", "hover.toml", "--out", "locked"]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("cannot write `locked/"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(entries(&locked).is_empty());
+}
