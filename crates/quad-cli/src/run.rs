@@ -59,12 +59,6 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
             source,
         })?;
     }
-    if output.csv && output.columns.len() != channels::COUNT {
-        // NOTE: quad-sim's CSV writer writes every channel; see the report.
-        eprintln!(
-            "warning: output.channels is not supported by the CSV writer yet; run.csv has every channel"
-        );
-    }
 
     timings.lap("load and validate");
     let mut progress = Progress::new(args.quiet, plan.setup.timing.duration);
@@ -82,6 +76,7 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
             summary_termination(&outcome),
             metrics.clone(),
         )
+        .with_failures(&failures)
     })?;
 
     let report = Report {
@@ -163,6 +158,10 @@ struct Files {
     csv: Option<PathBuf>,
     mcap: Option<PathBuf>,
     summary: Option<PathBuf>,
+    /// CSV columns (`output.channels`).
+    columns: Vec<usize>,
+    /// Log rows per MCAP message on the per-row topics (`output.mcap_rate`).
+    mcap_decimation: usize,
 }
 
 impl Files {
@@ -172,6 +171,8 @@ impl Files {
             csv: path(output.csv, CSV),
             mcap: path(output.mcap, MCAP),
             summary: path(output.summary, SUMMARY),
+            columns: output.columns.clone(),
+            mcap_decimation: output.mcap_decimation,
         }
     }
 
@@ -192,11 +193,17 @@ impl Files {
             f().map(|()| start.elapsed())
         };
         let (csv_result, mcap_result) = std::thread::scope(|s| {
-            let mcap_job = self
-                .mcap
+            let mcap_job = self.mcap.as_deref().map(|p| {
+                let options = mcap::McapOptions {
+                    decimation: self.mcap_decimation,
+                    ..Default::default()
+                };
+                s.spawn(move || timed(&|| mcap::write_with(p, log, &options)))
+            });
+            let csv_result = self
+                .csv
                 .as_deref()
-                .map(|p| s.spawn(move || timed(&|| mcap::write(p, log))));
-            let csv_result = self.csv.as_deref().map(|p| timed(&|| csv::write(p, log)));
+                .map(|p| timed(&|| csv::write_columns(p, log, &self.columns)));
             let mcap_result = mcap_job.map(|job| {
                 job.join()
                     .unwrap_or_else(|panic| std::panic::resume_unwind(panic))

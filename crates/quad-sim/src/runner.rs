@@ -179,14 +179,22 @@ impl Simulation {
             force,
             torque,
         };
+        let finished = if self.step >= self.steps {
+            Some(Termination::Completed)
+        } else if self.landed && self.setup.stop_when_landed {
+            Some(Termination::Landed)
+        } else {
+            None
+        };
         if log_tick {
             self.log_row(t, &euler);
+        } else if finished.is_some() {
+            // The last row is always logged, whatever the decimation.
+            let euler = self.plant.state().euler();
+            self.log_row(t, &euler);
         }
-        if self.step >= self.steps {
-            return Some(Termination::Completed);
-        }
-        if self.landed && self.setup.stop_when_landed {
-            return Some(Termination::Landed);
+        if finished.is_some() {
+            return finished;
         }
         self.plant.step(&self.command, &env, dt);
         self.step += 1;

@@ -48,8 +48,9 @@ fn mcap_reads_back_with_messages_on_every_topic() {
             "no message on {topic}: {counts:?}"
         );
     }
-    // One state message per logged row: 3 s at 1 kHz.
-    assert_eq!(counts["/quadsim/state"], 3001, "{counts:?}");
+    // 3 s logged at 1 kHz, written at output.mcap_rate = 100 Hz: every
+    // tenth row, and the last.
+    assert_eq!(counts["/quadsim/state"], 301, "{counts:?}");
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! Atomic file replacement: write to a temporary file beside the target,
-//! flush and sync it, then rename it onto the target.
+//! flush it, then rename it onto the target.
 //!
 //! A rename within one folder is atomic on POSIX file systems (and replaces
 //! the target on Windows), so a reader sees either the previous file or the
@@ -22,15 +22,15 @@ const BUFFER_BYTES: usize = 256 * 1024;
 /// `write` receives a buffered writer on a fresh temporary file
 /// `.<name>.tmp-<pid>-<n>` in the same folder as `path` (the writer is also
 /// [`Seek`](std::io::Seek), as the MCAP writer needs). When `write` returns
-/// `Ok`, the buffer is flushed, the file is synced to disk and renamed onto
-/// `path`, replacing any previous file. When `write` (or the flush, sync or
-/// rename) fails or panics, the temporary file is removed and `path` is not
+/// `Ok`, the buffer is flushed and the file renamed onto `path`, replacing
+/// any previous file (it is not fsynced: see the note in the body). When
+/// `write` (or the flush or rename) fails or panics, the temporary file is removed and `path` is not
 /// touched.
 ///
 /// # Errors
 ///
 /// The error of `write`, or [`OutputError::Io`] naming `path` when the
-/// temporary file cannot be created, flushed, synced or renamed.
+/// temporary file cannot be created, flushed or renamed.
 pub fn write_atomically<T>(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<T, OutputError>,
@@ -48,7 +48,9 @@ pub fn write_atomically<T>(
     let file = writer
         .into_inner()
         .map_err(|e| OutputError::io(path, e.into_error()))?;
-    file.sync_all().map_err(|e| OutputError::io(path, e))?;
+    // NOTE: no fsync. The rename is what makes the write atomic for a
+    // process that is interrupted or fails; an fsync would only add
+    // durability across a power loss, at about 4 ms per file here.
     drop(file);
     guard.persist(path).map_err(|e| OutputError::io(path, e))?;
     Ok(value)

@@ -28,6 +28,56 @@ pub fn write(path: &Path, log: &Log) -> Result<(), OutputError> {
     })
 }
 
+/// Writes only the channels `columns` (indices into [`CHANNELS`], in that
+/// order) of `log` as CSV to the file at `path`, atomically.
+///
+/// # Errors
+///
+/// [`OutputError::Io`] naming `path`.
+pub fn write_columns(path: &Path, log: &Log, columns: &[usize]) -> Result<(), OutputError> {
+    write_atomically(path, |w| {
+        write_columns_to(w, log, columns).map_err(|e| OutputError::io(path, e))
+    })
+}
+
+/// [`write_columns`] to any writer. Indices out of range are an
+/// `InvalidInput` error.
+pub fn write_columns_to(mut w: impl Write, log: &Log, columns: &[usize]) -> io::Result<()> {
+    if columns.iter().any(|&c| c >= COUNT) {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "CSV column index out of range",
+        ));
+    }
+    if columns.len() == COUNT && columns.iter().enumerate().all(|(i, &c)| i == c) {
+        return write_to(w, log);
+    }
+    let names: Vec<&str> = columns.iter().map(|&c| CHANNELS[c].name).collect();
+    w.write_all(names.join(",").as_bytes())?;
+    w.write_all(b"\n")?;
+    let rows = log.rows();
+    blocks::for_each_block(
+        rows.len(),
+        blocks::workers(),
+        || Vec::with_capacity(blocks::BLOCK_ROWS * columns.len().max(1) * 24),
+        |range, out: &mut Vec<u8>| {
+            out.clear();
+            let mut num = zmij::Buffer::new();
+            for row in &rows[range] {
+                for (i, &c) in columns.iter().enumerate() {
+                    if i > 0 {
+                        out.push(b',');
+                    }
+                    out.extend_from_slice(num.format(row[c]).as_bytes());
+                }
+                out.push(b'\n');
+            }
+        },
+        |_, out| w.write_all(out),
+    )?;
+    w.flush()
+}
+
 /// Writes `log` as CSV to `w`, then flushes `w`. Rows are formatted in
 /// blocks of 512 rows on worker threads (see `output/blocks.rs`), and each block is handed to `w` in one
 /// `write_all`, so `w` need not be buffered.

@@ -25,11 +25,30 @@ pub struct Summary {
     pub termination: TerminationRecord,
     /// Metrics of the run (see [`crate::metrics`]).
     pub metrics: Metrics,
+    /// The run did not diverge and met every pass criterion (`[pass]`).
+    #[serde(default = "passed_default")]
+    pub passed: bool,
+    /// The pass criteria that failed, one sentence each (empty when passed
+    /// or when the scenario sets none).
+    #[serde(default)]
+    pub failures: Vec<String>,
     /// Version of quad-sim that made the run, e.g. `"0.1.0"`.
     pub quadsim_version: String,
 }
 
+fn passed_default() -> bool {
+    true
+}
+
 impl Summary {
+    /// Records the pass criteria that failed (see [`crate::pass`]); a run
+    /// with failures has not passed.
+    pub fn with_failures(mut self, failures: &[crate::pass::Failure]) -> Self {
+        self.failures = failures.iter().map(ToString::to_string).collect();
+        self.passed &= failures.is_empty();
+        self
+    }
+
     /// A summary stamped with this crate's version.
     pub fn new(
         scenario: impl Into<String>,
@@ -37,11 +56,14 @@ impl Summary {
         termination: TerminationRecord,
         metrics: Metrics,
     ) -> Self {
+        let passed = termination.reason != "diverged";
         Self {
             scenario: scenario.into(),
             seed,
             termination,
             metrics,
+            passed,
+            failures: Vec::new(),
             quadsim_version: env!("CARGO_PKG_VERSION").to_owned(),
         }
     }

@@ -44,7 +44,12 @@ pub struct OutputPlan {
     pub columns: Vec<usize>,
     /// Start of the metrics window, s.
     pub metrics_from: f64,
+    /// Log rows per message on the per-row MCAP topics (≥ 1).
+    pub mcap_decimation: usize,
 }
+
+/// Most rows a run may log (about 3.9 GB of f64).
+pub const MAX_LOG_ROWS: f64 = 1e7;
 
 struct Ctx<'a> {
     origin: &'a str,
@@ -220,6 +225,17 @@ impl Scenario {
         // NOTE: at least two logged rows (t = 0 and one more), or there is
         // nothing to compute metrics over.
         let decimation = f64::from(self.output.decimation);
+        let rows = duration / (dt * decimation);
+        if rows > MAX_LOG_ROWS {
+            return Err(cx.invalid(
+                "sim.duration",
+                format!("{duration} s"),
+                format!(
+                    "logs {rows:.3e} rows of {} bytes; at most {MAX_LOG_ROWS:e} fit the log: raise output.decimation",
+                    std::mem::size_of::<crate::Row>()
+                ),
+            ));
+        }
         if (duration / dt).round() < decimation {
             return Err(cx.invalid(
                 "sim.duration",
@@ -305,7 +321,7 @@ impl Scenario {
             (Some(ReferenceDerivativeKind::Zero), Some(_)) => {
                 return Err(cx.invalid(
                     "controller.attitude_reference_time_constant",
-                    "set",
+                    "",
                     "is only used with attitude_reference_derivative = \"filtered\"",
                 ));
             }
@@ -792,7 +808,11 @@ impl Scenario {
                 cols
             }
         };
+        let mcap_rate = cx.positive("output.mcap_rate", o.mcap_rate)?;
+        let log_rate = 1.0 / (self.sim.plant_dt * f64::from(o.decimation.max(1)));
+        let mcap_decimation = (log_rate / mcap_rate).round().max(1.0) as usize;
         Ok(OutputPlan {
+            mcap_decimation,
             csv: o.csv,
             mcap: o.mcap,
             summary: o.summary,
@@ -830,7 +850,7 @@ fn switching(cx: &Ctx, key: &str, spec: &SwitchingSpec) -> Result<Switching<f64>
         if present {
             Err(cx.invalid(
                 format!("{key}.{name}"),
-                "set",
+                "",
                 format!("does not apply to kind = \"{}\"", switching_name(spec.kind)),
             ))
         } else {
@@ -1020,7 +1040,7 @@ fn check_keys(cx: &Ctx, i: usize, s: &SegmentSpec) -> Result<(), ScenarioError> 
         if set && name != "type" && !allowed.contains(&name) {
             return Err(cx.invalid(
                 format!("mission[{i}].{name}"),
-                "set",
+                "",
                 format!(
                     "does not apply to a `{}` segment; its keys are: type, {}",
                     kind_name(s.kind),
@@ -1033,7 +1053,7 @@ fn check_keys(cx: &Ctx, i: usize, s: &SegmentSpec) -> Result<(), ScenarioError> 
     {
         return Err(cx.invalid(
             format!("mission[{i}].climb_rate"),
-            "set",
+            "",
             "applies to shape = \"helix\" only",
         ));
     }

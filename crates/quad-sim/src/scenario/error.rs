@@ -203,6 +203,22 @@ impl fmt::Display for ScenarioError {
                 key,
                 value,
                 allowed,
+            } if value.is_empty() => {
+                write!(f, "{origin}: `{key}` {allowed}")
+            }
+            ScenarioError::Invalid {
+                origin,
+                key,
+                value,
+                allowed,
+            } if value == "missing" => {
+                write!(f, "{origin}: missing key `{key}`: it {allowed}")
+            }
+            ScenarioError::Invalid {
+                origin,
+                key,
+                value,
+                allowed,
             } => {
                 write!(
                     f,

@@ -551,6 +551,10 @@ pub struct OutputSpec {
     pub summary: bool,
     /// Log every n-th plant step (≥ 1). Default 1.
     pub decimation: u32,
+    /// Rate of the per-row MCAP topics (`/tf`, `/reference/pose`,
+    /// `/quadsim/state`), Hz (> 0). Default 100: smooth in Foxglove, a tenth
+    /// of the file of a 1 kHz log. The CSV keeps every logged row.
+    pub mcap_rate: f64,
     /// CSV columns to write (default all); `t` is always first.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub channels: Option<Vec<String>>,
@@ -565,6 +569,7 @@ impl Default for OutputSpec {
             mcap: true,
             summary: true,
             decimation: 1,
+            mcap_rate: 100.0,
             channels: None,
             metrics_from: 0.0,
         }
