@@ -36,8 +36,8 @@ impl<T: Real> Trig<T> {
     /// The trigonometry of `attitude = [φ, θ, ψ]` (rad).
     #[inline]
     pub fn of(attitude: [T; 3]) -> Self {
-        let (s_phi, c_phi) = attitude[0].sin_cos();
-        let (s_theta, c_theta) = attitude[1].sin_cos();
+        let (s_phi, c_phi) = attitude[0].sincos();
+        let (s_theta, c_theta) = attitude[1].sincos();
         Self {
             s_phi,
             c_phi,

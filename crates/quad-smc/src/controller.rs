@@ -272,8 +272,9 @@ impl<T: Real> Controller<T> {
         let zero = T::zero();
         let m = self.config.model.mass;
         let g = self.config.model.gravity;
-        let [phi, theta, psi] = meas.attitude;
-        let cos_tilt = (phi.cos() * theta.cos()).max(T::lit(COS_TILT_FLOOR));
+        let psi = meas.attitude[2];
+        let trig = attitude::Trig::of(meas.attitude);
+        let cos_tilt = (trig.c_phi * trig.c_theta).max(T::lit(COS_TILT_FLOOR));
         let p = meas.position;
         let v = meas.velocity;
 

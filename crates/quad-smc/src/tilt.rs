@@ -10,9 +10,9 @@ use crate::Real;
 /// Eq. (15): the horizontal thrust direction `[u_x, u_y]` of the attitude
 /// `(roll φ, pitch θ, yaw ψ)` (rad).
 pub fn virtual_inputs<T: Real>(roll: T, pitch: T, yaw: T) -> [T; 2] {
-    let (s_phi, c_phi) = roll.sin_cos();
-    let s_theta = pitch.sin();
-    let (s_psi, c_psi) = yaw.sin_cos();
+    let (s_phi, c_phi) = roll.sincos();
+    let s_theta = pitch.sincos().0;
+    let (s_psi, c_psi) = yaw.sincos();
     [
         c_phi * s_theta * c_psi + s_phi * s_psi,
         c_phi * s_theta * s_psi - s_phi * c_psi,
@@ -44,8 +44,11 @@ pub fn attitude_from_virtual_inputs<T: Real>(u_x: T, u_y: T, yaw: T, tilt_max: T
         };
     }
     let one = T::one();
-    let s_max = tilt_max.sin().abs().min(one);
-    let norm = u_x.hypot(u_y);
+    let s_max = tilt_max.sincos().0.abs().min(one);
+    // |u| is bounded by the clipped accelerations over the thrust floor, so
+    // the squares cannot overflow even in f32 (hypot costs 430 instructions
+    // on a Cortex-M4F).
+    let norm = (u_x * u_x + u_y * u_y).sqrt();
     let (mut ux, mut uy, mut limited) = (u_x, u_y, false);
     if norm > s_max {
         // norm > s_max ≥ 0, so the division is safe.
@@ -54,11 +57,12 @@ pub fn attitude_from_virtual_inputs<T: Real>(u_x: T, u_y: T, yaw: T, tilt_max: T
         uy = uy * k;
         limited = true;
     }
-    let (s_psi, c_psi) = yaw.sin_cos();
+    let (s_psi, c_psi) = yaw.sincos();
     let a = (ux * s_psi - uy * c_psi).max(-one).min(one);
     let roll = a.asin();
-    // |a| ≤ s_max < 1, so cφ_d ≥ cos(tilt_max) > 0; floor it for rounding.
-    let c_phi = roll.cos().max(T::lit(1e-6));
+    // cos(asin a) = sqrt(1 − a²) (φ_d ∈ [−π/2, π/2]); |a| ≤ s_max < 1, so
+    // cφ_d ≥ cos(tilt_max) > 0; floor it for rounding.
+    let c_phi = (one - a * a).max(T::zero()).sqrt().max(T::lit(1e-6));
     let b = ((ux * c_psi + uy * s_psi) / c_phi).max(-one).min(one);
     TiltDemand {
         roll,
