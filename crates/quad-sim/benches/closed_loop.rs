@@ -1,6 +1,12 @@
-//! Closed-loop speed: plant (RK4) + sensors + guidance + controller, 1 kHz,
-//! 10 s of the Fig. 5 position step with the tuned preset, logging every
-//! step. Reports the time of the whole run; steps per second = 10,000 / time.
+//! Closed-loop speed, 1 kHz, 10 s (10,000 steps):
+//! - `fig5_tuned_10s_1khz`: the whole `Simulation` (plant RK4, sensors,
+//!   wind, guidance, controller, divergence checks, a log row every step) on
+//!   the Fig. 5 position step with the tuned preset;
+//! - `plant_and_controller_10s_1khz`: the bare loop a hand-written C version
+//!   would have: RK4 plant step, Euler angles for the measurement, inner
+//!   update every step, outer update every 5th, no log.
+//!
+//! Steps per second = 10,000 / time (criterion prints it as throughput).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use quad_sim::{Simulation, scenario};
@@ -27,5 +33,44 @@ fn closed_loop(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, closed_loop);
+fn plant_and_controller(c: &mut Criterion) {
+    use nalgebra::Vector3;
+    use quad_model::{Environment, Params, Plant, State};
+    use quad_smc::{Config, Controller, Measurement, PositionReference, Setpoint};
+
+    let params = Params::paper();
+    let mut initial = State::at_rest(Vector3::new(0.0, 0.0, 2.0));
+    initial.rotor_speed = [params.hover_rotor_speed(); 4];
+    let setpoint = Setpoint::Position(PositionReference {
+        position: [2.0, -1.5, 2.0],
+        ..Default::default()
+    });
+    let mut group = c.benchmark_group("closed_loop");
+    group.throughput(criterion::Throughput::Elements(10_000));
+    group.bench_function("plant_and_controller_10s_1khz", |b| {
+        b.iter(|| {
+            let mut plant = Plant::new(params, initial).unwrap();
+            let mut controller = Controller::new(Config::<f64>::tuned()).unwrap();
+            for k in 0..10_000 {
+                let s = plant.state();
+                let e = s.euler();
+                let meas = Measurement {
+                    position: s.position.into(),
+                    velocity: s.velocity.into(),
+                    attitude: [e.roll, e.pitch, e.yaw],
+                    body_rate: s.body_rate.into(),
+                };
+                if k % 5 == 0 {
+                    controller.update_outer(&meas, black_box(&setpoint), 0.005);
+                }
+                let out = controller.update_inner(&meas, 0.001);
+                plant.step(&out.rotor_speed, &Environment::CALM, 0.001);
+            }
+            black_box(plant.state().position)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, closed_loop, plant_and_controller);
 criterion_main!(benches);
