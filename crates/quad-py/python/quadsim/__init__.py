@@ -1,0 +1,53 @@
+"""quadsim: a quadrotor simulator and the paper's sliding-mode controller.
+
+The simulation runs in Rust (the same code as the ``quad`` CLI); this package
+converts scenarios and results::
+
+    import quadsim
+    result = quadsim.run("scenarios/fig5-outer-loop.toml", **{"vehicle.mass": 0.8})
+    result.state          # (N, 12) numpy array: x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r
+    result.metrics        # the metrics of summary.json
+    quadsim.plot.position(result)
+
+Step-wise use: ``quadsim.Plant`` and ``quadsim.Smc``; a Gymnasium-style
+environment: ``quadsim.gym.HoverEnv``; plots: ``quadsim.plot`` (matplotlib).
+"""
+
+from ._quadsim import (
+    CHANNELS,
+    OutputError,
+    Plant,
+    QuadsimError,
+    Result,
+    Scenario,
+    ScenarioError,
+    SimulationError,
+    Smc,
+    __version__,
+    channel_info,
+    run,
+)
+
+__all__ = [
+    "CHANNELS",
+    "OutputError",
+    "Plant",
+    "QuadsimError",
+    "Result",
+    "Scenario",
+    "ScenarioError",
+    "SimulationError",
+    "Smc",
+    "__version__",
+    "channel_info",
+    "run",
+]
+
+
+def __getattr__(name: str) -> object:
+    # The plotting and environment helpers import matplotlib lazily.
+    if name in ("plot", "gym"):
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'quadsim' has no attribute {name!r}")

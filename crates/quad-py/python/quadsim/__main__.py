@@ -1,0 +1,38 @@
+"""``python -m quadsim plot LOG [--out DIR]``: PNGs of a run.csv or run.mcap."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from typing import List, Optional
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m quadsim", description="quadsim helpers")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("plot", help="write the figures of a run (run.csv or run.mcap) as PNGs")
+    p.add_argument("log", help="a run.csv or run.mcap written by `quad run` or Result.to_csv/to_mcap")
+    p.add_argument("--out", help="output folder (default: the log's folder)")
+    p.add_argument("--dpi", type=int, default=100)
+    args = parser.parse_args(argv)
+
+    import matplotlib
+
+    if "MPLBACKEND" not in os.environ:
+        matplotlib.use("Agg")
+    from . import plot
+
+    try:
+        log = plot.load(args.log)
+    except (OSError, ValueError) as e:
+        print(f"error: {args.log}: {e}", file=sys.stderr)
+        return 2
+    out = args.out or os.path.dirname(os.path.abspath(args.log))
+    for path in plot.save_all(log, out, dpi=args.dpi):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

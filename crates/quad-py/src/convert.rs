@@ -1,0 +1,284 @@
+//! Conversions between Python values and TOML or JSON values, and dotted
+//! scenario keys (`vehicle.mass`, `mission[1].altitude`).
+
+use pyo3::IntoPyObjectExt;
+use pyo3::exceptions::{PyKeyError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+/// A Python value as a TOML value: bool, int, float, str, a sequence (list,
+/// tuple, numpy array) or a mapping with str keys (entries whose value is
+/// `None` are left out). `what` names the value in errors.
+pub fn to_toml(value: &Bound<'_, PyAny>, what: &str) -> PyResult<toml::Value> {
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(value.extract()?));
+    }
+    if value.is_instance_of::<PyInt>() {
+        let i: i64 = value.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{what}: the integer {value} does not fit in 64 bits"
+            ))
+        })?;
+        return Ok(toml::Value::Integer(i));
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(value.extract()?));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(value.extract()?));
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        return Ok(toml::Value::Table(dict_to_table(dict, what)?));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items = value
+            .try_iter()?
+            .enumerate()
+            .map(|(i, item)| to_toml(&item?, &format!("{what}[{i}]")))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    // numpy arrays and scalars (np.int64 is not an int): their Python form.
+    if value.hasattr("tolist")? {
+        let plain = value.call_method0("tolist")?;
+        if !plain.is(value) {
+            return to_toml(&plain, what);
+        }
+    }
+    if value.is_none() {
+        return Err(PyTypeError::new_err(format!(
+            "{what}: None has no TOML form; leave the key out instead"
+        )));
+    }
+    let ty = value.get_type().name()?;
+    Err(PyTypeError::new_err(format!(
+        "{what}: a {ty} has no TOML form (use bool, int, float, str, a list or a dict)"
+    )))
+}
+
+/// A Python dict with str keys as a TOML table; `None` values are left out.
+pub fn dict_to_table(dict: &Bound<'_, PyDict>, what: &str) -> PyResult<toml::Table> {
+    let mut table = toml::Table::new();
+    for (k, v) in dict.iter() {
+        let key: String = k.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{what}: keys must be str, got {}",
+                k.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+            ))
+        })?;
+        if v.is_none() {
+            continue;
+        }
+        let path = if what.is_empty() {
+            key.clone()
+        } else {
+            format!("{what}.{key}")
+        };
+        table.insert(key, to_toml(&v, &path)?);
+    }
+    Ok(table)
+}
+
+/// A TOML value as a Python value (tables as dicts, arrays as lists, dates
+/// as their TOML text).
+pub fn from_toml<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::String(s) => s.into_bound_py_any(py)?,
+        toml::Value::Integer(i) => i.into_bound_py_any(py)?,
+        toml::Value::Float(f) => f.into_bound_py_any(py)?,
+        toml::Value::Boolean(b) => b.into_bound_py_any(py)?,
+        toml::Value::Datetime(d) => d.to_string().into_bound_py_any(py)?,
+        toml::Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(from_toml(py, item)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(table) => table_to_dict(py, table)?.into_any(),
+    })
+}
+
+/// A TOML table as a Python dict.
+pub fn table_to_dict<'py>(py: Python<'py>, table: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (k, v) in table {
+        dict.set_item(k, from_toml(py, v)?)?;
+    }
+    Ok(dict)
+}
+
+/// A JSON value as a Python value (`null` as `None`).
+pub fn from_json<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value as J;
+    Ok(match value {
+        J::Null => py.None().into_bound(py),
+        J::Bool(b) => b.into_bound_py_any(py)?,
+        J::Number(n) => match (n.as_i64(), n.as_u64()) {
+            (Some(i), _) => i.into_bound_py_any(py)?,
+            (None, Some(u)) => u.into_bound_py_any(py)?,
+            _ => n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py)?,
+        },
+        J::String(s) => s.into_bound_py_any(py)?,
+        J::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(from_json(py, item)?)?;
+            }
+            list.into_any()
+        }
+        J::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, v) in map {
+                dict.set_item(k, from_json(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// `KEY=VALUE` override strings (the CLI's `--set`) from Python: a dict
+/// `{key: value}`, or a list of `"KEY=VALUE"` strings, then the keyword
+/// arguments (where `__` stands for `.`: `sim__duration=5`).
+pub fn overrides(
+    positional: Option<&Bound<'_, PyAny>>,
+    keywords: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Vec<String>> {
+    let mut out = Vec::new();
+    if let Some(p) = positional.filter(|p| !p.is_none()) {
+        if let Ok(dict) = p.cast::<PyDict>() {
+            for (k, v) in dict.iter() {
+                out.push(assignment(&k.extract::<String>()?, &v)?);
+            }
+        } else if p.is_instance_of::<PyString>() {
+            return Err(PyTypeError::new_err(
+                "overrides: expected a dict {\"vehicle.mass\": 0.8} or a list of \"KEY=VALUE\" strings, got a str",
+            ));
+        } else {
+            for item in p.try_iter()? {
+                out.push(item?.extract::<String>().map_err(|_| {
+                    PyTypeError::new_err(
+                        "overrides: a list of overrides must hold \"KEY=VALUE\" strings",
+                    )
+                })?);
+            }
+        }
+    }
+    if let Some(kw) = keywords {
+        for (k, v) in kw.iter() {
+            let key = k.extract::<String>()?.replace("__", ".");
+            out.push(assignment(&key, &v)?);
+        }
+    }
+    Ok(out)
+}
+
+/// `key=<TOML literal of value>`.
+pub fn assignment(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
+    let value = to_toml(value, key)?;
+    Ok(format!("{key}={value}"))
+}
+
+/// One part of a dotted key: a name and an optional array index.
+struct Part<'a> {
+    name: &'a str,
+    index: Option<usize>,
+}
+
+fn split_key(key: &str) -> PyResult<Vec<Part<'_>>> {
+    key.split('.')
+        .map(|part| {
+            let part = part.trim();
+            let bad = || {
+                PyKeyError::new_err(format!(
+                    "`{key}`: expected a dotted key such as vehicle.mass or mission[1].altitude"
+                ))
+            };
+            match part.split_once('[') {
+                None if part.is_empty() => Err(bad()),
+                None => Ok(Part {
+                    name: part,
+                    index: None,
+                }),
+                Some((name, rest)) => {
+                    let index = rest
+                        .strip_suffix(']')
+                        .and_then(|i| i.parse().ok())
+                        .ok_or_else(bad)?;
+                    Ok(Part {
+                        name,
+                        index: Some(index),
+                    })
+                }
+            }
+        })
+        .collect()
+}
+
+/// The value at dotted `key` in `root`, or `None` when it is not there.
+pub fn lookup<'a>(root: &'a toml::Value, key: &str) -> PyResult<Option<&'a toml::Value>> {
+    let mut node = root;
+    for part in split_key(key)? {
+        let Some(next) = node.get(part.name) else {
+            return Ok(None);
+        };
+        node = match part.index {
+            None => next,
+            Some(i) => match next.get(i) {
+                Some(item) => item,
+                None => return Ok(None),
+            },
+        };
+    }
+    Ok(Some(node))
+}
+
+/// A sequence of exactly `N` floats (list, tuple, numpy array).
+pub fn floats<const N: usize>(value: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; N]> {
+    let plain = if value.hasattr("tolist")? {
+        value.call_method0("tolist")?
+    } else {
+        value.clone()
+    };
+    let v: Vec<f64> = plain
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{what}: expected a sequence of {N} numbers")))?;
+    v.try_into().map_err(|v: Vec<f64>| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "{what}: expected {N} numbers, got {}",
+            v.len()
+        ))
+    })
+}
+
+/// A scenario built from Python dicts for some of its tables (`vehicle`,
+/// `initial`, `noise`, `controller`), everything else at its default,
+/// validated. Errors name the keys as a scenario file would
+/// (`vehicle.mass`).
+pub fn partial_plan(
+    origin: &str,
+    tables: &[(&str, Option<&Bound<'_, PyAny>>)],
+) -> PyResult<quad_sim::Plan> {
+    let mut root = toml::Table::new();
+    root.insert("name".into(), toml::Value::String("python".into()));
+    for (name, value) in tables {
+        if let Some(v) = value.filter(|v| !v.is_none()) {
+            let dict = v.cast::<PyDict>().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "{name}: expected a dict of `[{name}]` keys of a scenario file"
+                ))
+            })?;
+            root.insert(
+                (*name).into(),
+                toml::Value::Table(dict_to_table(dict, name)?),
+            );
+        }
+    }
+    let text =
+        toml::to_string(&root).map_err(|e| crate::errors::scenario(format!("{origin}: {e}")))?;
+    let scenario = quad_sim::scenario::parse(&text, origin, &[])
+        .map_err(|e| crate::errors::from_scenario(&e))?;
+    scenario
+        .plan(origin)
+        .map_err(|e| crate::errors::from_scenario(&e))
+}

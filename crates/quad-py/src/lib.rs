@@ -1,0 +1,50 @@
+//! Python bindings of quadsim: the `quadsim._quadsim` extension module.
+//!
+//! A thin layer over the Rust crates: it converts Python values to the
+//! scenario's TOML and to the plant's and controller's types, calls
+//! quad-sim, quad-model and quad-smc, and converts their results to numpy
+//! arrays and Python objects. There is no physics or control logic here.
+//! The Python package (`python/quadsim`) re-exports this module and adds the
+//! pure-Python plotting and environment helpers.
+
+mod convert;
+mod errors;
+mod plant;
+mod result;
+mod scenario;
+mod smc;
+
+use pyo3::prelude::*;
+
+/// The native module, `quadsim._quadsim`.
+#[pymodule]
+fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "CHANNELS",
+        quad_sim::channels::CHANNELS
+            .iter()
+            .map(|c| c.name)
+            .collect::<Vec<_>>(),
+    )?;
+    errors::register(m)?;
+    m.add_class::<scenario::Scenario>()?;
+    m.add_class::<result::RunResult>()?;
+    m.add_class::<plant::Plant>()?;
+    m.add_class::<smc::Smc>()?;
+    m.add_function(wrap_pyfunction!(result::run, m)?)?;
+    m.add_function(wrap_pyfunction!(result::restore_result, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::restore_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(channel_info, m)?)?;
+    Ok(())
+}
+
+/// `channel_info() -> list[tuple[str, str, str]]`: every logged channel as
+/// `(name, unit, meaning)`, in column order.
+#[pyfunction]
+fn channel_info() -> Vec<(&'static str, &'static str, &'static str)> {
+    quad_sim::channels::CHANNELS
+        .iter()
+        .map(|c| (c.name, c.unit, c.doc))
+        .collect()
+}

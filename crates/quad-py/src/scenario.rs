@@ -1,0 +1,307 @@
+//! `quadsim.Scenario`: a parsed scenario file, editable by dotted key.
+
+use std::path::PathBuf;
+
+use pyo3::exceptions::PyKeyError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString, PyTuple};
+use quad_sim::scenario::{self as sc, Plan};
+
+use crate::convert;
+use crate::errors;
+
+/// A scenario: the typed content of a scenario file (`[sim]`, `[vehicle]`,
+/// `[[mission]]`, ...), with the name of where it came from for errors.
+///
+/// Build it with `Scenario.load(path)`, `Scenario.from_toml(text)`,
+/// `Scenario.from_dict(d)` or `Scenario(source)`; edit it by dotted key
+/// (`sc["vehicle.mass"] = 0.8`, `sc["mission[1].altitude"] = 2`), each edit
+/// checked against the schema at once.
+#[pyclass(module = "quadsim", from_py_object)]
+#[derive(Clone)]
+pub struct Scenario {
+    /// The parsed scenario.
+    pub inner: sc::Scenario,
+    /// Where it came from (a path, `<string>`, `<dict>`), for error messages.
+    pub origin: String,
+}
+
+/// Where a scenario argument comes from.
+enum Source {
+    Path(PathBuf),
+    Text(String, &'static str),
+    Typed(Box<Scenario>),
+}
+
+fn source(obj: &Bound<'_, PyAny>) -> PyResult<Source> {
+    if let Ok(s) = obj.cast::<Scenario>() {
+        return Ok(Source::Typed(Box::new(s.borrow().clone())));
+    }
+    if let Ok(dict) = obj.cast::<PyDict>() {
+        let table = convert::dict_to_table(dict, "")?;
+        let text = toml::to_string(&table).map_err(|e| errors::scenario(format!("<dict>: {e}")))?;
+        return Ok(Source::Text(text, "<dict>"));
+    }
+    if obj.is_instance_of::<PyString>() {
+        let s: String = obj.extract()?;
+        // A path has no newline and no `=`; TOML text of a scenario has both
+        // or at least the `name = ...` assignment.
+        return Ok(if s.contains('\n') || s.contains('=') {
+            Source::Text(s, "<string>")
+        } else {
+            Source::Path(PathBuf::from(s))
+        });
+    }
+    if obj.hasattr("__fspath__")? {
+        let os = obj.py().import("os")?;
+        let path: PathBuf = os.call_method1("fspath", (obj,))?.extract()?;
+        return Ok(Source::Path(path));
+    }
+    let ty = obj.get_type().name()?;
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "scenario: expected a path, TOML text, a dict or a quadsim.Scenario, got {ty}"
+    )))
+}
+
+/// Parses any scenario argument with `overrides` (`KEY=VALUE`) applied.
+pub fn resolve(obj: &Bound<'_, PyAny>, overrides: &[String]) -> PyResult<Scenario> {
+    let py = obj.py();
+    match source(obj)? {
+        Source::Typed(s) if overrides.is_empty() => Ok(*s),
+        Source::Typed(s) => {
+            let text = s.toml_text()?;
+            let origin = s.origin.clone();
+            let inner = py
+                .detach(|| sc::parse(&text, &origin, overrides))
+                .map_err(|e| errors::from_scenario(&e))?;
+            Ok(Scenario { inner, origin })
+        }
+        Source::Text(text, origin) => {
+            let inner = py
+                .detach(|| sc::parse(&text, origin, overrides))
+                .map_err(|e| errors::from_scenario(&e))?;
+            Ok(Scenario {
+                inner,
+                origin: origin.to_string(),
+            })
+        }
+        Source::Path(path) => {
+            let inner = py
+                .detach(|| sc::load(&path, overrides))
+                .map_err(|e| errors::from_scenario(&e))?;
+            Ok(Scenario {
+                inner,
+                origin: path.display().to_string(),
+            })
+        }
+    }
+}
+
+impl Scenario {
+    /// The scenario as TOML text.
+    pub fn toml_text(&self) -> PyResult<String> {
+        toml::to_string(&self.inner).map_err(|e| {
+            errors::scenario(format!(
+                "{}: cannot write the scenario as TOML: {e}",
+                self.origin
+            ))
+        })
+    }
+
+    /// The scenario as a TOML value (every key, defaults included).
+    fn toml_value(&self) -> PyResult<toml::Value> {
+        toml::Value::try_from(&self.inner).map_err(|e| {
+            errors::scenario(format!(
+                "{}: cannot write the scenario as TOML: {e}",
+                self.origin
+            ))
+        })
+    }
+
+    /// Validates the scenario into a [`Plan`].
+    pub fn plan(&self) -> PyResult<Plan> {
+        self.inner
+            .plan(&self.origin)
+            .map_err(|e| errors::from_scenario(&e))
+    }
+}
+
+#[pymethods]
+impl Scenario {
+    /// `Scenario(source, overrides=None, **overrides)`: a path, TOML text, a
+    /// dict or another Scenario, with overrides applied.
+    #[new]
+    #[pyo3(signature = (source, overrides = None, **kwargs))]
+    fn new(
+        source: &Bound<'_, PyAny>,
+        overrides: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        resolve(source, &convert::overrides(overrides, kwargs)?)
+    }
+
+    /// Reads and parses the scenario file at `path`.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        let inner = sc::load(&path, &[]).map_err(|e| errors::from_scenario(&e))?;
+        Ok(Self {
+            inner,
+            origin: path.display().to_string(),
+        })
+    }
+
+    /// Parses scenario TOML text; `origin` names it in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, origin = "<string>"))]
+    fn from_toml(text: &str, origin: &str) -> PyResult<Self> {
+        let inner = sc::parse(text, origin, &[]).map_err(|e| errors::from_scenario(&e))?;
+        Ok(Self {
+            inner,
+            origin: origin.to_string(),
+        })
+    }
+
+    /// A scenario from a dict with the file's structure
+    /// (`{"name": "x", "sim": {"duration": 5.0}, "mission": [{...}]}`).
+    #[staticmethod]
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        resolve(d.as_any(), &[])
+    }
+
+    /// The scenario's name (its output folder).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    #[setter]
+    fn set_name(&mut self, name: String) {
+        self.inner.name = name;
+    }
+
+    /// Where the scenario came from: a path, `<string>` or `<dict>`.
+    #[getter]
+    fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// Checks every value and builds the run without running it (what
+    /// `quad check` does). Raises ScenarioError or SimulationError.
+    fn validate(&self, py: Python<'_>) -> PyResult<()> {
+        let plan = self.plan()?;
+        py.detach(|| quad_sim::Simulation::new(plan.setup).map(drop))
+            .map_err(|e| errors::from_setup(&self.origin, &e))
+    }
+
+    /// The scenario as TOML text (every key, defaults included).
+    fn to_toml(&self) -> PyResult<String> {
+        self.toml_text()
+    }
+
+    /// The scenario as a dict (every key, defaults included).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::from_toml(py, &self.toml_value()?)
+    }
+
+    /// A copy with `overrides` applied.
+    #[pyo3(signature = (overrides = None, **kwargs))]
+    fn replace(
+        &self,
+        overrides: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let overrides = convert::overrides(overrides, kwargs)?;
+        let text = self.toml_text()?;
+        let inner =
+            sc::parse(&text, &self.origin, &overrides).map_err(|e| errors::from_scenario(&e))?;
+        Ok(Self {
+            inner,
+            origin: self.origin.clone(),
+        })
+    }
+
+    /// The value at dotted `key` (`"sim.duration"`, `"mission[0].type"`);
+    /// KeyError when the key is not set (an optional key left to its preset).
+    fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        let root = self.toml_value()?;
+        match convert::lookup(&root, key)? {
+            Some(v) => convert::from_toml(py, v),
+            None => Err(PyKeyError::new_err(format!(
+                "`{key}` is not set in the scenario (an optional key takes its preset's value)"
+            ))),
+        }
+    }
+
+    /// The value at dotted `key`, or `default` when it is not set.
+    #[pyo3(signature = (key, default = None))]
+    fn get<'py>(
+        &self,
+        py: Python<'py>,
+        key: &str,
+        default: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let root = self.toml_value()?;
+        match convert::lookup(&root, key)? {
+            Some(v) => convert::from_toml(py, v),
+            None => Ok(default.unwrap_or_else(|| py.None().into_bound(py))),
+        }
+    }
+
+    fn __contains__(&self, key: &str) -> PyResult<bool> {
+        Ok(convert::lookup(&self.toml_value()?, key)?.is_some())
+    }
+
+    /// Sets dotted `key` to `value`, as `--set key=value` does; raises
+    /// ScenarioError for an unknown key (with the nearest valid one) or a
+    /// value of the wrong type. The scenario is unchanged on error.
+    fn __setitem__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let assignment = convert::assignment(key, value)?;
+        let text = self.toml_text()?;
+        self.inner =
+            sc::parse(&text, &self.origin, &[assignment]).map_err(|e| errors::from_scenario(&e))?;
+        Ok(())
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Scenario>()
+            .is_ok_and(|o| o.borrow().inner == self.inner)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scenario(name={:?}, origin={:?})",
+            self.inner.name, self.origin
+        )
+    }
+
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.clone()
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let restore = py
+            .import("quadsim._quadsim")?
+            .getattr("_restore_scenario")?;
+        let args = PyTuple::new(py, [self.toml_text()?, self.origin.clone()])?;
+        Ok((restore, args))
+    }
+}
+
+/// Rebuilds a pickled [`Scenario`] from its TOML text and origin.
+#[pyfunction]
+#[pyo3(name = "_restore_scenario")]
+pub fn restore_scenario(text: &str, origin: &str) -> PyResult<Scenario> {
+    let inner = sc::parse(text, origin, &[]).map_err(|e| errors::from_scenario(&e))?;
+    Ok(Scenario {
+        inner,
+        origin: origin.to_string(),
+    })
+}

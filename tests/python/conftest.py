@@ -1,0 +1,42 @@
+"""Shared fixtures of the Python binding tests (run with pytest from the
+repository root, with quadsim installed: `pip install ./crates/quad-py`)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+from typing import Dict, List
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
+
+
+@pytest.fixture(scope="session")
+def quad_cli() -> Path:
+    """The `quad` binary (target/debug or target/release), built by
+    `cargo build -p quad-cli`; the CLI comparisons skip without it."""
+    env = os.environ.get("QUAD_CLI")
+    candidates = [Path(env)] if env else [ROOT / "target" / "debug" / "quad", ROOT / "target" / "release" / "quad"]
+    for c in candidates:
+        if c.is_file() and os.access(c, os.X_OK):
+            return c
+    pytest.skip("the quad CLI is not built: run `cargo build -p quad-cli` (or set QUAD_CLI)")
+
+
+def run_cli(quad: Path, scenario: Path, out: Path, extra: List[str] = ()) -> subprocess.CompletedProcess:
+    cmd = [str(quad), "run", str(scenario), "--out", str(out), "--format", "csv,summary", "--quiet", *extra]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode in (0, 1), f"{cmd} exited {proc.returncode}: {proc.stderr}"
+    return proc
+
+
+def read_csv(path: Path) -> Dict[str, List[float]]:
+    """Reads a quadsim CSV with Python's float(): the writer prints the
+    shortest decimal that parses back to the same f64, so this is exact."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [[float(v) for v in line.split(",")] for line in f if line.strip()]
+    return {"header": header, "rows": rows}  # type: ignore[dict-item]

@@ -1,0 +1,96 @@
+"""Errors: one hierarchy, the CLI's messages."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import quadsim
+from conftest import ROOT
+
+FIG5 = ROOT / "scenarios" / "fig5-outer-loop.toml"
+
+
+def test_hierarchy():
+    assert issubclass(quadsim.ScenarioError, quadsim.QuadsimError)
+    assert issubclass(quadsim.ScenarioError, ValueError)
+    assert issubclass(quadsim.SimulationError, RuntimeError)
+    assert issubclass(quadsim.SimulationError, quadsim.QuadsimError)
+    assert issubclass(quadsim.OutputError, OSError)
+    assert issubclass(quadsim.OutputError, quadsim.QuadsimError)
+    assert issubclass(quadsim.QuadsimError, Exception)
+    assert quadsim.ScenarioError.__module__ == "quadsim"
+
+
+def test_bad_toml_has_line_and_column():
+    with pytest.raises(quadsim.ScenarioError) as e:
+        quadsim.run('name = "x"\n[sim]\nduration = 1.0.0\n')
+    assert str(e.value).startswith("<string>:3:")
+
+
+def test_unknown_key_suggests_the_nearest():
+    with pytest.raises(quadsim.ScenarioError, match=r"unknown key `vehicle.masss`") as e:
+        quadsim.run({"name": "x", "vehicle": {"masss": 0.7}})
+    assert "did you mean `vehicle.mass`?" in str(e.value)
+
+
+def test_unknown_key_in_a_file_names_file_line_and_column(tmp_path: Path):
+    p = tmp_path / "bad.toml"
+    p.write_text('name = "x"\n[vehicle]\nmasss = 0.7\n')
+    with pytest.raises(quadsim.ScenarioError) as e:
+        quadsim.Scenario.load(p)
+    assert str(e.value).startswith(f"{p}:3:1: unknown key `vehicle.masss`")
+
+
+def test_invalid_value():
+    with pytest.raises(quadsim.ScenarioError, match=r"vehicle\.mass"):
+        quadsim.run(FIG5, **{"vehicle.mass": -1.0})
+
+
+def test_wrong_type():
+    with pytest.raises(quadsim.ScenarioError, match=r"sim\.duration"):
+        quadsim.run(FIG5, **{"sim.duration": "long"})
+
+
+def test_bad_overrides():
+    with pytest.raises(quadsim.ScenarioError, match="expected KEY=VALUE"):
+        quadsim.run(FIG5, overrides=["vehicle.mass"])
+    with pytest.raises(quadsim.ScenarioError, match=r"mission\[9\]"):
+        quadsim.run(FIG5, **{"mission[9].duration": 1.0})
+    with pytest.raises(quadsim.ScenarioError, match="unknown key `vehicle.mas`"):
+        quadsim.run(FIG5, **{"vehicle.mas": 1.0})
+    with pytest.raises(TypeError, match="no TOML form"):
+        quadsim.run(FIG5, **{"vehicle.mass": object()})
+
+
+def test_missing_file():
+    with pytest.raises(quadsim.ScenarioError, match="cannot read the scenario") as e:
+        quadsim.run("no/such/scenario.toml")
+    assert isinstance(e.value, ValueError)
+
+
+def test_scenario_edits_are_checked_at_once():
+    sc = quadsim.Scenario.load(FIG5)
+    with pytest.raises(quadsim.ScenarioError, match="did you mean `sim.duration`"):
+        sc["sim.duraton"] = 3.0
+    assert sc["sim.duration"] == 10.0  # unchanged on error
+    sc["vehicle.mass"] = -1.0  # well-formed: only validate() sees it is invalid
+    with pytest.raises(quadsim.ScenarioError, match=r"vehicle\.mass"):
+        sc.validate()
+
+
+def test_output_error(tmp_path: Path):
+    r = quadsim.run(FIG5, **{"sim.duration": 0.1})
+    with pytest.raises(quadsim.OutputError, match="cannot write") as e:
+        r.to_csv(tmp_path / "missing" / "dir" / "run.csv")
+    assert isinstance(e.value, OSError)
+
+
+def test_bad_plant_and_controller_configs():
+    with pytest.raises(quadsim.ScenarioError, match=r"vehicle\.masss"):
+        quadsim.Plant(params={"masss": 1.0})
+    with pytest.raises(quadsim.ScenarioError):
+        quadsim.Smc("fastest")
+    with pytest.raises(ValueError, match="12 numbers"):
+        quadsim.Smc().update([0.0] * 11, (0, 0, 1), 0.001)
