@@ -5,12 +5,11 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use quad_sim::channels;
-use quad_sim::metrics::{self, Metrics, MetricsConfig, MetricsError};
-use quad_sim::output::summary::{self, Summary, TerminationRecord};
+use quad_sim::Log;
+use quad_sim::evaluation;
+use quad_sim::output::summary::{self, Summary};
 use quad_sim::output::{OutputError, csv, mcap};
 use quad_sim::scenario::OutputPlan;
-use quad_sim::{Log, Termination};
 
 use crate::Verdict;
 use crate::check::{self, Loaded};
@@ -18,11 +17,6 @@ use crate::cli::{Format, RunArgs};
 use crate::error::CliError;
 use crate::progress::Progress;
 use crate::report::Report;
-
-/// Bits of the `status` channel that count as saturation in the metrics:
-/// `thrust_saturated` (bit 0) and `rotor_saturated` (bit 1), in the order of
-/// quad-sim's `runner::status_bits`.
-const SATURATED_MASK: u32 = 0b11;
 
 /// File names inside the output folder.
 const CSV: &str = "run.csv";
@@ -66,14 +60,14 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     progress.finish();
     timings.lap("simulate");
 
-    let (metrics, window_note) = compute_metrics(&outcome.log, output.metrics_from)?;
+    let (metrics, window_note) = evaluation::compute_metrics(&outcome.log, output.metrics_from)?;
     let failures = plan.pass.evaluate(&outcome.log, &outcome.termination);
     timings.lap("metrics and pass criteria");
     let written = files.write(&outcome.log, &mut timings, || {
         Summary::new(
             plan.setup.name.clone(),
             plan.setup.seed,
-            summary_termination(&outcome),
+            evaluation::termination_record(&outcome),
             metrics.clone(),
         )
         .with_failures(&failures)
@@ -227,43 +221,6 @@ impl Files {
             .cloned()
             .collect())
     }
-}
-
-/// Metrics from `from` s on; when that window holds fewer than two rows (a
-/// run that diverged early), over the whole log, with a note saying so.
-fn compute_metrics(log: &Log, from: f64) -> Result<(Metrics, Option<String>), MetricsError> {
-    let config = MetricsConfig {
-        t_from: Some(from),
-        saturated_mask: SATURATED_MASK,
-        ..MetricsConfig::default()
-    };
-    match metrics::compute(log, &config) {
-        Ok(m) => Ok((m, None)),
-        Err(e) if from > 0.0 => {
-            let whole = MetricsConfig {
-                t_from: None,
-                ..config
-            };
-            let m = metrics::compute(log, &whole).map_err(|_| e)?;
-            let note = format!(
-                "the log ends at t = {:.3} s, before output.metrics_from = {from} s; metrics cover the whole run",
-                m.t_end
-            );
-            Ok((m, Some(note)))
-        }
-        Err(e) => Err(e),
-    }
-}
-
-/// The termination as summary.json records it, with the time the run ended.
-fn summary_termination(outcome: &quad_sim::Outcome) -> TerminationRecord {
-    let time = match outcome.termination {
-        Termination::Diverged { time, .. } => time,
-        Termination::Completed | Termination::Landed => {
-            outcome.log.rows().last().map_or(0.0, |r| r[channels::T])
-        }
-    };
-    TerminationRecord::new(&outcome.termination, time)
 }
 
 /// Prints to stdout; a closed pipe (`quad run ... | head`) is not an error.

@@ -56,12 +56,15 @@ impl Evaluation {
     /// The summary of the run (`summary.json`), when it has metrics.
     pub fn summary(&self, plan: &Plan) -> Option<Summary> {
         let metrics = self.metrics.as_ref().ok()?.clone();
-        Some(Summary::new(
-            plan.setup.name.clone(),
-            plan.setup.seed,
-            self.termination.clone(),
-            metrics,
-        ))
+        Some(
+            Summary::new(
+                plan.setup.name.clone(),
+                plan.setup.seed,
+                self.termination.clone(),
+                metrics,
+            )
+            .with_failures(&self.failures),
+        )
     }
 }
 
