@@ -179,58 +179,14 @@ pub fn assignment(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
     Ok(format!("{key}={value}"))
 }
 
-/// One part of a dotted key: a name and an optional array index.
-struct Part<'a> {
-    name: &'a str,
-    index: Option<usize>,
-}
-
-fn split_key(key: &str) -> PyResult<Vec<Part<'_>>> {
-    key.split('.')
-        .map(|part| {
-            let part = part.trim();
-            let bad = || {
-                PyKeyError::new_err(format!(
-                    "`{key}`: expected a dotted key such as vehicle.mass or mission[1].altitude"
-                ))
-            };
-            match part.split_once('[') {
-                None if part.is_empty() => Err(bad()),
-                None => Ok(Part {
-                    name: part,
-                    index: None,
-                }),
-                Some((name, rest)) => {
-                    let index = rest
-                        .strip_suffix(']')
-                        .and_then(|i| i.parse().ok())
-                        .ok_or_else(bad)?;
-                    Ok(Part {
-                        name,
-                        index: Some(index),
-                    })
-                }
-            }
-        })
-        .collect()
-}
-
-/// The value at dotted `key` in `root`, or `None` when it is not there.
+/// The value at dotted `key` in `root`, or `None` when it is not there
+/// (quad-sim's `--set` key syntax; a malformed key is a `KeyError`).
 pub fn lookup<'a>(root: &'a toml::Value, key: &str) -> PyResult<Option<&'a toml::Value>> {
-    let mut node = root;
-    for part in split_key(key)? {
-        let Some(next) = node.get(part.name) else {
-            return Ok(None);
-        };
-        node = match part.index {
-            None => next,
-            Some(i) => match next.get(i) {
-                Some(item) => item,
-                None => return Ok(None),
-            },
-        };
-    }
-    Ok(Some(node))
+    quad_sim::scenario::lookup(root, key).map_err(|e| {
+        PyKeyError::new_err(format!(
+            "{e} (expected a dotted key such as vehicle.mass or mission[1].altitude)"
+        ))
+    })
 }
 
 /// A sequence of exactly `N` floats (list, tuple, numpy array).

@@ -10,7 +10,7 @@ use std::path::Path;
 
 pub use build::{OutputPlan, Plan};
 pub use error::{Location, ScenarioError};
-pub use parse::{parse, parse_document};
+pub use parse::{lookup, parse, parse_document};
 pub use schema::Scenario;
 
 /// Reads and parses the scenario file at `path`, applying `overrides`

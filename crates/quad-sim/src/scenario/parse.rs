@@ -185,6 +185,26 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), ScenarioErro
     Ok(())
 }
 
+/// The value at the dotted `key` (`vehicle.mass`, `mission[1].altitude`, the
+/// syntax of `--set`) in `root`; `Ok(None)` when it is not there, `Err` with
+/// a message when the key is malformed.
+pub fn lookup<'a>(root: &'a toml::Value, key: &str) -> Result<Option<&'a toml::Value>, String> {
+    let mut node = root;
+    for part in split_key(key)? {
+        let Some(next) = node.get(part.name) else {
+            return Ok(None);
+        };
+        node = match part.index {
+            None => next,
+            Some(i) => match next.get(i) {
+                Some(item) => item,
+                None => return Ok(None),
+            },
+        };
+    }
+    Ok(Some(node))
+}
+
 fn parse_value(text: &str) -> toml::Value {
     let doc = format!("v = {text}");
     match toml::from_str::<toml::Table>(&doc) {
@@ -289,6 +309,28 @@ mod tests {
             matches!(&e, ScenarioError::UnknownKey { key, .. } if key == "vehicle.mas"),
             "{e:?}"
         );
+    }
+
+    #[test]
+    fn lookup_follows_dotted_and_indexed_keys() {
+        let root: toml::Value = toml::from_str(
+            "[vehicle]\nmass = 0.7\n[[mission]]\ntype = \"hover\"\nduration = 2.0\n",
+        )
+        .unwrap();
+        assert_eq!(
+            lookup(&root, "vehicle.mass")
+                .unwrap()
+                .and_then(toml::Value::as_float),
+            Some(0.7)
+        );
+        assert_eq!(
+            lookup(&root, "mission[0].duration")
+                .unwrap()
+                .and_then(toml::Value::as_float),
+            Some(2.0)
+        );
+        assert_eq!(lookup(&root, "mission[3].duration").unwrap(), None);
+        assert!(lookup(&root, "mission[x]").is_err());
     }
 
     #[test]
