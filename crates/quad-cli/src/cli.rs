@@ -46,6 +46,26 @@ Examples:
 Prints one line on success, e.g.
   OK full-mission: 60 s, plant 1000 Hz, inner 1000 Hz, outer 200 Hz, 6 mission segments";
 
+const SWEEP_EXAMPLES: &str = "\
+Examples:
+  quad sweep scenarios/sweeps/robustness.toml
+  quad sweep robustness.toml --runs 1000 --threads 2 --out results/
+  quad sweep robustness.toml --set sim.duration=5
+  quad sweep robustness.toml --set pass.max_position_error=3 \\
+      --boundary 'wind.mean[0]' --from 0 --to 20 --tolerance 0.1
+
+Output files (in --out DIR, by default out/<sweep name>/):
+  runs.csv       one row per run: index, seed, parameter values, termination,
+                 passed (0/1), metrics (RMSE, max errors, tilt, settling, chattering)
+  sweep.json     success rate, p5/p50/p95/max of every metric, the worst runs
+                 with the --set overrides that replay each one with `quad run`
+  boundary.json  with a boundary search: every probe and the final bracket
+
+A run passes when it does not diverge and meets the base scenario's [pass]
+criteria (add some with --set pass.max_position_error=...). Same --seed gives
+the same rows whatever --threads. Failed runs are data: the exit code is 0
+once the sweep has run.";
+
 const INIT_EXAMPLES: &str = "\
 Examples:
   quad init                 writes scenario.toml
@@ -86,6 +106,9 @@ pub enum Command {
     /// Write a commented starter scenario
     #[command(after_help = format!("{INIT_EXAMPLES}\n\n{EXIT_CODES}"))]
     Init(InitArgs),
+    /// Run a Monte Carlo sweep (or a failure-boundary search) over a scenario
+    #[command(after_help = format!("{SWEEP_EXAMPLES}\n\n{EXIT_CODES}"))]
+    Sweep(SweepArgs),
 }
 
 /// `--set KEY=VALUE`, repeatable.
@@ -132,6 +155,49 @@ pub struct CheckArgs {
     /// Overrides.
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// Arguments of `quad sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep file ([sweep] table naming the base scenario)
+    #[arg(value_name = "SWEEP.toml")]
+    pub sweep: PathBuf,
+    /// Folder of the output files [default: out/<sweep name>/]
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: one per core]
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Replace sweep.runs (random samples per grid point)
+    #[arg(long, value_name = "N")]
+    pub runs: Option<usize>,
+    /// Replace sweep.seed (the master seed)
+    #[arg(long, value_name = "SEED")]
+    pub seed: Option<u64>,
+    /// Overrides applied to every run, after the sweep's own.
+    #[command(flatten)]
+    pub overrides: Overrides,
+    /// Search the failure boundary of this scenario key instead of the
+    /// Monte Carlo runs (needs --from and --to)
+    #[arg(long, value_name = "KEY")]
+    pub boundary: Option<String>,
+    /// Boundary search: a value that passes
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub from: Option<f64>,
+    /// Boundary search: a value that fails
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
+    pub to: Option<f64>,
+    /// Boundary search: width of the final bracket [default: |B - A| / 1000]
+    #[arg(long, value_name = "T")]
+    pub tolerance: Option<f64>,
+    /// Boundary search: repeat it with this KEY=VALUE override (repeatable),
+    /// e.g. 'controller.switching.attitude={kind="sat"}'
+    #[arg(long, value_name = "KEY=VALUE")]
+    pub option: Vec<String>,
+    /// No progress bar and no report on stdout
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Arguments of `quad init`.

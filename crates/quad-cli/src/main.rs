@@ -13,6 +13,7 @@ mod init;
 mod progress;
 mod report;
 mod run;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -47,5 +48,6 @@ fn dispatch(cli: Cli) -> anyhow::Result<Verdict> {
         Command::Run(args) => run::run(&args)?,
         Command::Check(args) => check::check(&args)?,
         Command::Init(args) => init::init(&args)?,
+        Command::Sweep(args) => sweep::sweep(&args)?,
     })
 }

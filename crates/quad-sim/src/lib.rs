@@ -11,6 +11,7 @@ pub mod pass;
 pub mod runner;
 pub mod scenario;
 pub mod setup;
+pub mod sweep;
 pub mod termination;
 
 pub use log::{Log, Row};

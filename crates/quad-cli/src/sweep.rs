@@ -1,0 +1,234 @@
+//! `quad sweep`: Monte Carlo runs of a base scenario in parallel, then
+//! `runs.csv` and `sweep.json`; or, with a boundary, a bisection for the
+//! parameter value at which the pass criteria start to fail
+//! (`boundary.json`).
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Context as _;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use quad_sim::sweep::boundary::{BoundaryResult, Status};
+use quad_sim::sweep::output::{self, SweepSummary};
+use quad_sim::sweep::schema::BoundarySpec;
+use quad_sim::sweep::{Adjustments, Sweep};
+
+use crate::Verdict;
+use crate::cli::SweepArgs;
+
+/// File names inside the output folder.
+const RUNS: &str = "runs.csv";
+const SUMMARY: &str = "sweep.json";
+const BOUNDARY: &str = "boundary.json";
+
+/// `quad sweep`. Failed runs are data: the verdict is always success once
+/// the sweep has run.
+///
+/// # Errors
+///
+/// A bad sweep file, base scenario or argument, or an output that cannot be
+/// written (exit code 2).
+pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
+    let boundary = match (&args.boundary, args.from, args.to) {
+        (Some(key), Some(from), Some(to)) => Some(BoundarySpec {
+            key: key.clone(),
+            from,
+            to,
+            tolerance: args.tolerance,
+            options: args.option.clone(),
+        }),
+        (None, None, None) => None,
+        _ => anyhow::bail!("--boundary KEY needs --from A and --to B (and the other way round)"),
+    };
+    if args.threads == Some(0) {
+        anyhow::bail!("--threads must be at least 1");
+    }
+    let only_boundary = boundary.is_some();
+    let adjust = Adjustments {
+        runs: args.runs,
+        seed: args.seed,
+        overrides: args.overrides.set.clone(),
+        boundary,
+    };
+    let sweep = Sweep::load(&args.sweep, &adjust)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&sweep.name));
+    std::fs::create_dir_all(&dir).with_context(|| {
+        format!(
+            "cannot create the output folder `{}`\nhelp: choose a writable folder with --out DIR",
+            dir.display()
+        )
+    })?;
+    let base = replay_base(&sweep.scenario);
+    let mut text = String::new();
+    if !only_boundary && sweep.runs() > 0 {
+        text += &monte_carlo(&sweep, args, &dir, &base)?;
+    }
+    if let Some(b) = &sweep.boundary {
+        let start = Instant::now();
+        let results = sweep.search(b);
+        let elapsed = start.elapsed().as_secs_f64();
+        output::write_json(&dir.join(BOUNDARY), &results)?;
+        text += &describe_boundary(&results, &base, elapsed, &dir.join(BOUNDARY));
+    }
+    if !args.quiet {
+        print!("{text}");
+    }
+    Ok(Verdict::Success)
+}
+
+fn monte_carlo(sweep: &Sweep, args: &SweepArgs, dir: &Path, base: &str) -> anyhow::Result<String> {
+    let n = sweep.runs();
+    let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
+        let bar = ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::stderr());
+        let style =
+            ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} runs (eta {eta})")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> ");
+        bar.set_style(style);
+        bar.set_prefix("sweeping");
+        bar
+    });
+    let start = Instant::now();
+    let results = sweep.run(args.threads, &|| {
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    })?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let summary = SweepSummary::new(sweep, &results);
+    let runs_path = dir.join(RUNS);
+    let summary_path = dir.join(SUMMARY);
+    output::write_runs_csv(&runs_path, sweep, &results)?;
+    output::write_json(&summary_path, &summary)?;
+
+    let threads = args.threads.unwrap_or_else(rayon_threads);
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{}: {n} run{} of {} in {elapsed:.2} s on {threads} thread{}",
+        sweep.name,
+        if n == 1 { "" } else { "s" },
+        sweep.scenario.display(),
+        if threads == 1 { "" } else { "s" }
+    );
+    let _ = writeln!(
+        t,
+        "  passed {} of {n} ({:.1} %), diverged {}, invalid {}",
+        summary.passed,
+        100.0 * summary.success_rate,
+        summary.diverged,
+        summary.invalid
+    );
+    let _ = writeln!(t, "  worst runs (largest position error), replay with:");
+    for w in &summary.worst {
+        let e = w
+            .position_max_error
+            .map_or_else(|| "-".to_string(), |e| format!("{e:.3} m"));
+        let _ = writeln!(
+            t,
+            "    #{} {} {e}: {}",
+            w.index,
+            w.termination,
+            replay(base, &w.overrides)
+        );
+    }
+    let _ = writeln!(
+        t,
+        "  wrote {} and {}",
+        runs_path.display(),
+        summary_path.display()
+    );
+    Ok(t)
+}
+
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, usize::from)
+}
+
+fn describe_boundary(results: &[BoundaryResult], base: &str, elapsed: f64, path: &Path) -> String {
+    let mut t = String::new();
+    for r in results {
+        let label = r
+            .option
+            .as_deref()
+            .map_or_else(String::new, |o| format!(" with {o}"));
+        let runs = r.probes.len();
+        let _ = match r.status {
+            Status::Found => writeln!(
+                t,
+                "boundary of {}{label}: passes at {} and fails at {} (tolerance {}, {runs} runs)\n  replay the failing run: {}",
+                r.key,
+                r.passing.unwrap_or(f64::NAN),
+                r.failing.unwrap_or(f64::NAN),
+                r.tolerance,
+                replay(base, &r.failing_overrides)
+            ),
+            Status::FailsAtFrom => writeln!(
+                t,
+                "boundary of {}{label}: none, it fails already at --from {} ({runs} run)",
+                r.key,
+                r.failing.unwrap_or(f64::NAN)
+            ),
+            Status::PassesAtTo => writeln!(
+                t,
+                "boundary of {}{label}: none, it still passes at --to {} ({runs} runs)",
+                r.key,
+                r.passing.unwrap_or(f64::NAN)
+            ),
+        };
+    }
+    let _ = writeln!(t, "  in {elapsed:.2} s; wrote {}", path.display());
+    t
+}
+
+/// The base scenario as the user would name it.
+fn replay_base(scenario: &Path) -> String {
+    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    let shown = scenario.strip_prefix(&cwd).unwrap_or(scenario);
+    shell_quote(&shown.display().to_string())
+}
+
+/// `quad run BASE --set ... --set ...`, quoted for a POSIX shell.
+fn replay(base: &str, overrides: &[String]) -> String {
+    let mut s = format!("quad run {base}");
+    for o in overrides {
+        s.push_str(" --set ");
+        s.push_str(&shell_quote(o));
+    }
+    s
+}
+
+fn shell_quote(s: &str) -> String {
+    let safe = |c: char| c.is_ascii_alphanumeric() || "._-/=+,:@".contains(c);
+    if !s.is_empty() && s.chars().all(safe) {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn replay_quotes_what_the_shell_would_split() {
+        let set = [
+            "vehicle.mass=0.7".to_string(),
+            "wind.mean[0]=1.5".to_string(),
+            "controller.preset=\"tuned\"".to_string(),
+        ];
+        assert_eq!(
+            replay("a.toml", &set),
+            "quad run a.toml --set vehicle.mass=0.7 --set 'wind.mean[0]=1.5' --set 'controller.preset=\"tuned\"'"
+        );
+    }
+}

@@ -1,0 +1,323 @@
+//! Unit tests of sweeps on a short hover scenario.
+
+use std::path::Path;
+
+use super::boundary::Status;
+use super::output::{SweepSummary, runs_csv};
+use super::*;
+
+/// A 1.5 s hover at 1 m with a roll disturbance torque from 0.5 s on, and
+/// a tilt criterion.
+const HOVER: &str = r#"
+name = "sweep-hover"
+
+[sim]
+duration = 1.5
+plant_dt = 0.001
+inner_rate = 1000.0
+outer_rate = 200.0
+seed = 1
+
+[vehicle]
+preset = "paper"
+
+[controller]
+preset = "tuned"
+
+[initial]
+position = [0.0, 0.0, 1.0]
+rotors = "hover"
+
+[[mission]]
+type = "hover"
+duration = 5.0
+
+[wind]
+mean = [0.0, 0.0, 0.0]
+
+[[disturbance]]
+start = 0.5
+end = 1.5
+torque = [0.0, 0.0, 0.0]
+
+[noise]
+position = { sigma = [0.01, 0.01, 0.01] }
+
+[pass]
+max_tilt = 0.2
+"#;
+
+fn sweep(text: &str) -> Result<Sweep, SweepError> {
+    sweep_with(text, &Adjustments::default())
+}
+
+fn sweep_with(text: &str, adjust: &Adjustments) -> Result<Sweep, SweepError> {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("hover.toml"), HOVER).unwrap();
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, text).unwrap();
+    Sweep::load(&path, adjust)
+}
+
+const RANDOM: &str = r#"
+[sweep]
+name = "t"
+scenario = "hover.toml"
+runs = 6
+seed = 42
+overrides = { "controller.preset" = "tuned", sim = { duration = 1.0 } }
+
+[[sweep.parameter]]
+key = "vehicle.mass"
+distribution = "uniform"
+low = 0.455
+high = 0.845
+
+[[sweep.parameter]]
+key = "wind.mean[0]"
+distribution = "normal"
+mean = 1.0
+std = 0.5
+"#;
+
+#[test]
+fn grid_is_the_cartesian_product() {
+    let s = sweep(
+        r#"
+[sweep]
+name = "g"
+scenario = "hover.toml"
+[[sweep.parameter]]
+key = "vehicle.mass"
+distribution = "grid"
+values = [0.6, 0.7]
+[[sweep.parameter]]
+key = "wind.mean[1]"
+distribution = "grid"
+low = 0.0
+high = 1.0
+count = 3
+"#,
+    )
+    .unwrap();
+    assert_eq!(s.runs(), 6);
+    let all: Vec<Vec<f64>> = (0..s.runs()).map(|i| s.values(i)).collect();
+    assert_eq!(
+        all,
+        [
+            [0.6, 0.0],
+            [0.6, 0.5],
+            [0.6, 1.0],
+            [0.7, 0.0],
+            [0.7, 0.5],
+            [0.7, 1.0]
+        ]
+    );
+    let (_, _, set) = s.run_overrides(4);
+    assert_eq!(&set[..2], ["vehicle.mass=0.7", "wind.mean[1]=0.5"]);
+    assert!(set[2].starts_with("sim.seed="));
+}
+
+#[test]
+fn grid_with_random_gives_runs_samples_per_point() {
+    let s = sweep(
+        r#"
+[sweep]
+name = "g"
+scenario = "hover.toml"
+runs = 3
+[[sweep.parameter]]
+key = "vehicle.mass"
+distribution = "grid"
+values = [0.6, 0.7]
+[[sweep.parameter]]
+key = "wind.mean[0]"
+distribution = "log_uniform"
+low = 0.1
+high = 10.0
+"#,
+    )
+    .unwrap();
+    assert_eq!(s.runs(), 6);
+    for i in 0..6 {
+        let v = s.values(i);
+        assert_eq!(v[0], if i < 3 { 0.6 } else { 0.7 });
+        assert!((0.1..=10.0).contains(&v[1]), "{v:?}");
+    }
+}
+
+#[test]
+fn uniform_samples_lie_in_their_bounds_and_depend_on_the_seed_only() {
+    let s = sweep(&RANDOM.replace("runs = 6", "runs = 500")).unwrap();
+    let masses: Vec<f64> = (0..500).map(|i| s.values(i)[0]).collect();
+    assert!(masses.iter().all(|m| (0.455..=0.845).contains(m)));
+    let mean = masses.iter().sum::<f64>() / 500.0;
+    assert!((mean - 0.65).abs() < 0.02, "{mean}");
+    assert_eq!(s.values(17), s.values(17));
+    let other = sweep(&RANDOM.replace("seed = 42", "seed = 43")).unwrap();
+    assert_ne!(s.values(0), other.values(0));
+}
+
+#[test]
+fn same_seed_gives_identical_rows_with_one_and_two_threads() {
+    let s = sweep(RANDOM).unwrap();
+    let one = s.run(Some(1), &|| {}).unwrap();
+    let two = s.run(Some(2), &|| {}).unwrap();
+    assert_eq!(runs_csv(&s, &one), runs_csv(&s, &two));
+    assert_eq!(one.len(), 6);
+    assert!(one.iter().all(|r| r.termination == "completed"), "{one:?}");
+    assert!(one.iter().enumerate().all(|(i, r)| r.index == i));
+    let summary = SweepSummary::new(&s, &one);
+    assert_eq!(summary.runs, 6);
+    assert_eq!(summary.worst.len(), 5);
+}
+
+#[test]
+fn replay_overrides_reproduce_a_run_exactly() {
+    let s = sweep(RANDOM).unwrap();
+    let results = s.run(None, &|| {}).unwrap();
+    let source = HOVER;
+    for r in results.iter().take(3) {
+        // The same path as `quad run hover.toml --set ...`.
+        let plan = scenario::parse(source, "hover.toml", &r.overrides)
+            .unwrap()
+            .plan("hover.toml")
+            .unwrap();
+        let from = plan.output.metrics_from;
+        let outcome = Simulation::new(plan.setup).unwrap().run();
+        let replayed = metric_values(&outcome.log, from);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&replayed), bits(&r.metrics), "run {}", r.index);
+        assert_eq!(outcome.termination.reason(), r.termination);
+    }
+}
+
+fn message(text: &str) -> String {
+    sweep(text).unwrap_err().to_string()
+}
+
+#[test]
+fn bad_sweep_files_are_rejected_with_located_messages() {
+    let m = message(&RANDOM.replace("runs = 6", "runs = 6 6"));
+    assert!(
+        m.contains("s.toml:5:") && m.contains("TOML syntax error"),
+        "{m}"
+    );
+
+    let m = message(&RANDOM.replace("seed = 42", "sede = 42"));
+    assert!(
+        m.contains("unknown key `sweep.sede`") && m.contains("did you mean `sweep.seed`"),
+        "{m}"
+    );
+
+    let m = message(&RANDOM.replace("\"uniform\"", "\"gaussian\""));
+    assert!(
+        m.contains("sweep.parameter[0].distribution") && m.contains("s.toml:"),
+        "{m}"
+    );
+
+    let m = message(&RANDOM.replace("key = \"vehicle.mass\"", "key = \"vehicle.mas\""));
+    assert!(
+        m.contains("sweep.parameter[0].key") && m.contains("did you mean `vehicle.mass`"),
+        "{m}"
+    );
+
+    let m = message(&RANDOM.replace("mean = 1.0\n", ""));
+    assert!(m.contains("sweep.parameter[1].mean"), "{m}");
+
+    let m = message(&RANDOM.replace("runs = 6\n", ""));
+    assert!(m.contains("sweep.runs"), "{m}");
+
+    let m = message(&RANDOM.replace("hover.toml", "missing.toml"));
+    assert!(m.contains("missing.toml"), "{m}");
+}
+
+#[test]
+fn only_grid_parameters_need_no_runs_or_the_matching_count() {
+    let grid = "[sweep]\nname = \"g\"\nscenario = \"hover.toml\"\n[[sweep.parameter]]\nkey = \"vehicle.mass\"\ndistribution = \"grid\"\nvalues = [0.6, 0.7]\n";
+    assert_eq!(sweep(grid).unwrap().runs(), 2);
+    let adjust = Adjustments {
+        runs: Some(3),
+        ..Adjustments::default()
+    };
+    let m = sweep_with(grid, &adjust).unwrap_err().to_string();
+    assert!(m.contains("number of grid points (2)"), "{m}");
+}
+
+#[test]
+fn boundary_search_brackets_the_failure_within_the_tolerance() {
+    let s = sweep(
+        r#"
+[sweep]
+name = "b"
+scenario = "hover.toml"
+seed = 3
+[sweep.boundary]
+key = "disturbance[0].torque[0]"
+from = 0.0
+to = 2.0
+tolerance = 0.01
+"#,
+    )
+    .unwrap();
+    let b = s.boundary.clone().unwrap();
+    let results = s.search(&b);
+    assert_eq!(results.len(), 1);
+    let r = &results[0];
+    assert_eq!(r.status, Status::Found, "{r:?}");
+    let (pass, fail) = (r.passing.unwrap(), r.failing.unwrap());
+    assert!(fail - pass <= 0.01 && fail > pass, "{r:?}");
+    assert!(r.probes.len() <= 2 + 8, "{}", r.probes.len());
+    let passes = |v: f64| s.evaluate(&s.probe_overrides(&b.key, None, v)).passed;
+    assert!(passes(pass));
+    assert!(!passes(fail));
+    // Monotone toy: below the bracket passes, above it fails.
+    assert!(passes(pass - 0.01));
+    assert!(!passes(fail + 0.01));
+    assert_eq!(r.failing_overrides, s.probe_overrides(&b.key, None, fail));
+}
+
+#[test]
+fn boundary_options_search_once_each_and_bad_options_are_rejected() {
+    let text = r#"
+[sweep]
+name = "b"
+scenario = "hover.toml"
+[sweep.boundary]
+key = "disturbance[0].torque[0]"
+from = 0.0
+to = 2.0
+tolerance = 0.05
+options = ['controller.switching.attitude={kind="sign"}', 'controller.switching.attitude={kind="sat", boundary_layer=0.1}']
+"#;
+    let s = sweep(text).unwrap();
+    let results = s.search(s.boundary.as_ref().unwrap());
+    assert_eq!(results.len(), 2);
+    for (r, o) in results.iter().zip(&s.boundary.as_ref().unwrap().options) {
+        assert_eq!(r.option.as_deref(), Some(o.as_str()));
+        assert_eq!(r.status, Status::Found, "{r:?}");
+        assert!(r.failing_overrides.contains(o));
+    }
+    let m = sweep(&text.replace("kind=\"sign\"", "kind=\"sine\""))
+        .unwrap_err()
+        .to_string();
+    assert!(m.contains("sweep.boundary.options[0]"), "{m}");
+}
+
+#[test]
+fn literal_round_trips() {
+    for x in [0.1, 1.0, 1e-7, 123456789.125, -0.0, 0.6499999999999999] {
+        let v: toml::Table = toml::from_str(&format!("v = {}", literal(x))).unwrap();
+        assert_eq!(v["v"].as_float().unwrap().to_bits(), x.to_bits());
+    }
+}
+
+#[test]
+fn scenario_path_is_relative_to_the_sweep_file() {
+    let s = sweep(RANDOM).unwrap();
+    assert!(s.scenario.ends_with(Path::new("hover.toml")));
+    assert_eq!(
+        s.overrides,
+        ["controller.preset=\"tuned\"", "sim.duration=1.0"]
+    );
+}
