@@ -2,25 +2,7 @@
 //! (the paper's claim), and chattering of the switching functions.
 
 use crate::common::run;
-use quad_sim::channels as ch;
-
-/// The worst position error (m) after `after` s, from the log.
-fn worst_error_after(outcome: &quad_sim::Outcome, after: f64) -> f64 {
-    outcome
-        .log
-        .rows()
-        .iter()
-        .filter(|r| r[ch::T] >= after)
-        .map(|r| {
-            let d = [
-                r[ch::X_REF] - r[ch::X],
-                r[ch::Y_REF] - r[ch::Y],
-                r[ch::Z_REF] - r[ch::Z],
-            ];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-        })
-        .fold(0.0, f64::max)
-}
+use quad_sim::metrics::max_position_error;
 
 #[test]
 fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gusts_and_noise() {
@@ -47,7 +29,7 @@ fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gus
             );
             // Settled within 3 s of the step at t = 1 s, and held there
             // against the gust at t = 5 s and the turbulence.
-            let e = worst_error_after(&outcome, 4.0);
+            let e = max_position_error(&outcome.log, 4.0);
             for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y), ("z", &m.axes.z)] {
                 assert!(
                     axis.steady_state_error.abs() < 0.05,

@@ -322,6 +322,26 @@ pub fn compute(log: &Log, config: &MetricsConfig) -> Result<Metrics, MetricsErro
     })
 }
 
+/// Distance between the position and its reference in one logged row, m.
+pub fn position_error(row: &Row) -> f64 {
+    let d = [
+        row[X_REF] - row[X],
+        row[Y_REF] - row[Y],
+        row[Z_REF] - row[Z],
+    ];
+    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+}
+
+/// The largest [`position_error`] of the rows from `from` s on, m; NaN when
+/// any of them is NaN, 0 when there is none.
+pub fn max_position_error(log: &Log, from: f64) -> f64 {
+    log.rows()
+        .iter()
+        .filter(|r| r[T] >= from)
+        .map(position_error)
+        .fold(0.0, |a: f64, b| if b > a || b.is_nan() { b } else { a })
+}
+
 /// Tilt of the body z axis from the world z axis, rad.
 pub fn tilt(roll: f64, pitch: f64) -> f64 {
     (roll.cos() * pitch.cos()).clamp(-1.0, 1.0).acos()

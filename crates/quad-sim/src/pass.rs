@@ -72,14 +72,11 @@ impl PassCriteria {
     pub fn evaluate(&self, log: &Log, termination: &Termination) -> Vec<Failure> {
         type Measure = fn(&[f64; ch::COUNT]) -> f64;
         let checks: [(&'static str, Option<f64>, Measure); 4] = [
-            ("pass.max_position_error", self.max_position_error, |r| {
-                let d = [
-                    r[ch::X_REF] - r[ch::X],
-                    r[ch::Y_REF] - r[ch::Y],
-                    r[ch::Z_REF] - r[ch::Z],
-                ];
-                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-            }),
+            (
+                "pass.max_position_error",
+                self.max_position_error,
+                crate::metrics::position_error,
+            ),
             ("pass.max_altitude_error", self.max_altitude_error, |r| {
                 (r[ch::Z_REF] - r[ch::Z]).abs()
             }),

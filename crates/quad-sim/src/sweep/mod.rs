@@ -35,7 +35,6 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::channels as ch;
 use crate::log::Log;
 use crate::metrics::{self, MetricsConfig};
 use crate::runner::{SetupError, Simulation};
@@ -844,19 +843,7 @@ pub fn metric_values(log: &Log, from: f64) -> Vec<f64> {
             Err(_) => return vec![f64::NAN; METRICS.len()],
         },
     };
-    let position_max = log
-        .rows()
-        .iter()
-        .filter(|r| r[ch::T] >= from)
-        .map(|r| {
-            let d = [
-                r[ch::X_REF] - r[ch::X],
-                r[ch::Y_REF] - r[ch::Y],
-                r[ch::Z_REF] - r[ch::Z],
-            ];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-        })
-        .fold(0.0, |a: f64, b| if b > a || b.is_nan() { b } else { a });
+    let position_max = metrics::max_position_error(log, from);
     let settle = |a: &metrics::AxisMetrics| {
         a.step
             .as_ref()
