@@ -157,7 +157,7 @@ fn output<'py>(py: Python<'py>, o: &Output<f64>) -> PyResult<Bound<'py, PyDict>>
         status.set_item(name, on)?;
     }
     d.set_item("status", status)?;
-    d.set_item("status_bits", quad_sim::runner::status_bits(s))?;
+    d.set_item("status_bits", s.bits())?;
     Ok(d)
 }
 

@@ -92,7 +92,7 @@ pub const CHANNELS: [Channel; COUNT] = [
     ch(
         "status",
         "1",
-        "controller status flags (bit set of quad_sim::runner::status_bits)",
+        "controller status flags (bit set of quad_smc::Status::bits)",
     ),
     ch(
         "phase",

@@ -13,7 +13,7 @@ use crate::termination::Termination;
 
 /// Bits of the `status` channel that count as saturation in the metrics:
 /// `thrust_saturated` (bit 0) and `rotor_saturated` (bit 1), in the order of
-/// [`runner::status_bits`](crate::runner::status_bits).
+/// `quad_smc::Status::bits`.
 pub const SATURATED_MASK: u32 = 0b11;
 
 /// A finished run, evaluated.

@@ -7,7 +7,7 @@ use quad_model::sensors::{Measured, SensorError, Sensors};
 use quad_model::wind::{Wind, WindError};
 use quad_model::{Environment, Euler, ParamError, Plant};
 use quad_smc::guidance::{Guidance, Phase};
-use quad_smc::{ConfigError, Controller, Measurement, Output, Setpoint, Status};
+use quad_smc::{ConfigError, Controller, Measurement, Output, Setpoint};
 
 use crate::channels as ch;
 use crate::disturbance;
@@ -284,7 +284,7 @@ impl Simulation {
         row[ch::S_ROLL..=ch::S_Y].copy_from_slice(&o.loops.sliding());
         row[ch::X_MEAS..=ch::Z_MEAS].copy_from_slice(m.position.as_slice());
         row[ch::ROLL_MEAS..=ch::YAW_MEAS].copy_from_slice(m.attitude.as_slice());
-        row[ch::STATUS] = f64::from(status_bits(&o.status));
+        row[ch::STATUS] = f64::from(o.status.bits());
         row[ch::PHASE] = self.phase as u8 as f64;
         row[ch::SEGMENT] = self.segment.map_or(-1.0, |s| s as f64);
         self.log.push(row);
@@ -298,24 +298,4 @@ fn to_measurement(m: &Measured) -> Measurement<f64> {
         attitude: m.attitude.into(),
         body_rate: m.body_rate.into(),
     }
-}
-
-/// The controller's status flags as a bit set (bit 0 first, in the order of
-/// the fields of [`Status`]).
-pub fn status_bits(s: &Status) -> u32 {
-    [
-        s.thrust_saturated,
-        s.rotor_saturated,
-        s.roll_pitch_reduced,
-        s.yaw_reduced,
-        s.tilt_limited,
-        s.non_finite_input,
-        s.input_clamped,
-        s.attitude_singular,
-        s.invalid_time_step,
-        s.motors_off,
-    ]
-    .iter()
-    .enumerate()
-    .fold(0, |bits, (i, &on)| bits | (u32::from(on) << i))
 }

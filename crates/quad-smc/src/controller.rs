@@ -59,6 +59,29 @@ impl Status {
     pub fn is_nominal(&self) -> bool {
         *self == Self::default()
     }
+
+    /// The flags as a bit set, bit 0 first in the order of the fields:
+    /// thrust_saturated (bit 0), rotor_saturated, roll_pitch_reduced,
+    /// yaw_reduced, tilt_limited, non_finite_input, input_clamped,
+    /// attitude_singular, invalid_time_step, motors_off (bit 9). This is the
+    /// `status` column of quad-sim's logs.
+    pub fn bits(&self) -> u32 {
+        [
+            self.thrust_saturated,
+            self.rotor_saturated,
+            self.roll_pitch_reduced,
+            self.yaw_reduced,
+            self.tilt_limited,
+            self.non_finite_input,
+            self.input_clamped,
+            self.attitude_singular,
+            self.invalid_time_step,
+            self.motors_off,
+        ]
+        .iter()
+        .enumerate()
+        .fold(0, |bits, (i, &on)| bits | (u32::from(on) << i))
+    }
 }
 
 /// The six loops' errors, sliding variables and Lyapunov values.

@@ -27,6 +27,7 @@
 //! `|ż_d| ≤ v_max`, `|z̈_d| ≤ a`, and `(z_d - z) · s ≤ L` after every update.
 
 use crate::Real;
+use crate::reference::PositionReference;
 
 /// On which side of the vehicle the reference may lead.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,6 +61,20 @@ pub struct AdaptiveAltitude<T> {
 }
 
 impl<T: Real> AdaptiveAltitude<T> {
+    /// The reference that holds the horizontal point `hold` (m) and `yaw`
+    /// (rad) while the altitude follows this profile: what take-off and
+    /// landing fly.
+    pub fn hold_reference(&self, hold: [T; 2], yaw: T) -> PositionReference<T> {
+        PositionReference {
+            position: [hold[0], hold[1], self.z()],
+            velocity: [T::zero(), T::zero(), self.rate()],
+            acceleration: [T::zero(), T::zero(), self.acceleration()],
+            yaw,
+            yaw_rate: T::zero(),
+            yaw_acceleration: T::zero(),
+        }
+    }
+
     /// Starts at altitude `z` (m) moving at `rate` (m/s).
     pub fn new(z: T, rate: T) -> Self {
         Self {

@@ -141,14 +141,7 @@ impl<T: Real> LandRun<T> {
 
     /// The current reference.
     pub fn reference(&self) -> PositionReference<T> {
-        PositionReference {
-            position: [self.hold[0], self.hold[1], self.altitude.z()],
-            velocity: [T::zero(), T::zero(), self.altitude.rate()],
-            acceleration: [T::zero(), T::zero(), self.altitude.acceleration()],
-            yaw: self.yaw,
-            yaw_rate: T::zero(),
-            yaw_acceleration: T::zero(),
-        }
+        self.altitude.hold_reference(self.hold, self.yaw)
     }
 }
 
