@@ -68,12 +68,12 @@ fn feasible_fraction<T: Real>(base: [T; 4], delta: [T; 4], lo: T, hi: T) -> T {
         // Numerator and denominator have the same sign when `b` is feasible;
         // a tiny denominator gives +inf, which `min` discards.
         if *d > T::zero() {
-            k = k.min((hi - *b) / *d);
+            k = k.fmin((hi - *b) / *d);
         } else if *d < T::zero() {
-            k = k.min((lo - *b) / *d);
+            k = k.fmin((lo - *b) / *d);
         }
     }
-    k.max(T::zero())
+    k.fmax(T::zero())
 }
 
 fn finite_or_zero<T: Real>(x: T) -> T {
@@ -98,7 +98,7 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
     let span = hi - lo;
 
     let u1_in = finite_or_zero(u[0]);
-    let u1 = u1_in.max(four * b * lo).min(four * b * hi);
+    let u1 = u1_in.fmax(four * b * lo).fmin(four * b * hi);
     let mut thrust_saturated = u1 != u[0];
 
     // Each torque alone can be at most this (one rotor pair from lo to hi).
@@ -107,9 +107,9 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
     let t_phi_in = finite_or_zero(u[1]);
     let t_theta_in = finite_or_zero(u[2]);
     let t_psi_in = finite_or_zero(u[3]);
-    let t_phi = t_phi_in.max(-rp_max).min(rp_max);
-    let t_theta = t_theta_in.max(-rp_max).min(rp_max);
-    let t_psi = t_psi_in.max(-y_max).min(y_max);
+    let t_phi = t_phi_in.fmax(-rp_max).fmin(rp_max);
+    let t_theta = t_theta_in.fmax(-rp_max).fmin(rp_max);
+    let t_psi = t_psi_in.fmax(-y_max).fmin(y_max);
     let mut roll_pitch_reduced = t_phi != t_phi_in || t_theta != t_theta_in;
     let mut yaw_reduced = t_psi != t_psi_in;
 
@@ -136,8 +136,8 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
         } else {
             // Lower (never raise) the collective level until the roll and
             // pitch differentials fit under the top: c' = min(c, hi − max r).
-            let rp_hi = rp[0].max(rp[1]).max(rp[2]).max(rp[3]);
-            let lowered = c.min(hi - rp_hi).max(lo);
+            let rp_hi = rp[0].fmax(rp[1]).fmax(rp[2]).fmax(rp[3]);
+            let lowered = c.fmin(hi - rp_hi).fmax(lo);
             if lowered < c {
                 thrust_saturated = true;
             }
@@ -174,7 +174,14 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
     };
 
     let (w_lo, w_hi) = (model.rotor_speed_min, model.rotor_speed_max);
-    let rotor_speed = f.map(|fi| fi.max(lo).min(hi).max(T::zero()).sqrt().max(w_lo).min(w_hi));
+    let rotor_speed = f.map(|fi| {
+        fi.fmax(lo)
+            .fmin(hi)
+            .fmax(T::zero())
+            .fsqrt()
+            .fmax(w_lo)
+            .fmin(w_hi)
+    });
     Allocation {
         rotor_speed,
         u: wrench(model, rotor_speed),

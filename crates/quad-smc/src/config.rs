@@ -67,7 +67,7 @@ impl<T: Real> ModelParams<T> {
     /// Rotor speed at which four rotors carry the weight, sqrt(m g / 4 b),
     /// rad/s.
     pub fn hover_rotor_speed(&self) -> T {
-        (self.hover_thrust() / (T::lit(4.0) * self.thrust_coefficient)).sqrt()
+        (self.hover_thrust() / (T::lit(4.0) * self.thrust_coefficient)).fsqrt()
     }
 
     /// Largest collective thrust, 4 b ω_max², N.
@@ -561,7 +561,7 @@ fn switching<T: Real>(
             if alpha > T::lit(MAX_GAIN) || beta > T::lit(MAX_GAIN) {
                 return Err(ConfigError::OutOfRange {
                     field: "switching.attitude",
-                    value: alpha.max(beta).to_f64_lossy(),
+                    value: alpha.fmax(beta).to_f64_lossy(),
                     range: "alpha, beta ≤ 1e4",
                 });
             }

@@ -195,11 +195,20 @@ pub struct Controller<T> {
     tilt_previous: Option<[T; 2]>,
     /// Filtered φ̇_d, θ̇_d, rad/s.
     tilt_rate: [T; 2],
+    /// sin(`config.tilt_max`), computed once.
+    sin_tilt_max: T,
 }
 
+/// `a` (rad) wrapped into [−π, π]. Errors are almost always inside already,
+/// and `round` is a libm call on a microcontroller, so it runs only outside.
 fn wrap_angle<T: Real>(a: T) -> T {
+    if a.abs() <= T::PI() {
+        return a;
+    }
     let two_pi = T::TAU();
-    a - two_pi * (a / two_pi).round()
+    #[allow(clippy::disallowed_methods)] // rare: the error is outside [−π, π]
+    let turns = (a / two_pi).round();
+    a - two_pi * turns
 }
 
 fn angle_error<T: Real>(desired: T, actual: T) -> T {
@@ -241,6 +250,7 @@ impl<T: Real> Controller<T> {
             rotor_speed: [min; 4],
             tilt_previous: None,
             tilt_rate: [T::zero(); 2],
+            sin_tilt_max: config.tilt_max.sincos().0,
             config,
         })
     }
@@ -297,7 +307,7 @@ impl<T: Real> Controller<T> {
         let g = self.config.model.gravity;
         let psi = meas.attitude[2];
         let trig = attitude::Trig::of(meas.attitude);
-        let cos_tilt = (trig.c_phi * trig.c_theta).max(T::lit(COS_TILT_FLOOR));
+        let cos_tilt = (trig.c_phi * trig.c_theta).fmax(T::lit(COS_TILT_FLOOR));
         let p = meas.position;
         let v = meas.velocity;
 
@@ -317,14 +327,14 @@ impl<T: Real> Controller<T> {
                 // eq. (27) for the thrust the position law divides by.
                 let model = &self.config.model;
                 let u1 = (m * (g + d.z.acceleration) / cos_tilt)
-                    .max(model.min_thrust())
-                    .min(model.max_thrust())
-                    .max(T::lit(THRUST_GUARD_FRACTION) * m * g);
+                    .fmax(model.min_thrust())
+                    .fmin(model.max_thrust())
+                    .fmax(T::lit(THRUST_GUARD_FRACTION) * m * g);
                 // eq. (28): u = m ẍ_cmd / U1, then eq. (15) inverted at the
                 // current yaw.
                 let u_x = m * d.x.acceleration / u1;
                 let u_y = m * d.y.acceleration / u1;
-                let t = tilt::attitude_from_virtual_inputs(u_x, u_y, psi, self.config.tilt_max);
+                let t = tilt::invert(u_x, u_y, psi.sincos(), self.sin_tilt_max);
                 let rate = self.tilt_reference_rate([t.roll, t.pitch], dt);
                 d.mode = Mode::Position;
                 d.attitude = [t.roll, t.pitch, r.yaw];
@@ -450,12 +460,12 @@ impl<T: Real> Controller<T> {
             let body_acc = attitude::body_acceleration_at(&trig, rate, euler_acc);
             let omega_r = allocation::residual_rotor_speed(self.rotor_speed);
             let tau = attitude::torques(&model, meas.body_rate, body_acc, omega_r);
-            let cos_tilt = (trig.c_phi * trig.c_theta).max(T::lit(COS_TILT_FLOOR));
+            let cos_tilt = (trig.c_phi * trig.c_theta).fmax(T::lit(COS_TILT_FLOOR));
             // eq. (27), z up: U1 = m (g + z̈_cmd) / (cφ cθ).
             let u1 = model.mass * (model.gravity + d.vertical_acceleration) / cos_tilt;
             let floor = self.config.min_thrust_ratio * model.hover_thrust();
             thrust_floored = u1 < floor;
-            [u1.max(floor), tau[0], tau[1], tau[2]]
+            [u1.fmax(floor), tau[0], tau[1], tau[2]]
         } else {
             status.non_finite_input = true;
             [model.hover_thrust(), T::zero(), T::zero(), T::zero()]

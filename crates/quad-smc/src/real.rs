@@ -16,6 +16,42 @@ pub trait Real:
     /// kernels in f64, which that FPU does in software (about 1200
     /// instructions a call against about 60 here; docs/embedded.md).
     fn sincos(self) -> (Self, Self);
+
+    /// The larger of `self` and `other`, ignoring a NaN (C's `fmax`: NaN
+    /// only when both are NaN). A compare and a select: num-traits' `max`
+    /// is a call to libm's `fmaxf` without std, about five times the cost
+    /// on a Cortex-M4F. The controller uses this instead (clippy's
+    /// `disallowed-methods` in `clippy.toml` enforces it).
+    #[inline(always)]
+    fn fmax(self, other: Self) -> Self {
+        if self > other || other.is_nan() {
+            self
+        } else {
+            other
+        }
+    }
+
+    /// The smaller of `self` and `other`, ignoring a NaN (C's `fmin`).
+    /// See [`Real::fmax`].
+    #[inline(always)]
+    fn fmin(self, other: Self) -> Self {
+        if self < other || other.is_nan() {
+            self
+        } else {
+            other
+        }
+    }
+
+    /// The square root, correctly rounded as IEEE 754 requires (so the same
+    /// bits on every target). For `f32` on an ARM hard-float target this is
+    /// the FPU's `vsqrt.f32`, one instruction; libm's `sqrtf`, which
+    /// num-traits calls without std, is a software routine of about 70
+    /// instructions there.
+    #[inline(always)]
+    #[allow(clippy::disallowed_methods)] // the one place it is meant
+    fn fsqrt(self) -> Self {
+        num_traits::Float::sqrt(self)
+    }
 }
 
 impl Real for f32 {
@@ -31,22 +67,73 @@ impl Real for f32 {
     fn sincos(self) -> (Self, Self) {
         sincos_f32(self)
     }
+    #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+    #[inline(always)]
+    #[allow(unsafe_code)] // one FPU instruction; see the SAFETY note
+    fn fsqrt(self) -> Self {
+        let root: u32;
+        // NOTE: through core registers and a clobbered s0, because Rust
+        // accepts an `sreg` operand only with the double-precision `vfp2`
+        // feature, which single-precision FPUs (the M4F's vfp4d16sp) lack.
+        // SAFETY: moves a value into s0 (declared clobbered), takes its
+        // root and moves it out: registers only, no memory, no stack, no
+        // flags (vsqrt sets FPSCR's cumulative exception bits only, as every
+        // float operation does). Every eabihf target has a VFP unit.
+        unsafe {
+            core::arch::asm!(
+                "vmov s0, {x}",
+                "vsqrt.f32 s0, s0",
+                "vmov {root}, s0",
+                x = in(reg) self.to_bits(),
+                root = lateout(reg) root,
+                out("s0") _,
+                options(pure, nomem, nostack, preserves_flags),
+            );
+        }
+        f32::from_bits(root)
+    }
 }
 
-/// Above this magnitude (rad) the three-part reduction below loses accuracy
-/// and libm's reduction is used instead; the controller's angles are far
-/// smaller.
+/// Above this magnitude (rad) the three-part f32 reduction below loses
+/// accuracy and the argument is reduced in f64 instead. The controller's
+/// angles are far smaller.
 const F32_REDUCTION_LIMIT: f32 = 1.0e4;
 
-/// sin and cos in f32 arithmetic only: Cody-Waite reduction by multiples of
-/// π/2 with π/2 split in three parts, then the minimax polynomials of Cephes'
-/// `sinf`/`cosf` on [−π/4, π/4] (about 1 ulp there). Absolute error below
-/// 2e-7 for |x| ≤ 1e4 (tested against f64).
+/// Above this magnitude (rad) even the f64 reduction is not accurate: an f32
+/// this large has an ulp of 64 rad or more, so its angle means nothing.
+const F64_REDUCTION_LIMIT: f32 = 1.0e9;
+
+/// sin and cos in f32 arithmetic: Cody-Waite reduction by multiples of π/2,
+/// then the minimax polynomials of Cephes' `sinf`/`cosf` on [−π/4, π/4]
+/// (about 1 ulp there). Absolute error below 2e-7 for |x| ≤ 1e9 (tested
+/// against f64); beyond that the results are finite and within [−1, 1] but
+/// not accurate. NaN and infinities give NaN. libm is not called: its
+/// Payne-Hanek reduction and kernels would cost 7 KB of a microcontroller's
+/// flash, for arguments no attitude has.
 fn sincos_f32(x: f32) -> (f32, f32) {
-    if x.is_nan() || x.abs() > F32_REDUCTION_LIMIT {
-        // NaN, infinities and huge arguments: libm handles them exactly.
-        return num_traits::Float::sin_cos(x);
+    if !x.is_finite() {
+        return (f32::NAN, f32::NAN);
     }
+    let (r, j) = if x.abs() <= F32_REDUCTION_LIMIT {
+        reduce_f32(x)
+    } else {
+        reduce_f64(x)
+    };
+    let z = r * r;
+    let s = r + r * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
+    let c = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+    match j & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// `x = j π/2 + r` with |r| ≤ π/4 (a hair more from rounding), for
+/// |x| ≤ [`F32_REDUCTION_LIMIT`]: π/2 in three f32 parts, the first with 8
+/// significant bits so that `j · PIO2_1` is exact.
+fn reduce_f32(x: f32) -> (f32, i32) {
     const PIO2_1: f32 = 1.570_312_5;
     const PIO2_2: f32 = 4.837_513e-4;
     const PIO2_3: f32 = 7.549_79e-8;
@@ -58,16 +145,31 @@ fn sincos_f32(x: f32) -> (f32, f32) {
         (y - 0.5) as i32
     };
     let jf = j as f32;
-    let r = ((x - jf * PIO2_1) - jf * PIO2_2) - jf * PIO2_3;
-    let z = r * r;
-    let s = r + r * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
-    let c = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
-    match j & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    (((x - jf * PIO2_1) - jf * PIO2_2) - jf * PIO2_3, j)
+}
+
+/// [`reduce_f32`] in f64 for larger |x|: fdlibm's π/2 in three parts of 33
+/// bits (`j · PIO2_1` is exact for |j| < 2^20 and off by an f64 rounding,
+/// 1e-7 rad at most, up to [`F64_REDUCTION_LIMIT`]). Beyond that limit `r`
+/// is clamped to [−π/4, π/4] to keep the polynomials bounded.
+fn reduce_f64(x: f32) -> (f32, i32) {
+    const PIO2_1: f64 = 1.570_796_326_734_125_6;
+    const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+    const PIO2_3: f64 = 2.022_266_248_711_166_5e-21;
+    let x = f64::from(x.fmax(-F64_REDUCTION_LIMIT).fmin(F64_REDUCTION_LIMIT));
+    let y = x * core::f64::consts::FRAC_2_PI;
+    // |y| < 6.4e8 fits an i32.
+    let j = if y >= 0.0 {
+        (y + 0.5) as i32
+    } else {
+        (y - 0.5) as i32
+    };
+    let jd = f64::from(j);
+    let r = ((x - jd * PIO2_1) - jd * PIO2_2) - jd * PIO2_3;
+    let quarter = core::f32::consts::FRAC_PI_4;
+    #[allow(clippy::cast_possible_truncation)]
+    let r = (r as f32).fmax(-quarter).fmin(quarter);
+    (r, j)
 }
 
 impl Real for f64 {
@@ -80,6 +182,7 @@ impl Real for f64 {
         self
     }
     #[inline]
+    #[allow(clippy::disallowed_methods)] // f64: the platform's (or libm's) own
     fn sincos(self) -> (Self, Self) {
         num_traits::Float::sin_cos(self)
     }
@@ -112,11 +215,58 @@ mod tests {
     }
 
     #[test]
-    fn f32_sincos_handles_non_finite_and_huge_arguments() {
-        assert!(f32::NAN.sincos().0.is_nan());
-        assert!(f32::INFINITY.sincos().1.is_nan());
-        let (s, c) = 1.0e6f32.sincos();
-        assert!((f64::from(s) - f64::from(1.0e6f32).sin()).abs() < 1e-6);
-        assert!((f64::from(c) - f64::from(1.0e6f32).cos()).abs() < 1e-6);
+    fn fmax_and_fmin_ignore_nan_like_c() {
+        assert_eq!(1.0f32.fmax(2.0), 2.0);
+        assert_eq!(2.0f64.fmax(1.0), 2.0);
+        assert_eq!(1.0f32.fmin(2.0), 1.0);
+        assert_eq!(f32::NAN.fmax(3.0), 3.0);
+        assert_eq!(3.0f64.fmax(f64::NAN), 3.0);
+        assert_eq!(f64::NAN.fmin(-3.0), -3.0);
+        assert_eq!((-3.0f32).fmin(f32::NAN), -3.0);
+        assert!(f32::NAN.fmax(f32::NAN).is_nan());
+        assert_eq!(f64::NEG_INFINITY.fmax(-1e300), -1e300);
+    }
+
+    #[test]
+    fn fsqrt_is_correctly_rounded() {
+        for i in 0..100_000u32 {
+            let x = i as f32 * 0.37 + 1e-3;
+            // The f64 root of an f32, rounded to f32, is the correctly
+            // rounded f32 root (f64 has more than 2 × 24 + 2 bits).
+            assert_eq!(x.fsqrt(), (f64::from(x).sqrt()) as f32, "x = {x}");
+        }
+        assert!((-1.0f32).fsqrt().is_nan());
+        assert_eq!(0.0f64.fsqrt(), 0.0);
+    }
+
+    #[test]
+    fn f32_sincos_is_within_2e7_of_f64_from_1e4_to_1e9() {
+        let mut worst = 0.0f64;
+        // Geometric steps through the f64-reduced range, both signs.
+        let mut x = 1.0e4f32;
+        while x <= 1.0e9 {
+            for x in [x, -x, x.next_up()] {
+                let (s, c) = x.sincos();
+                let (s64, c64) = f64::from(x).sin_cos();
+                worst = worst
+                    .max((f64::from(s) - s64).abs())
+                    .max((f64::from(c) - c64).abs());
+            }
+            x *= 1.000_37;
+        }
+        assert!(worst < 2e-7, "worst error {worst}");
+    }
+
+    #[test]
+    fn f32_sincos_is_nan_for_non_finite_and_bounded_for_huge_arguments() {
+        for x in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let (s, c) = x.sincos();
+            assert!(s.is_nan() && c.is_nan(), "{x}");
+        }
+        for x in [1.0e10f32, -3.0e20, f32::MAX, f32::MIN] {
+            let (s, c) = x.sincos();
+            assert!(s.abs() <= 1.0 && c.abs() <= 1.0, "{x}: {s} {c}");
+            assert!((s * s + c * c - 1.0).abs() < 1e-6, "{x}");
+        }
     }
 }

@@ -52,7 +52,7 @@ pub fn sign<T: Real>(x: T) -> T {
 /// finite inputs, which is how this crate calls it).
 #[inline]
 pub(crate) fn clip<T: Real>(x: T, limit: T) -> T {
-    x.max(-limit).min(limit)
+    x.fmax(-limit).fmin(limit)
 }
 
 /// One sliding-mode loop: gains, switching function and (for
@@ -100,7 +100,7 @@ impl<T: Real> SlidingAxis<T> {
             Switching::Sign => -eta * sign(s),
             Switching::Saturation { boundary_layer } => -eta * clip(s / boundary_layer, T::one()),
             Switching::Tanh { boundary_layer } => -eta * (s / boundary_layer).tanh(),
-            Switching::SuperTwisting { alpha, .. } => -alpha * s.abs().sqrt() * sign(s) + self.w,
+            Switching::SuperTwisting { alpha, .. } => -alpha * s.abs().fsqrt() * sign(s) + self.w,
         }
     }
 

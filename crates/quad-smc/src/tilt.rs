@@ -36,7 +36,25 @@ pub struct TiltDemand<T> {
 /// sin(`tilt_max`) so that the total tilt never exceeds `tilt_max`
 /// (rad, in (0, π/2)). Never NaN: non-finite inputs give a level attitude.
 pub fn attitude_from_virtual_inputs<T: Real>(u_x: T, u_y: T, yaw: T, tilt_max: T) -> TiltDemand<T> {
-    if !(u_x.is_finite() && u_y.is_finite() && yaw.is_finite() && tilt_max.is_finite()) {
+    let sin_tilt_max = if tilt_max.is_finite() {
+        tilt_max.sincos().0
+    } else {
+        T::nan()
+    };
+    invert(u_x, u_y, yaw.sincos(), sin_tilt_max)
+}
+
+/// [`attitude_from_virtual_inputs`] with sin ψ, cos ψ and sin(tilt_max)
+/// already computed (`yaw_sin_cos = (sin ψ, cos ψ)`): the controller keeps
+/// sin(tilt_max) from its configuration.
+pub fn invert<T: Real>(u_x: T, u_y: T, yaw_sin_cos: (T, T), sin_tilt_max: T) -> TiltDemand<T> {
+    let (s_psi, c_psi) = yaw_sin_cos;
+    if !(u_x.is_finite()
+        && u_y.is_finite()
+        && s_psi.is_finite()
+        && c_psi.is_finite()
+        && sin_tilt_max.is_finite())
+    {
         return TiltDemand {
             roll: T::zero(),
             pitch: T::zero(),
@@ -44,11 +62,11 @@ pub fn attitude_from_virtual_inputs<T: Real>(u_x: T, u_y: T, yaw: T, tilt_max: T
         };
     }
     let one = T::one();
-    let s_max = tilt_max.sincos().0.abs().min(one);
+    let s_max = sin_tilt_max.abs().fmin(one);
     // |u| is bounded by the clipped accelerations over the thrust floor, so
     // the squares cannot overflow even in f32 (hypot costs 430 instructions
     // on a Cortex-M4F).
-    let norm = (u_x * u_x + u_y * u_y).sqrt();
+    let norm = (u_x * u_x + u_y * u_y).fsqrt();
     let (mut ux, mut uy, mut limited) = (u_x, u_y, false);
     if norm > s_max {
         // norm > s_max ≥ 0, so the division is safe.
@@ -57,13 +75,12 @@ pub fn attitude_from_virtual_inputs<T: Real>(u_x: T, u_y: T, yaw: T, tilt_max: T
         uy = uy * k;
         limited = true;
     }
-    let (s_psi, c_psi) = yaw.sincos();
-    let a = (ux * s_psi - uy * c_psi).max(-one).min(one);
+    let a = (ux * s_psi - uy * c_psi).fmax(-one).fmin(one);
     let roll = a.asin();
     // cos(asin a) = sqrt(1 − a²) (φ_d ∈ [−π/2, π/2]); |a| ≤ s_max < 1, so
     // cφ_d ≥ cos(tilt_max) > 0; floor it for rounding.
-    let c_phi = (one - a * a).max(T::zero()).sqrt().max(T::lit(1e-6));
-    let b = ((ux * c_psi + uy * s_psi) / c_phi).max(-one).min(one);
+    let c_phi = (one - a * a).fmax(T::zero()).fsqrt().fmax(T::lit(1e-6));
+    let b = ((ux * c_psi + uy * s_psi) / c_phi).fmax(-one).fmin(one);
     TiltDemand {
         roll,
         pitch: b.asin(),

@@ -20,9 +20,10 @@ pub fn hover_setpoint<T: Real>() -> Setpoint<T> {
 pub fn hover_measurement<T: Real>(t: T) -> Measurement<T> {
     let c = T::lit;
     let tau = T::TAU();
-    let s = |period: f64, amplitude: f64| c(amplitude) * (tau * t / c(period)).sin();
-    let d =
-        |period: f64, amplitude: f64| c(amplitude) * tau / c(period) * (tau * t / c(period)).cos();
+    let s = |period: f64, amplitude: f64| c(amplitude) * (tau * t / c(period)).sincos().0;
+    let d = |period: f64, amplitude: f64| {
+        c(amplitude) * tau / c(period) * (tau * t / c(period)).sincos().1
+    };
     Measurement {
         position: [s(3.1, 0.002), s(2.3, -0.0015), c(1.0) + s(1.7, 0.003)],
         velocity: [d(3.1, 0.002), d(2.3, -0.0015), d(1.7, 0.003)],

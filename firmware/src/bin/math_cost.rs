@@ -1,7 +1,9 @@
-//! Instructions per call of the libm functions the controller uses, in f32
-//! on the Cortex-M4F (libm's f32 sin and cos evaluate their kernels in f64,
-//! which is soft-float here). Explains where the controller's instructions
-//! go (docs/embedded.md). Needs QEMU's `-icount shift=0`.
+//! Instructions per call, in f32 on the Cortex-M4F, of the libm functions
+//! and of the `quad_smc::Real` operations that replace most of them (libm's
+//! f32 sin and cos evaluate their kernels in f64, which is soft-float here;
+//! its sqrtf, fmaxf and roundf are software routines). Explains where the
+//! controller's instructions go (docs/embedded.md). Needs QEMU's
+//! `-icount shift=0`.
 
 #![no_std]
 #![no_main]
@@ -9,6 +11,7 @@
 use core::hint::black_box;
 
 use panic_semihosting as _;
+use quad_smc::Real;
 use quadsim_firmware::count::Counter;
 use quadsim_firmware::{Stats, Stdout, exit};
 
@@ -44,5 +47,12 @@ fn main() -> ! {
     time("tanhf", &libm::tanhf);
     time("roundf", &libm::roundf);
     time("hypotf", &|x| libm::hypotf(x, 0.3));
+    time("fmaxf", &|x| libm::fmaxf(x, 0.3));
+    time("Real::fmax", &|x| x.fmax(0.3));
+    time("Real::fsqrt", &|x| libm::fabsf(x).fsqrt());
+    time("Real::sincos", &|x| {
+        let (s, c) = x.sincos();
+        s + c
+    });
     exit(per_tick == 40)
 }

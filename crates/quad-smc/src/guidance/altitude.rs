@@ -119,16 +119,16 @@ impl<T: Real> AdaptiveAltitude<T> {
         } else {
             zero
         };
-        let mut speed = limits.max_rate.min(braking_speed(error.abs(), a, dt));
+        let mut speed = limits.max_rate.fmin(braking_speed(error.abs(), a, dt));
         if dir == side {
             let lead = (self.z - z) * side;
             let factor = ((leash - lead) / (leash * T::lit(0.5)))
-                .max(zero)
-                .min(T::one());
+                .fmax(zero)
+                .fmin(T::one());
             speed = speed * factor;
         }
         let v_cmd = dir * speed;
-        let dv = (v_cmd - self.rate).max(-a * dt).min(a * dt);
+        let dv = (v_cmd - self.rate).fmax(-a * dt).fmin(a * dt);
         let mut rate = self.rate + dv;
         let mut next = self.z + rate * dt;
         if dir != zero && (target - next) * dir <= zero {
@@ -138,16 +138,16 @@ impl<T: Real> AdaptiveAltitude<T> {
         match limits.lead {
             Lead::Up if next > z + leash => {
                 next = z + leash;
-                rate = rate.min(vz.max(zero));
+                rate = rate.fmin(vz.fmax(zero));
             }
             Lead::Down if next < z - leash => {
                 next = z - leash;
-                rate = rate.max(vz.min(zero));
+                rate = rate.fmax(vz.fmin(zero));
             }
             _ => {}
         }
         self.acceleration = if dt > zero {
-            ((rate - self.rate) / dt).max(-a).min(a)
+            ((rate - self.rate) / dt).fmax(-a).fmin(a)
         } else {
             zero
         };
@@ -165,10 +165,11 @@ impl<T: Real> AdaptiveAltitude<T> {
 fn braking_speed<T: Real>(distance: T, a: T, dt: T) -> T {
     if dt > T::zero() {
         let step = a * dt;
-        let n = ((T::one() + T::lit(8.0) * distance / (step * dt)).sqrt() - T::one()) / T::lit(2.0);
+        let n =
+            ((T::one() + T::lit(8.0) * distance / (step * dt)).fsqrt() - T::one()) / T::lit(2.0);
         step * n
     } else {
-        (T::lit(2.0) * a * distance).sqrt()
+        (T::lit(2.0) * a * distance).fsqrt()
     }
 }
 

@@ -76,11 +76,11 @@ impl<T: Real> Land<T> {
 
     /// The rate limit at reference altitude `z` (m), m/s.
     fn rate_limit(&self, z: T) -> T {
-        let above = (z - self.final_height).max(T::zero());
+        let above = (z - self.final_height).fmax(T::zero());
         let braking = (self.final_descent_rate * self.final_descent_rate
             + T::lit(2.0) * self.acceleration * above)
-            .sqrt();
-        self.descent_rate.min(braking)
+            .fsqrt();
+        self.descent_rate.fmin(braking)
     }
 }
 
@@ -128,7 +128,7 @@ impl<T: Real> LandRun<T> {
         };
         self.altitude.step(dt, -c.max_lag, &limits, z, vz);
         if z <= c.touchdown_height && vz.abs() <= c.touchdown_speed {
-            self.still = self.still + dt.max(T::zero());
+            self.still = self.still + dt.fmax(T::zero());
         } else {
             self.still = T::zero();
         }
@@ -275,7 +275,7 @@ mod tests {
                     break;
                 }
                 LandStatus::Descending(r) => {
-                    m.position[2] = r.position[2].max(0.0);
+                    m.position[2] = r.position[2].fmax(0.0);
                     m.velocity[2] = if r.position[2] > 0.0 {
                         r.velocity[2]
                     } else {

@@ -28,7 +28,7 @@ pub fn wrap_angle<T: Real>(angle: T) -> T {
 /// Its peaks are `ds/du = 15/8` at `u = 1/2` and `|d²s/du²| = 10/√3` at
 /// `u = 1/2 ∓ √3/6`.
 pub fn min_jerk<T: Real>(u: T) -> (T, T, T) {
-    let u = u.max(T::zero()).min(T::one());
+    let u = u.fmax(T::zero()).fmin(T::one());
     let u2 = u * u;
     let u3 = u2 * u;
     let s = u3 * (T::lit(10.0) - T::lit(15.0) * u + T::lit(6.0) * u2);
@@ -74,12 +74,12 @@ impl<T: Real> TimeScaling<T> {
     /// duration counts as 0.
     pub fn new(duration: T, ramp: T) -> Self {
         let duration = if duration.is_finite() {
-            duration.max(T::zero())
+            duration.fmax(T::zero())
         } else {
             T::zero()
         };
         let ramp = if ramp.is_finite() { ramp } else { T::zero() };
-        let ramp = ramp.max(T::zero()).min(duration / T::lit(2.0));
+        let ramp = ramp.fmax(T::zero()).fmin(duration / T::lit(2.0));
         Self { duration, ramp }
     }
 
@@ -96,7 +96,7 @@ impl<T: Real> TimeScaling<T> {
     /// σ and its derivatives at segment time `t`, s (clamped to
     /// `[0, duration]`).
     pub fn sample(&self, t: T) -> ScaledTime<T> {
-        let t = t.max(T::zero()).min(self.duration);
+        let t = t.fmax(T::zero()).fmin(self.duration);
         let r = self.ramp;
         if r <= T::zero() {
             return ScaledTime {
@@ -107,7 +107,7 @@ impl<T: Real> TimeScaling<T> {
         }
         let half = T::lit(0.5);
         let ramp_in = |u: T| {
-            let u = u.max(T::zero()).min(T::one());
+            let u = u.fmax(T::zero()).fmin(T::one());
             let u2 = u * u;
             let sigma = r * u2 * u * (T::one() - half * u);
             let rate = u2 * (T::lit(3.0) - T::lit(2.0) * u);
@@ -164,8 +164,8 @@ mod tests {
             let fd2 = (min_jerk(u + h).1 - min_jerk(u - h).1) / (2.0 * h);
             assert!((ds - fd1).abs() < 1e-7, "u={u}");
             assert!((dds - fd2).abs() < 1e-6, "u={u}");
-            peak_rate = peak_rate.max(ds);
-            peak_acc = peak_acc.max(dds.abs());
+            peak_rate = peak_rate.fmax(ds);
+            peak_acc = peak_acc.fmax(dds.abs());
         }
         assert_eq!(min_jerk(0.0), (0.0, 0.0, 0.0));
         assert_eq!(min_jerk(1.0_f64).0, 1.0);

@@ -204,7 +204,7 @@ impl<T: Real, const N: usize> Guidance<T, N> {
                 break;
             };
             if matches!(self.active, Active::Pending) {
-                let t0 = self.next_start.take().unwrap_or(now).min(now);
+                let t0 = self.next_start.take().unwrap_or(now).fmin(now);
                 dt = now - t0;
                 self.start(&segment, t0, meas);
             }

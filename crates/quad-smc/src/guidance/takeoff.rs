@@ -100,7 +100,7 @@ impl<T: Real> TakeOffRun<T> {
         );
         let near = (meas.position[2] - c.altitude).abs() <= c.tolerance;
         if near && self.altitude.z() == c.altitude {
-            self.settled = self.settled + dt.max(T::zero());
+            self.settled = self.settled + dt.fmax(T::zero());
         } else {
             self.settled = T::zero();
         }

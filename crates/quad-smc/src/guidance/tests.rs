@@ -34,7 +34,7 @@ impl<T: Real> IdealVehicle<T> {
                 }
             }
             Setpoint::Attitude(r) => {
-                self.meas.position[2] = r.z.max(T::zero());
+                self.meas.position[2] = r.z.fmax(T::zero());
                 self.meas.velocity = [T::zero(); 3];
                 self.meas.attitude = r.attitude;
             }
@@ -94,7 +94,7 @@ fn position(sp: &Setpoint<f64>) -> Option<PositionReference<f64>> {
 }
 
 fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).fsqrt()
 }
 
 #[test]

@@ -59,7 +59,7 @@ impl<T: Real> Circle<T> {
     fn sample(&self, t: T) -> PathSample<T> {
         let w = self.angular_rate;
         let r = self.radius;
-        let (s, c) = (self.phase + w * t).sin_cos();
+        let (s, c) = (self.phase + w * t).sincos();
         let w2 = w * w;
         PathSample {
             position: [
@@ -118,8 +118,8 @@ impl<T: Real> Lemniscate<T> {
         let a = self.half_width;
         let w = self.angular_rate;
         let th = self.phase + w * t;
-        let (s1, c1) = th.sin_cos();
-        let (s2, c2) = (th + th).sin_cos();
+        let (s1, c1) = th.sincos();
+        let (s2, c2) = (th + th).sincos();
         let half = T::lit(0.5);
         let w2 = w * w;
         let w3 = w2 * w;
@@ -481,10 +481,10 @@ mod tests {
         let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for k in 0..=4000 {
             let p = traj.sample(period * f64::from(k) / 4000.0).position;
-            xmin = xmin.min(p[0]);
-            xmax = xmax.max(p[0]);
-            ymin = ymin.min(p[1]);
-            ymax = ymax.max(p[1]);
+            xmin = xmin.fmin(p[0]);
+            xmax = xmax.fmax(p[0]);
+            ymin = ymin.fmin(p[1]);
+            ymax = ymax.fmax(p[1]);
             // Implicit form of Gerono's lemniscate: x⁴ = a² (x² - y²).
             let (x, y) = (p[0] - 0.5, p[1] - 0.5);
             assert!((x.powi(4) - 1.5f64.powi(2) * (x * x - y * y)).abs() < 1e-12);

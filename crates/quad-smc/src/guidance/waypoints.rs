@@ -89,14 +89,14 @@ impl<T: Real> MinJerkMove<T> {
     /// yaw `to_yaw` (rad) within `limits`.
     pub fn new(from: [T; 3], from_yaw: T, to: [T; 3], to_yaw: T, limits: &MotionLimits<T>) -> Self {
         let delta = [to[0] - from[0], to[1] - from[1], to[2] - from[2]];
-        let distance = (delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]).sqrt();
+        let distance = (delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]).fsqrt();
         let yaw_delta = wrap_angle(to_yaw - from_yaw);
         let rate = T::lit(MIN_JERK_PEAK_RATE);
         let by_speed = rate * distance / limits.max_speed;
         let by_acc =
-            (T::lit(MIN_JERK_PEAK_ACCELERATION) * distance / limits.max_acceleration).sqrt();
+            (T::lit(MIN_JERK_PEAK_ACCELERATION) * distance / limits.max_acceleration).fsqrt();
         let by_yaw = rate * yaw_delta.abs() / limits.max_yaw_rate;
-        let duration = by_speed.max(by_acc).max(by_yaw);
+        let duration = by_speed.fmax(by_acc).fmax(by_yaw);
         let duration = if duration.is_finite() {
             duration
         } else {
@@ -162,7 +162,7 @@ mod tests {
     use super::*;
 
     fn norm(v: [f64; 3]) -> f64 {
-        (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+        (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).fsqrt()
     }
 
     #[test]
@@ -204,8 +204,8 @@ mod tests {
             let (mut vpeak, mut apeak) = (0.0_f64, 0.0_f64);
             for k in 0..=10_000 {
                 let r = m.sample(m.duration() * f64::from(k) / 10_000.0);
-                vpeak = vpeak.max(norm(r.velocity));
-                apeak = apeak.max(norm(r.acceleration));
+                vpeak = vpeak.fmax(norm(r.velocity));
+                apeak = apeak.fmax(norm(r.acceleration));
             }
             assert!(vpeak <= vmax * (1.0 + 1e-12), "{vpeak} > {vmax}");
             assert!(apeak <= amax * (1.0 + 1e-12), "{apeak} > {amax}");
