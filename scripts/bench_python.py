@@ -13,10 +13,15 @@ Not part of the test suite (RotorPy takes seconds to tens of seconds).
   simulation measured inside Rust (build + run, GIL released);
   `Result.rust_seconds` adds parsing, validation, metrics and pass criteria.
   Overheads: the Python call's wall time minus each.
-- RotorPy: its Multirotor with the default crazyflie parameters, its
-  SE3Control, a HoverTraj at a set-point 2 m, -1.5 m away (a position step),
-  the vehicle and the controller stepped at 1 kHz (its simulate loop:
-  trajectory -> controller -> vehicle.step) for the same 10 s.
+- RotorPy, two ways, both with its Multirotor (default crazyflie
+  parameters), its SE3Control and a HoverTraj at a set-point 2 m, -1.5 m
+  away (a position step), at 1 kHz for the same 10 s:
+  - `Environment.run`, RotorPy's own way to run a scenario (what
+    `quadsim.run` is to quadsim): the step loop plus its default IMU and
+    motion-capture sensors, state estimate, termination checks and the
+    per-step log it returns as arrays. The like-for-like comparison.
+  - the bare loop (trajectory -> controller -> vehicle.step, nothing
+    logged), RotorPy's floor: the strictest comparison, reported too.
 """
 
 from __future__ import annotations
@@ -80,6 +85,35 @@ def bench_rotorpy(seconds: float):
     return steps, wall, state
 
 
+def bench_rotorpy_environment(seconds: float):
+    from rotorpy.controllers.quadrotor_control import SE3Control
+    from rotorpy.environments import Environment
+    from rotorpy.trajectories.hover_traj import HoverTraj
+    from rotorpy.vehicles.crazyflie_params import quad_params
+    from rotorpy.vehicles.multirotor import Multirotor
+
+    hover = np.sqrt(quad_params["mass"] * 9.81 / (4 * quad_params["k_eta"]))
+    state = {
+        "x": np.array([0.0, 0.0, 2.0]),
+        "v": np.zeros(3),
+        "q": np.array([0.0, 0.0, 0.0, 1.0]),
+        "w": np.zeros(3),
+        "wind": np.zeros(3),
+        "rotor_speeds": np.full(4, hover),
+    }
+    env = Environment(
+        vehicle=Multirotor(quad_params, initial_state=state),
+        controller=SE3Control(quad_params),
+        trajectory=HoverTraj(x0=np.array([2.0, -1.5, 2.0])),
+        sim_rate=round(1.0 / DT),
+    )
+    t0 = time.perf_counter()
+    result = env.run(t_final=seconds, terminate=False, plot=False, animate_bool=False, verbose=False)
+    wall = time.perf_counter() - t0
+    steps = len(result["time"]) - 1
+    return steps, wall, result["state"]["x"][-1]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=20, help="quadsim runs (median reported)")
@@ -100,11 +134,15 @@ def main() -> int:
     except ImportError as e:
         print(f"rotorpy not installed ({e}); pip install rotorpy to compare")
         return 0
+    e_steps, e_wall, e_x = bench_rotorpy_environment(args.rotorpy_seconds)
+    e_rate = e_steps / e_wall
     r_steps, r_wall, r_state = bench_rotorpy(args.rotorpy_seconds)
     r_rate = r_steps / r_wall
     print(f"rotorpy Multirotor (crazyflie) + SE3Control + HoverTraj step, {args.rotorpy_seconds:g} s at 1 kHz:")
-    print(f"  wall {r_wall:8.3f} s   ({r_rate:,.0f} steps/s); final position {np.round(r_state['x'], 3)}")
-    print(f"ratio quadsim / rotorpy (steps/s, Python call): {q_rate / r_rate:,.0f}x")
+    print(f"  Environment.run  wall {e_wall:8.3f} s   ({e_rate:,.0f} steps/s); final position {np.round(e_x, 3)}")
+    print(f"  bare step loop   wall {r_wall:8.3f} s   ({r_rate:,.0f} steps/s); final position {np.round(r_state['x'], 3)}")
+    print(f"ratio quadsim.run / rotorpy Environment.run (steps/s): {q_rate / e_rate:,.0f}x")
+    print(f"ratio quadsim.run / rotorpy bare step loop (steps/s):  {q_rate / r_rate:,.0f}x")
     return 0
 
 

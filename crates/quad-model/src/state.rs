@@ -58,17 +58,57 @@ impl State {
     }
 
     /// True when every component is finite.
+    ///
+    /// Checked after every step, so without branches: `v * 0` is ±0 for a
+    /// finite `v` and NaN for an infinite or NaN one, and the sum of those
+    /// is zero exactly when all of them are (no overflow is possible).
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.position.iter().all(|v| v.is_finite())
-            && self.velocity.iter().all(|v| v.is_finite())
-            && self.attitude.coords.iter().all(|v| v.is_finite())
-            && self.body_rate.iter().all(|v| v.is_finite())
-            && self.rotor_speed.iter().all(|v| v.is_finite())
+        let zeros = |v: &[f64]| v.iter().fold(0.0, |acc, x| acc + x * 0.0);
+        let sum = zeros(self.position.as_slice())
+            + zeros(self.velocity.as_slice())
+            + zeros(self.attitude.coords.as_slice())
+            + zeros(self.body_rate.as_slice())
+            + zeros(&self.rotor_speed);
+        sum == 0.0
     }
 }
 
 impl Default for State {
     fn default() -> Self {
         Self::on_ground()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn is_finite_finds_any_non_finite_component() {
+        let s = State::at_rest(Vector3::new(1.0, -2.0, 3.0)).with_euler(0.1, -0.2, 3.0);
+        assert!(s.is_finite());
+        let big = State {
+            velocity: Vector3::new(f64::MAX, -f64::MAX, f64::MAX),
+            ..s
+        };
+        assert!(big.is_finite(), "large finite values are finite");
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..17 {
+                let mut t = s;
+                match i {
+                    0..=2 => t.position[i] = bad,
+                    3..=5 => t.velocity[i - 3] = bad,
+                    6..=9 => {
+                        let mut c = t.attitude.coords;
+                        c[i - 6] = bad;
+                        t.attitude = UnitQuaternion::new_unchecked(nalgebra::Quaternion::from(c));
+                    }
+                    10..=12 => t.body_rate[i - 10] = bad,
+                    _ => t.rotor_speed[i - 13] = bad,
+                }
+                assert!(!t.is_finite(), "component {i} = {bad}");
+            }
+        }
     }
 }

@@ -2,6 +2,9 @@
 //! - `fig5_tuned_10s_1khz`: the whole `Simulation` (plant RK4, sensors,
 //!   wind, guidance, controller, divergence checks, a log row every step) on
 //!   the Fig. 5 position step with the tuned preset;
+//! - `evaluate_10s_1khz`: what a front end does with that run's log
+//!   afterwards (metrics over the window, pass criteria, verdict), as
+//!   `quad run` and `quadsim.run` do;
 //! - `plant_and_controller_10s_1khz`: the bare loop a hand-written C version
 //!   would have: RK4 plant step, Euler angles for the measurement, inner
 //!   update every step, outer update every 5th, no log.
@@ -29,6 +32,10 @@ fn closed_loop(c: &mut Criterion) {
             let sim = Simulation::new(black_box(plan.setup.clone())).unwrap();
             black_box(sim.run())
         })
+    });
+    let outcome = Simulation::new(plan.setup.clone()).unwrap().run();
+    group.bench_function("evaluate_10s_1khz", |b| {
+        b.iter(|| quad_sim::evaluation::Evaluation::new(black_box(&plan), black_box(&outcome)))
     });
     group.finish();
 }

@@ -240,6 +240,10 @@ struct Axis {
 }
 
 impl Axis {
+    fn new(y: usize, r: usize, angle: bool) -> Self {
+        Self { y, r, angle }
+    }
+
     /// `ref - y`, wrapped for angles.
     fn error(self, reference: f64, y: f64) -> f64 {
         let e = reference - y;
@@ -257,6 +261,11 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Computes the [`Metrics`] of `log` over the window of `config`.
+///
+/// One pass over the window gathers every sum and extremum (the rows are
+/// 49 channels wide, so each pass costs a cache line per row); the step
+/// metrics then scan the reference and output columns of each axis. Nothing
+/// is allocated.
 ///
 /// # Errors
 ///
@@ -281,43 +290,83 @@ pub fn compute(log: &Log, config: &MetricsConfig) -> Result<Metrics, MetricsErro
     let duration = t_end - t_from;
     let n = w.len() as f64;
 
-    let axis = |y, r, angle| axis_metrics(w, Axis { y, r, angle }, config);
-    let axes = Axes {
-        x: axis(X, X_REF, false),
-        y: axis(Y, Y_REF, false),
-        z: axis(Z, Z_REF, false),
-        roll: axis(ROLL, ROLL_REF, true),
-        pitch: axis(PITCH, PITCH_REF, true),
-        yaw: axis(YAW, YAW_REF, true),
-    };
+    let axes = [
+        Axis::new(X, X_REF, false),
+        Axis::new(Y, Y_REF, false),
+        Axis::new(Z, Z_REF, false),
+        Axis::new(ROLL, ROLL_REF, true),
+        Axis::new(PITCH, PITCH_REF, true),
+        Axis::new(YAW, YAW_REF, true),
+    ];
+    // The steady-state tail: the last `steady_state_fraction` of the window.
+    let t_tail = t_end - config.steady_state_fraction * duration;
+    let tail_start = w.partition_point(|r| r[T] < t_tail).min(w.len() - 1);
 
-    let max_tilt = w
-        .iter()
-        .map(|r| tilt(r[ROLL], r[PITCH]))
-        .fold(0.0, f64::max);
-    let inputs = |f: &dyn Fn(usize) -> f64| Inputs {
-        u1: f(U1),
-        u2: f(U2),
-        u3: f(U3),
-        u4: f(U4),
+    let mut sum_sq = [0.0; 6];
+    let mut max_abs = [0.0f64; 6];
+    let mut tail_sum = [0.0; 6];
+    let mut max_tilt = 0.0f64;
+    let mut effort = [0.0; 4];
+    let mut variation = [0.0; 4];
+    let mut saturated = 0usize;
+    let inputs = [U1, U2, U3, U4];
+    for (i, r) in w.iter().enumerate() {
+        for (k, axis) in axes.iter().enumerate() {
+            let e = axis.error(r[axis.r], r[axis.y]);
+            sum_sq[k] += e * e;
+            max_abs[k] = max_abs[k].max(e.abs());
+            if i >= tail_start {
+                tail_sum[k] += e;
+            }
+        }
+        // tilt(φ, θ)² ≤ φ² + θ² (see `tilt`): skip the trigonometry when
+        // even that bound, with room for rounding, cannot raise the maximum.
+        // NaN angles fail the comparison and go to `tilt`.
+        let bound_sq = r[ROLL] * r[ROLL] + r[PITCH] * r[PITCH];
+        let may_raise = bound_sq * (1.0 + 1e-6) + 1e-18 >= max_tilt * max_tilt;
+        if may_raise || bound_sq.is_nan() {
+            max_tilt = max_tilt.max(tilt(r[ROLL], r[PITCH]));
+        }
+        for (j, &c) in inputs.iter().enumerate() {
+            effort[j] += r[c] * r[c];
+            if i > 0 {
+                variation[j] += (r[c] - w[i - 1][c]).abs();
+            }
+        }
+        if (r[STATUS] as u32) & config.saturated_mask != 0 {
+            saturated += 1;
+        }
+    }
+    let tail_len = (w.len() - tail_start) as f64;
+    let axis = |k: usize| AxisMetrics {
+        rmse: (sum_sq[k] / n).sqrt(),
+        max_abs_error: max_abs[k],
+        steady_state_error: tail_sum[k] / tail_len,
+        step: step_metrics(w, axes[k], config),
     };
-    let control_effort_rms = inputs(&|c| (w.iter().map(|r| r[c] * r[c]).sum::<f64>() / n).sqrt());
-    let chattering =
-        inputs(&|c| w.windows(2).map(|p| (p[1][c] - p[0][c]).abs()).sum::<f64>() / duration);
-    let saturated = w
-        .iter()
-        .filter(|r| (r[STATUS] as u32) & config.saturated_mask != 0)
-        .count();
+    let per_input = |v: [f64; 4]| Inputs {
+        u1: v[0],
+        u2: v[1],
+        u3: v[2],
+        u4: v[3],
+    };
 
     Ok(Metrics {
         t_from,
         t_end,
         duration,
         samples: w.len(),
-        axes,
+        axes: Axes {
+            x: axis(0),
+            y: axis(1),
+            z: axis(2),
+            roll: axis(3),
+            pitch: axis(4),
+            yaw: axis(5),
+        },
         max_tilt,
-        control_effort_rms,
-        chattering,
+        control_effort_rms: per_input(effort.map(|s| (s / n).sqrt())),
+        chattering: per_input(variation.map(|s| s / duration)),
         saturated_fraction: saturated as f64 / n,
     })
 }
@@ -342,45 +391,37 @@ pub fn max_position_error(log: &Log, from: f64) -> f64 {
         .fold(0.0, |a: f64, b| if b > a || b.is_nan() { b } else { a })
 }
 
-/// Tilt of the body z axis from the world z axis, rad.
+/// Tilt of the body z axis from the world z axis, rad: acos(cos φ cos θ).
+///
+/// It never exceeds √(φ² + θ²): the tilt is the hypotenuse of the right
+/// spherical triangle with legs |φ| and |θ| (cos c = cos a cos b, the
+/// spherical law of Pythagoras), and on the unit sphere a right triangle's
+/// hypotenuse is at most the Euclidean one (Toponogov's hinge comparison
+/// with the plane). `compute` uses that bound to skip rows.
 pub fn tilt(roll: f64, pitch: f64) -> f64 {
     (roll.cos() * pitch.cos()).clamp(-1.0, 1.0).acos()
 }
 
-fn axis_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> AxisMetrics {
-    let errors: Vec<f64> = w.iter().map(|r| axis.error(r[axis.r], r[axis.y])).collect();
-    let n = errors.len();
-    let rmse = (errors.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt();
-    let max_abs_error = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
-
-    let t_end = w[n - 1][T];
-    let t_tail = t_end - config.steady_state_fraction * (t_end - w[0][T]);
-    let tail_start = w.partition_point(|r| r[T] < t_tail).min(n - 1);
-    let tail = &errors[tail_start..];
-    let steady_state_error = tail.iter().sum::<f64>() / tail.len() as f64;
-
-    AxisMetrics {
-        rmse,
-        max_abs_error,
-        steady_state_error,
-        step: step_metrics(w, axis, config),
-    }
-}
-
-/// Index of the last jump of the reference column `c` in `w`, or 0.
+/// Index of the last jump of the reference column `c` in `w`, or 0: the
+/// last row k whose change |r_k − r_{k−1}| is above rounding and more than
+/// `ratio` times the changes before and after it.
 fn last_jump(w: &[Row], c: usize, ratio: f64) -> usize {
-    let change = |k: usize| (w[k][c] - w[k - 1][c]).abs();
     let n = w.len();
-    (1..n)
-        .rev()
-        .find(|&k| {
-            let d = change(k);
+    let change = |k: usize| (w[k][c] - w[k - 1][c]).abs();
+    // Walking back, the change after row k is the one just computed.
+    let mut after = 0.0;
+    for k in (1..n).rev() {
+        let d = change(k);
+        if d > 0.0 {
             let tiny = 1e-9 * w[k][c].abs().max(w[k - 1][c].abs()) + 1e-12;
             let before = if k >= 2 { change(k - 1) } else { 0.0 };
-            let after = if k + 1 < n { change(k + 1) } else { 0.0 };
-            d > tiny && d > ratio * before.max(after)
-        })
-        .unwrap_or(0)
+            if d > tiny && d > ratio * before.max(after) {
+                return k;
+            }
+        }
+        after = d;
+    }
+    0
 }
 
 fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMetrics> {
@@ -390,21 +431,21 @@ fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMet
     let initial = s[0][axis.y];
     let target = s[s.len() - 1][axis.r];
     // Error to the final reference; progress from y0 towards r_f is Δ - e.
-    let e: Vec<f64> = s.iter().map(|r| axis.error(target, r[axis.y])).collect();
-    let amplitude = e[0];
+    let e = |i: usize| axis.error(target, s[i][axis.y]);
+    let amplitude = e(0);
     if amplitude.is_nan() || amplitude.abs() < config.min_step {
         return None;
     }
     let t = |i: usize| s[i][T];
     // Fraction of the step done, 0 at y0 and 1 at r_f.
-    let done: Vec<f64> = e.iter().map(|&e| 1.0 - e / amplitude).collect();
+    let done = |i: usize| 1.0 - e(i) / amplitude;
 
     let first_reach = |level: f64, from: usize| -> Option<(usize, f64)> {
-        (from..done.len()).find(|&i| done[i] >= level).map(|i| {
+        (from..s.len()).find(|&i| done(i) >= level).map(|i| {
             let tc = if i == 0 {
                 t(0)
             } else {
-                interpolate(t(i - 1), done[i - 1], t(i), done[i], level)
+                interpolate(t(i - 1), done(i - 1), t(i), done(i), level)
             };
             (i, tc)
         })
@@ -412,17 +453,20 @@ fn step_metrics(w: &[Row], axis: Axis, config: &MetricsConfig) -> Option<StepMet
     let rise_time =
         first_reach(0.1, 0).and_then(|(i10, t10)| first_reach(0.9, i10).map(|(_, t90)| t90 - t10));
 
-    let overshoot_percent = done.iter().map(|&d| (d - 1.0) * 100.0).fold(0.0, f64::max);
+    let overshoot_percent = (0..s.len())
+        .map(|i| (done(i) - 1.0) * 100.0)
+        .fold(0.0, f64::max);
 
     let band = config.settling_band;
-    let outside = |i: usize| (e[i] / amplitude).abs() > band;
-    let settling_time = match (0..e.len()).rev().find(|&i| outside(i)) {
+    let outside = |i: usize| (e(i) / amplitude).abs() > band;
+    let settling_time = match (0..s.len()).rev().find(|&i| outside(i)) {
         None => Some(0.0),
-        Some(i) if i + 1 == e.len() => None,
+        Some(i) if i + 1 == s.len() => None,
         Some(i) => {
             // Leaves the band for good between rows i and i+1.
-            let edge = if e[i] / amplitude > 0.0 { band } else { -band };
-            let ti = interpolate(t(i), e[i] / amplitude, t(i + 1), e[i + 1] / amplitude, edge);
+            let (ei, ej) = (e(i) / amplitude, e(i + 1) / amplitude);
+            let edge = if ei > 0.0 { band } else { -band };
+            let ti = interpolate(t(i), ei, t(i + 1), ej, edge);
             Some(ti - t_step)
         }
     };
@@ -655,6 +699,19 @@ mod tests {
         assert!((step.amplitude - 0.02).abs() < 1e-12);
         assert!(wrap_angle(PI) == PI && wrap_angle(-PI) == PI);
         assert!((wrap_angle(3.0 * PI + 0.5) - (-PI + 0.5)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tilt_is_at_most_the_euclidean_hypotenuse() {
+        let mut worst = 0.0f64;
+        for i in -60..=60 {
+            for j in -30..=30 {
+                let (roll, pitch) = (i as f64 * PI / 60.0, j as f64 * PI / 60.0);
+                let bound = (roll * roll + pitch * pitch).sqrt();
+                worst = worst.max(tilt(roll, pitch) - bound);
+            }
+        }
+        assert!(worst <= 1e-12, "tilt exceeds sqrt(roll^2 + pitch^2) by {worst}");
     }
 
     #[test]

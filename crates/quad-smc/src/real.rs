@@ -18,10 +18,12 @@ pub trait Real:
     fn sincos(self) -> (Self, Self);
 
     /// The larger of `self` and `other`, ignoring a NaN (C's `fmax`: NaN
-    /// only when both are NaN). A compare and a select: num-traits' `max`
-    /// is a call to libm's `fmaxf` without std, about five times the cost
-    /// on a Cortex-M4F. The controller uses this instead (clippy's
-    /// `disallowed-methods` in `clippy.toml` enforces it).
+    /// only when both are NaN). On ARM a compare and a select: there LLVM
+    /// turns `max` (core's and num-traits') into a call to libm's `fmaxf`,
+    /// about five times the cost on a Cortex-M4F. Elsewhere core's `max`,
+    /// which is branch-free (`maxsd` on x86-64). The controller uses this
+    /// instead of num-traits' (clippy's `disallowed-methods` in
+    /// `clippy.toml` enforces it).
     #[inline(always)]
     fn fmax(self, other: Self) -> Self {
         if self > other || other.is_nan() {
@@ -66,6 +68,16 @@ impl Real for f32 {
     #[inline]
     fn sincos(self) -> (Self, Self) {
         sincos_f32(self)
+    }
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    fn fmax(self, other: Self) -> Self {
+        f32::max(self, other)
+    }
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    fn fmin(self, other: Self) -> Self {
+        f32::min(self, other)
     }
     #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
     #[inline(always)]
@@ -185,6 +197,16 @@ impl Real for f64 {
     #[allow(clippy::disallowed_methods)] // f64: the platform's (or libm's) own
     fn sincos(self) -> (Self, Self) {
         num_traits::Float::sin_cos(self)
+    }
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    fn fmax(self, other: Self) -> Self {
+        f64::max(self, other)
+    }
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    fn fmin(self, other: Self) -> Self {
+        f64::min(self, other)
     }
 }
 
