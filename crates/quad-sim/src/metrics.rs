@@ -711,7 +711,10 @@ mod tests {
                 worst = worst.max(tilt(roll, pitch) - bound);
             }
         }
-        assert!(worst <= 1e-12, "tilt exceeds sqrt(roll^2 + pitch^2) by {worst}");
+        assert!(
+            worst <= 1e-12,
+            "tilt exceeds sqrt(roll^2 + pitch^2) by {worst}"
+        );
     }
 
     #[test]

@@ -9,6 +9,11 @@ converts scenarios and results::
     result.metrics        # the metrics of summary.json
     quadsim.plot.position(result)
 
+Monte Carlo sweeps (``quad sweep``): ``quadsim.sweep("scenarios/sweeps/robustness.toml")``
+returns a ``SweepResult`` (runs.csv's columns as numpy arrays, sweep.json as
+``summary``), on every core or on any ``concurrent.futures.Executor``;
+``quadsim.boundary`` searches a failure boundary.
+
 Step-wise use: ``quadsim.Plant`` and ``quadsim.Smc``; a Gymnasium-style
 environment: ``quadsim.gym.HoverEnv``; plots: ``quadsim.plot`` (matplotlib).
 """
@@ -23,10 +28,14 @@ from ._quadsim import (
     ScenarioError,
     SimulationError,
     Smc,
+    Sweep,
+    SweepResult,
     __version__,
+    boundary,
     channel_info,
     run,
 )
+from ._sweep import sweep
 
 __all__ = [
     "CHANNELS",
@@ -38,9 +47,13 @@ __all__ = [
     "ScenarioError",
     "SimulationError",
     "Smc",
+    "Sweep",
+    "SweepResult",
     "__version__",
+    "boundary",
     "channel_info",
     "run",
+    "sweep",
 ]
 
 

@@ -31,6 +31,7 @@ pub mod output;
 pub mod sample;
 pub mod schema;
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -69,6 +70,18 @@ pub const METRICS: [&str; 17] = [
 
 /// Index of `position_max_error` in [`METRICS`] (the "worst run" measure).
 pub const POSITION_MAX_ERROR: usize = 6;
+
+/// Every [`RunResult::termination`]: how a run ended (`invalid`: the
+/// scenario rejected its sampled values).
+pub const TERMINATIONS: [&str; 4] = ["completed", "landed", "diverged", INVALID];
+
+const INVALID: &str = "invalid";
+
+/// The [`TERMINATIONS`] entry spelled `name` (to rebuild a [`RunResult`]
+/// from its text form, e.g. a row sent back by another process), or `None`.
+pub fn termination(name: &str) -> Option<&'static str> {
+    TERMINATIONS.into_iter().find(|t| *t == name)
+}
 
 /// A sweep could not be read, validated, run or written.
 #[derive(Debug, thiserror::Error)]
@@ -112,6 +125,16 @@ pub enum SweepError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
+    /// A range of run indices beyond the sweep's runs.
+    #[error("runs {start}..{end} are not runs of this sweep: it has {runs} (indices 0..{runs})")]
+    Range {
+        /// First index asked for.
+        start: usize,
+        /// One past the last index asked for.
+        end: usize,
+        /// The sweep's number of runs.
+        runs: usize,
+    },
 }
 
 impl From<ScenarioError> for SweepError {
@@ -207,6 +230,8 @@ pub struct Sweep {
     /// The base scenario's path (relative to the sweep file, resolved).
     pub scenario: PathBuf,
     source: String,
+    text: String,
+    dir: PathBuf,
     /// Master seed.
     pub seed: u64,
     /// Fixed overrides of every run, `KEY=VALUE`.
@@ -330,6 +355,47 @@ impl Sweep {
         dir: &Path,
         adjust: &Adjustments,
     ) -> Result<Self, SweepError> {
+        let file = Self::document(text, origin, adjust)?;
+        let scenario = normalize(&dir.join(&file.sweep.scenario));
+        let source = std::fs::read_to_string(&scenario).map_err(|e| ScenarioError::Io {
+            path: scenario.display().to_string(),
+            message: format!("{e} (the base scenario `sweep.scenario` of {origin})"),
+        })?;
+        Self::build((text, file), origin, dir, scenario, source, adjust)
+    }
+
+    /// Like [`Sweep::parse`], with the base scenario's TOML text given as
+    /// `scenario_source` instead of read from disk: nothing is read, so a
+    /// sweep can be rebuilt where its files are not (another process or
+    /// machine) from [`Sweep::text`], [`Sweep::origin`], [`Sweep::dir`] and
+    /// [`Sweep::scenario_source`] (and the same `adjust`). `dir` only names
+    /// the base scenario (`dir` joined with `sweep.scenario`) in messages,
+    /// summaries and replay commands, as [`Sweep::parse`] would.
+    ///
+    /// # Errors
+    ///
+    /// See [`Sweep::load`].
+    pub fn from_texts(
+        text: &str,
+        origin: &str,
+        dir: &Path,
+        scenario_source: &str,
+        adjust: &Adjustments,
+    ) -> Result<Self, SweepError> {
+        let file = Self::document(text, origin, adjust)?;
+        let scenario = normalize(&dir.join(&file.sweep.scenario));
+        Self::build(
+            (text, file),
+            origin,
+            dir,
+            scenario,
+            scenario_source.to_string(),
+            adjust,
+        )
+    }
+
+    /// The sweep document with the `adjust`ments of runs, seed and boundary.
+    fn document(text: &str, origin: &str, adjust: &Adjustments) -> Result<SweepFile, SweepError> {
         let mut file: SweepFile = scenario::parse_document(text, origin)?;
         if let Some(runs) = adjust.runs {
             file.sweep.runs = Some(runs);
@@ -340,12 +406,20 @@ impl Sweep {
         if adjust.boundary.is_some() {
             file.sweep.boundary = adjust.boundary.clone();
         }
-        let scenario = normalize(&dir.join(&file.sweep.scenario));
-        let source = std::fs::read_to_string(&scenario).map_err(|e| ScenarioError::Io {
-            path: scenario.display().to_string(),
-            message: format!("{e} (the base scenario `sweep.scenario` of {origin})"),
-        })?;
+        Ok(file)
+    }
+
+    fn build(
+        (text, file): (&str, SweepFile),
+        origin: &str,
+        dir: &Path,
+        scenario: PathBuf,
+        source: String,
+        adjust: &Adjustments,
+    ) -> Result<Self, SweepError> {
         let mut sweep = Self::from_spec(file.sweep, origin, scenario, source)?;
+        sweep.text = text.to_string();
+        sweep.dir = dir.to_path_buf();
         sweep.overrides.extend(adjust.overrides.iter().cloned());
         sweep.validate()?;
         Ok(sweep)
@@ -458,6 +532,8 @@ impl Sweep {
             origin: origin.to_string(),
             scenario,
             source,
+            text: String::new(),
+            dir: PathBuf::new(),
             seed: spec.seed,
             overrides,
             parameters,
@@ -469,6 +545,23 @@ impl Sweep {
     /// The base scenario's path as text (for errors and replay commands).
     pub fn scenario_origin(&self) -> String {
         self.scenario.display().to_string()
+    }
+
+    /// The sweep file's text, as read or given.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The folder the sweep's `scenario` path is relative to (the sweep
+    /// file's folder).
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The base scenario's TOML text, as read when the sweep was loaded
+    /// (with [`Sweep::from_texts`], it rebuilds the sweep without files).
+    pub fn scenario_source(&self) -> &str {
+        &self.source
     }
 
     /// Tries the base scenario with the fixed overrides, then with each key.
@@ -606,8 +699,36 @@ impl Sweep {
         threads: Option<usize>,
         progress: &(dyn Fn() + Sync),
     ) -> Result<Vec<RunResult>, SweepError> {
+        self.run_range(0..self.runs(), threads, progress)
+    }
+
+    /// Flies the runs `range` (indices, within `0..`[`Sweep::runs`]) as
+    /// [`Sweep::run`] does. A run depends only on the master seed and its
+    /// index, so the batches `0..a`, `a..b`, ..., `..runs()` put end to
+    /// end give exactly the rows of [`Sweep::run`], whatever the split and
+    /// wherever each batch ran.
+    ///
+    /// # Errors
+    ///
+    /// [`SweepError::Range`] when `range` goes past the last run (or ends
+    /// before it starts), [`SweepError::Threads`] when the pool cannot be
+    /// built.
+    pub fn run_range(
+        &self,
+        range: Range<usize>,
+        threads: Option<usize>,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Vec<RunResult>, SweepError> {
+        if range.start > range.end || range.end > self.runs() {
+            return Err(SweepError::Range {
+                start: range.start,
+                end: range.end,
+                runs: self.runs(),
+            });
+        }
         let all = || {
-            (0..self.runs())
+            range
+                .clone()
                 .into_par_iter()
                 .map(|i| {
                     let r = self.run_one(i);
@@ -789,7 +910,7 @@ pub struct Evaluation {
 /// Parses `source` with `overrides`, plans, flies and measures it.
 pub fn evaluate(source: &str, origin: &str, overrides: &[String]) -> Evaluation {
     let invalid = |message: String| Evaluation {
-        termination: "invalid",
+        termination: INVALID,
         message,
         passed: false,
         metrics: vec![f64::NAN; METRICS.len()],

@@ -14,19 +14,19 @@ use crate::output::atomic::write_atomically_with;
 /// How many of the worst runs `sweep.json` lists.
 pub const WORST: usize = 5;
 
+/// The columns of `runs.csv`, in order: `index`, `seed`, the parameter
+/// keys, `termination`, `passed`, the [`METRICS`].
+pub fn columns(sweep: &Sweep) -> Vec<String> {
+    let mut c: Vec<String> = vec!["index".into(), "seed".into()];
+    c.extend(sweep.parameters.iter().map(|p| p.key.clone()));
+    c.extend(["termination".into(), "passed".into()]);
+    c.extend(METRICS.iter().map(|m| (*m).to_string()));
+    c
+}
+
 /// The header of `runs.csv`: `index,seed,<parameter keys>,termination,passed,<metrics>`.
 pub fn header(sweep: &Sweep) -> String {
-    let mut h = String::from("index,seed");
-    for p in &sweep.parameters {
-        h.push(',');
-        h.push_str(&p.key);
-    }
-    h.push_str(",termination,passed");
-    for m in METRICS {
-        h.push(',');
-        h.push_str(m);
-    }
-    h
+    columns(sweep).join(",")
 }
 
 fn number(out: &mut String, x: f64) {

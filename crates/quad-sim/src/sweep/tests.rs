@@ -321,3 +321,111 @@ fn scenario_path_is_relative_to_the_sweep_file() {
         ["controller.preset=\"tuned\"", "sim.duration=1.0"]
     );
 }
+
+#[test]
+fn batches_put_end_to_end_give_the_rows_of_the_whole_sweep() {
+    let s = sweep(&RANDOM.replace("runs = 6", "runs = 7")).unwrap();
+    let whole = s.run(Some(2), &|| {}).unwrap();
+    for cuts in [
+        vec![0, 7],
+        vec![0, 1, 7],
+        vec![0, 3, 4, 7],
+        vec![0, 2, 4, 6, 7],
+    ] {
+        let mut joined = Vec::new();
+        for w in cuts.windows(2) {
+            let part = s.run_range(w[0]..w[1], Some(1), &|| {}).unwrap();
+            assert_eq!(part.len(), w[1] - w[0]);
+            assert_eq!(part.first().map(|r| r.index), Some(w[0]));
+            joined.extend(part);
+        }
+        assert_eq!(runs_csv(&s, &joined), runs_csv(&s, &whole), "{cuts:?}");
+        // Debug prints every f64 exactly (NaN too, unlike `==`).
+        assert_eq!(format!("{joined:?}"), format!("{whole:?}"), "{cuts:?}");
+    }
+    assert!(s.run_range(3..3, None, &|| {}).unwrap().is_empty());
+    let m = s.run_range(5..8, None, &|| {}).unwrap_err().to_string();
+    assert!(m.contains("5..8") && m.contains("it has 7"), "{m}");
+    #[allow(clippy::reversed_empty_ranges)]
+    let backwards = s.run_range(4..2, None, &|| {});
+    assert!(matches!(backwards, Err(SweepError::Range { .. })));
+}
+
+#[test]
+fn from_texts_rebuilds_the_sweep_without_reading_files() {
+    let adjust = Adjustments {
+        runs: Some(3),
+        seed: Some(9),
+        overrides: vec!["sim.duration=0.8".into()],
+        boundary: None,
+    };
+    let loaded = sweep_with(RANDOM, &adjust).unwrap();
+    // The temporary folder is gone: nothing can be read from it.
+    assert!(!loaded.dir().exists(), "{}", loaded.dir().display());
+    assert_eq!(loaded.text(), RANDOM);
+    assert_eq!(loaded.scenario_source(), HOVER);
+    let rebuilt = Sweep::from_texts(
+        loaded.text(),
+        &loaded.origin,
+        loaded.dir(),
+        loaded.scenario_source(),
+        &adjust,
+    )
+    .unwrap();
+    assert_eq!(rebuilt.scenario, loaded.scenario);
+    assert_eq!(rebuilt.overrides, loaded.overrides);
+    assert_eq!(rebuilt.parameters, loaded.parameters);
+    assert_eq!((rebuilt.seed, rebuilt.runs()), (9, 3));
+    let (a, b) = (
+        loaded.run(None, &|| {}).unwrap(),
+        rebuilt.run(None, &|| {}).unwrap(),
+    );
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    assert_eq!(
+        format!("{:?}", SweepSummary::new(&loaded, &a)),
+        format!("{:?}", SweepSummary::new(&rebuilt, &b))
+    );
+
+    // Text errors name the origin, as from a file.
+    let m = Sweep::from_texts(
+        &RANDOM.replace("seed = 42", "sede = 42"),
+        "<string>",
+        Path::new("."),
+        HOVER,
+        &Adjustments::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        m.starts_with("<string>:") && m.contains("sweep.sede"),
+        "{m}"
+    );
+    let m = Sweep::from_texts(
+        RANDOM,
+        "<string>",
+        Path::new("."),
+        &HOVER.replace("plant_dt = 0.001", "plant_dt = -0.001"),
+        &Adjustments::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        m.contains("hover.toml") && m.contains("sim.plant_dt"),
+        "{m}"
+    );
+}
+
+#[test]
+fn termination_names_round_trip() {
+    for t in TERMINATIONS {
+        assert_eq!(termination(t), Some(t));
+    }
+    assert_eq!(termination("crashed"), None);
+    let s = sweep(&RANDOM.replace("low = 0.455", "low = -0.1")).unwrap();
+    let index = (0..100)
+        .find(|&i| s.values(i)[0] < 0.0)
+        .expect("a negative mass among 100 draws");
+    let invalid = s.run_one(index);
+    assert_eq!(invalid.termination, "invalid");
+    assert_eq!(termination(invalid.termination), Some("invalid"));
+}
