@@ -184,6 +184,41 @@ fn reduce_f64(x: f32) -> (f32, i32) {
     (r, j)
 }
 
+/// sin and cos in f64. On [−π/4, π/4], where the controller's roll and
+/// pitch live, the kernels of fdlibm (`__kernel_sin`, `__kernel_cos`, as in
+/// musl; error below 1 ulp) with no range reduction: about a third of the
+/// platform's `sincos`, which the closed loop calls twice per inner update.
+/// Outside, the platform's (or libm's) `sin_cos`.
+fn sincos_f64(x: f64) -> (f64, f64) {
+    if x.abs() > core::f64::consts::FRAC_PI_4 || x.is_nan() {
+        #[allow(clippy::disallowed_methods)] // the reduction is the platform's
+        return num_traits::Float::sin_cos(x);
+    }
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    let z = x * x;
+    let w = z * z;
+    // __kernel_sin(x, 0, 0).
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let sin = x + z * x * (S1 + z * r);
+    // __kernel_cos(x, 0).
+    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let one_minus_hz = 1.0 - hz;
+    let cos = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * r);
+    (sin, cos)
+}
+
 impl Real for f64 {
     #[inline(always)]
     fn lit(x: f64) -> Self {
@@ -194,9 +229,8 @@ impl Real for f64 {
         self
     }
     #[inline]
-    #[allow(clippy::disallowed_methods)] // f64: the platform's (or libm's) own
     fn sincos(self) -> (Self, Self) {
-        num_traits::Float::sin_cos(self)
+        sincos_f64(self)
     }
     #[cfg(not(target_arch = "arm"))]
     #[inline(always)]
@@ -234,6 +268,27 @@ mod tests {
             assert!(rel < 2.5e-7, "x = {x}: relative error {rel}");
         }
         assert_eq!(0.0f32.sincos(), (0.0, 1.0));
+    }
+
+    #[test]
+    fn f64_sincos_is_within_1_ulp_of_the_platform() {
+        // Through the kernel (|x| <= pi/4) and the fallback beyond.
+        let ulp = |v: f64| f64::from_bits(v.abs().to_bits() + 1) - v.abs();
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 4e-6 * core::f64::consts::PI; // [-0.8 pi, 0.8 pi]
+            let (s, c) = x.sincos();
+            let (s_ref, c_ref) = (x.sin(), x.cos());
+            assert!(
+                (s - s_ref).abs() <= ulp(s_ref),
+                "sin({x}) = {s}, platform {s_ref}"
+            );
+            assert!(
+                (c - c_ref).abs() <= ulp(c_ref),
+                "cos({x}) = {c}, platform {c_ref}"
+            );
+        }
+        assert_eq!(0.0f64.sincos(), (0.0, 1.0));
+        assert!(f64::NAN.sincos().0.is_nan() && f64::INFINITY.sincos().1.is_nan());
     }
 
     #[test]
