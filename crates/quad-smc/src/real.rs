@@ -162,8 +162,9 @@ fn reduce_f32(x: f32) -> (f32, i32) {
 
 /// [`reduce_f32`] in f64 for larger |x|: fdlibm's π/2 in three parts of 33
 /// bits (`j · PIO2_1` is exact for |j| < 2^20 and off by an f64 rounding,
-/// 1e-7 rad at most, up to [`F64_REDUCTION_LIMIT`]). Beyond that limit `r`
-/// is clamped to [−π/4, π/4] to keep the polynomials bounded.
+/// 1e-7 rad at most, up to [`F64_REDUCTION_LIMIT`]). Arguments beyond that
+/// limit are taken at the limit, and `r` is clamped to [−π/4, π/4] against
+/// rounding, so the polynomials stay bounded.
 fn reduce_f64(x: f32) -> (f32, i32) {
     const PIO2_1: f64 = 1.570_796_326_734_125_6;
     const PIO2_2: f64 = 6.077_100_506_303_966e-11;
