@@ -55,7 +55,9 @@ def bench_quadsim(repeat: int):
     return steps, walls, sims, rusts, r
 
 
-def bench_rotorpy(seconds: float):
+def rotorpy_task():
+    """RotorPy's vehicle (crazyflie, hovering at 2 m), SE3 controller and a
+    hover trajectory at the step's target: the parts both RotorPy runs use."""
     from rotorpy.controllers.quadrotor_control import SE3Control
     from rotorpy.trajectories.hover_traj import HoverTraj
     from rotorpy.vehicles.crazyflie_params import quad_params
@@ -71,8 +73,11 @@ def bench_rotorpy(seconds: float):
         "rotor_speeds": np.full(4, hover),
     }
     vehicle = Multirotor(quad_params, initial_state=state)
-    controller = SE3Control(quad_params)
-    trajectory = HoverTraj(x0=np.array([2.0, -1.5, 2.0]))
+    return state, vehicle, SE3Control(quad_params), HoverTraj(x0=np.array([2.0, -1.5, 2.0]))
+
+
+def bench_rotorpy(seconds: float):
+    state, vehicle, controller, trajectory = rotorpy_task()
     steps = round(seconds / DT)
     t = 0.0
     t0 = time.perf_counter()
@@ -86,27 +91,10 @@ def bench_rotorpy(seconds: float):
 
 
 def bench_rotorpy_environment(seconds: float):
-    from rotorpy.controllers.quadrotor_control import SE3Control
     from rotorpy.environments import Environment
-    from rotorpy.trajectories.hover_traj import HoverTraj
-    from rotorpy.vehicles.crazyflie_params import quad_params
-    from rotorpy.vehicles.multirotor import Multirotor
 
-    hover = np.sqrt(quad_params["mass"] * 9.81 / (4 * quad_params["k_eta"]))
-    state = {
-        "x": np.array([0.0, 0.0, 2.0]),
-        "v": np.zeros(3),
-        "q": np.array([0.0, 0.0, 0.0, 1.0]),
-        "w": np.zeros(3),
-        "wind": np.zeros(3),
-        "rotor_speeds": np.full(4, hover),
-    }
-    env = Environment(
-        vehicle=Multirotor(quad_params, initial_state=state),
-        controller=SE3Control(quad_params),
-        trajectory=HoverTraj(x0=np.array([2.0, -1.5, 2.0])),
-        sim_rate=round(1.0 / DT),
-    )
+    _, vehicle, controller, trajectory = rotorpy_task()
+    env = Environment(vehicle=vehicle, controller=controller, trajectory=trajectory, sim_rate=round(1.0 / DT))
     t0 = time.perf_counter()
     result = env.run(t_final=seconds, terminate=False, plot=False, animate_bool=False, verbose=False)
     wall = time.perf_counter() - t0
