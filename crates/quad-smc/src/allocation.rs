@@ -21,6 +21,7 @@
 
 use crate::Real;
 use crate::config::ModelParams;
+use crate::sliding::clip;
 
 /// The rotor speeds and what the limits left of the demand.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -107,9 +108,9 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
     let t_phi_in = finite_or_zero(u[1]);
     let t_theta_in = finite_or_zero(u[2]);
     let t_psi_in = finite_or_zero(u[3]);
-    let t_phi = t_phi_in.fmax(-rp_max).fmin(rp_max);
-    let t_theta = t_theta_in.fmax(-rp_max).fmin(rp_max);
-    let t_psi = t_psi_in.fmax(-y_max).fmin(y_max);
+    let t_phi = clip(t_phi_in, rp_max);
+    let t_theta = clip(t_theta_in, rp_max);
+    let t_psi = clip(t_psi_in, y_max);
     let mut roll_pitch_reduced = t_phi != t_phi_in || t_theta != t_theta_in;
     let mut yaw_reduced = t_psi != t_psi_in;
 

@@ -6,6 +6,7 @@
 //! |(u_x, u_y)| is the sine of the total tilt.
 
 use crate::Real;
+use crate::sliding::clip;
 
 /// Eq. (15): the horizontal thrust direction `[u_x, u_y]` of the attitude
 /// `(roll φ, pitch θ, yaw ψ)` (rad).
@@ -75,12 +76,12 @@ pub fn invert<T: Real>(u_x: T, u_y: T, yaw_sin_cos: (T, T), sin_tilt_max: T) -> 
         uy = uy * k;
         limited = true;
     }
-    let a = (ux * s_psi - uy * c_psi).fmax(-one).fmin(one);
+    let a = clip(ux * s_psi - uy * c_psi, one);
     let roll = a.asin();
     // cos(asin a) = sqrt(1 − a²) (φ_d ∈ [−π/2, π/2]); |a| ≤ s_max < 1, so
     // cφ_d ≥ cos(tilt_max) > 0; floor it for rounding.
     let c_phi = (one - a * a).fmax(T::zero()).fsqrt().fmax(T::lit(1e-6));
-    let b = ((ux * c_psi + uy * s_psi) / c_phi).fmax(-one).fmin(one);
+    let b = clip((ux * c_psi + uy * s_psi) / c_phi, one);
     TiltDemand {
         roll,
         pitch: b.asin(),

@@ -28,6 +28,7 @@
 
 use crate::Real;
 use crate::reference::PositionReference;
+use crate::sliding::clip;
 
 /// On which side of the vehicle the reference may lead.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,7 +129,7 @@ impl<T: Real> AdaptiveAltitude<T> {
             speed = speed * factor;
         }
         let v_cmd = dir * speed;
-        let dv = (v_cmd - self.rate).fmax(-a * dt).fmin(a * dt);
+        let dv = clip(v_cmd - self.rate, a * dt);
         let mut rate = self.rate + dv;
         let mut next = self.z + rate * dt;
         if dir != zero && (target - next) * dir <= zero {
@@ -147,7 +148,7 @@ impl<T: Real> AdaptiveAltitude<T> {
             _ => {}
         }
         self.acceleration = if dt > zero {
-            ((rate - self.rate) / dt).fmax(-a).fmin(a)
+            clip((rate - self.rate) / dt, a)
         } else {
             zero
         };
