@@ -292,7 +292,8 @@ impl Stats {
 pub mod cost {
     use super::count::Counter;
     use super::*;
-    use quad_smc::{Config, Controller, Real};
+    use quad_control::Real;
+    use quad_smc::{Config, Controller};
     use quadsim_fw_common::synthetic;
 
     /// Updates timed per kind.

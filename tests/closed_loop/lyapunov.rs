@@ -5,11 +5,9 @@
 //! deliver what the law asks (the guarantee assumes an unsaturated input).
 
 use nalgebra::Vector3;
+use quad_control::{AttitudeReference, Measurement, PositionReference, Setpoint, Status};
 use quad_model::{Environment, Params, Plant, State};
-use quad_smc::{
-    AttitudeReference, AxisState, Config, Controller, Measurement, PositionReference, Setpoint,
-    Status, Switching,
-};
+use quad_smc::{AxisState, Config, Controller, Switching};
 
 const DT: f64 = 1e-3;
 const OUTER_EVERY: usize = 5;

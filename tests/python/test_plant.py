@@ -14,7 +14,7 @@ scipy_integrate = pytest.importorskip("scipy.integrate")
 def rhs(p: dict, cmd: np.ndarray):
     m, g, l = p["mass"], p["gravity"], p["arm_length"]
     ixx, iyy, izz = p["inertia"]
-    jr, b, d = p["rotor_inertia"], p["thrust_coeff"], p["drag_coeff"]
+    jr, b, d = p["rotor_inertia"], p["thrust_coefficient"], p["torque_coefficient"]
     k = 0.5 * np.asarray(p["drag_coefficient"]) * p["drag_area"] * p["air_density"]
     tau = p["motor_time_constant"]
 
@@ -49,7 +49,7 @@ def test_plant_matches_scipy_dop853():
     assert p["ground_effect"] is False and p["motor_time_constant"] == 0.02
     rng = np.random.default_rng(7)
     dt, hold, duration = 1e-3, 10, 2.0
-    hover = np.sqrt(p["mass"] * p["gravity"] / (4 * p["thrust_coeff"]))
+    hover = np.sqrt(p["mass"] * p["gravity"] / (4 * p["thrust_coefficient"]))
     y = np.concatenate([[0, 0, 100.0], [0, 0, 0], [1.0, 0, 0, 0], [0, 0, 0], np.full(4, hover)])
     np.testing.assert_allclose(plant.rotor_speeds, y[13:], rtol=0, atol=1e-12)
     worst = 0.0

@@ -43,13 +43,13 @@ pub struct Wrench {
 #[inline]
 pub fn rotor_wrench(params: &Params, rotor_speed: &[f64; 4]) -> Wrench {
     let w2 = squares(rotor_speed);
-    let b = params.thrust_coeff;
+    let b = params.thrust_coefficient;
     let lb = params.arm_length * b;
     Wrench {
         u1: b * (w2[0] + w2[1] + w2[2] + w2[3]),
         u2: lb * (w2[3] - w2[1]),
         u3: lb * (w2[0] - w2[2]),
-        u4: params.drag_coeff * (-w2[0] + w2[1] - w2[2] + w2[3]),
+        u4: params.torque_coefficient * (-w2[0] + w2[1] - w2[2] + w2[3]),
     }
 }
 
@@ -189,16 +189,16 @@ impl Model {
         let i = p.inertia;
         let inv_m = 1.0 / p.mass;
         Self {
-            thrust_per_mass: p.thrust_coeff * inv_m,
+            thrust_per_mass: p.thrust_coefficient * inv_m,
             drag_per_mass: -p.drag_gain() * inv_m,
             inv_mass: inv_m,
             gravity: p.gravity,
             coupling: Vector3::new((i.y - i.z) / i.x, (i.z - i.x) / i.y, (i.x - i.y) / i.z),
             gyro_x: p.rotor_inertia / i.x,
             gyro_y: p.rotor_inertia / i.y,
-            roll_gain: p.arm_length * p.thrust_coeff / i.x,
-            pitch_gain: p.arm_length * p.thrust_coeff / i.y,
-            yaw_gain: p.drag_coeff / i.z,
+            roll_gain: p.arm_length * p.thrust_coefficient / i.x,
+            pitch_gain: p.arm_length * p.thrust_coefficient / i.y,
+            yaw_gain: p.torque_coefficient / i.z,
             inv_inertia: i.map(|v| 1.0 / v),
             inv_tau: if tau > 0.0 { 1.0 / tau } else { 0.0 },
             ground_effect: p.ground_effect && p.ground_effect_max_gain > 1.0,

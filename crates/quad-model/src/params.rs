@@ -68,9 +68,11 @@ pub struct Params {
     pub rotor_inertia: f64,
     /// Thrust coefficient b, `f_i = b ω_i²`, N·s². OS4 (the paper's ref. \[4\]):
     /// 3.13e-5.
-    pub thrust_coeff: f64,
-    /// Rotor drag-torque coefficient d, `τ_i = d ω_i²`, N·m·s². OS4: 7.5e-7.
-    pub drag_coeff: f64,
+    pub thrust_coefficient: f64,
+    /// Rotor reaction-torque coefficient d, `τ_i = d ω_i²` about the rotor
+    /// axis (the paper's drag factor; not the translational
+    /// [`drag_coefficient`](Params::drag_coefficient)), N·m·s². OS4: 7.5e-7.
+    pub torque_coefficient: f64,
     /// Lowest rotor speed the motors hold, rad/s. Default 0 (motors may stop).
     pub rotor_speed_min: f64,
     /// Highest rotor speed, rad/s. Not given by the paper; the default 400
@@ -110,8 +112,8 @@ impl Params {
             arm_length: 0.23,
             inertia: Vector3::new(0.0075, 0.007, 0.013),
             rotor_inertia: 6e-6,
-            thrust_coeff: 3.13e-5,
-            drag_coeff: 7.5e-7,
+            thrust_coefficient: 3.13e-5,
+            torque_coefficient: 7.5e-7,
             rotor_speed_min: 0.0,
             rotor_speed_max: 400.0,
             motor_time_constant: 0.0,
@@ -143,7 +145,7 @@ impl Params {
     /// Rotor speed at which the four rotors together carry the weight,
     /// `sqrt(m g / 4 b)`, rad/s (out of ground effect).
     pub fn hover_rotor_speed(&self) -> f64 {
-        libm::sqrt(self.mass * self.gravity / (4.0 * self.thrust_coeff))
+        libm::sqrt(self.mass * self.gravity / (4.0 * self.thrust_coefficient))
     }
 
     /// Checks every field: finite, in range, and consistent with the others.
@@ -155,8 +157,8 @@ impl Params {
             ("inertia.x", self.inertia.x),
             ("inertia.y", self.inertia.y),
             ("inertia.z", self.inertia.z),
-            ("thrust_coeff", self.thrust_coeff),
-            ("drag_coeff", self.drag_coeff),
+            ("thrust_coefficient", self.thrust_coefficient),
+            ("torque_coefficient", self.torque_coefficient),
             ("rotor_speed_max", self.rotor_speed_max),
             ("rotor_radius", self.rotor_radius),
         ];
@@ -213,7 +215,8 @@ impl Params {
                 reason: "must be below rotor_speed_max",
             });
         }
-        let max_thrust = 4.0 * self.thrust_coeff * self.rotor_speed_max * self.rotor_speed_max;
+        let max_thrust =
+            4.0 * self.thrust_coefficient * self.rotor_speed_max * self.rotor_speed_max;
         if max_thrust <= self.mass * self.gravity {
             return Err(ParamError::Inconsistent {
                 field: "rotor_speed_max",
@@ -323,6 +326,6 @@ mod tests {
     fn hover_speed_matches_closed_form() {
         let p = Params::paper();
         let w = p.hover_rotor_speed();
-        assert!((4.0 * p.thrust_coeff * w * w - p.mass * p.gravity).abs() < 1e-12);
+        assert!((4.0 * p.thrust_coefficient * w * w - p.mass * p.gravity).abs() < 1e-12);
     }
 }

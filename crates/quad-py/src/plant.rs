@@ -40,8 +40,8 @@ fn params_dict<'py>(py: Python<'py>, p: &Params) -> PyResult<Bound<'py, PyDict>>
     d.set_item("arm_length", p.arm_length)?;
     d.set_item("inertia", [p.inertia.x, p.inertia.y, p.inertia.z])?;
     d.set_item("rotor_inertia", p.rotor_inertia)?;
-    d.set_item("thrust_coeff", p.thrust_coeff)?;
-    d.set_item("drag_coeff", p.drag_coeff)?;
+    d.set_item("thrust_coefficient", p.thrust_coefficient)?;
+    d.set_item("torque_coefficient", p.torque_coefficient)?;
     d.set_item("rotor_speed_min", p.rotor_speed_min)?;
     d.set_item("rotor_speed_max", p.rotor_speed_max)?;
     d.set_item("motor_time_constant", p.motor_time_constant)?;

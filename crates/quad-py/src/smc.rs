@@ -4,7 +4,8 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use quad_smc::{AttitudeReference, Controller, Measurement, Output, PositionReference, Setpoint};
+use quad_control::{AttitudeReference, Measurement, PositionReference, Setpoint};
+use quad_smc::{Controller, Output};
 
 use crate::convert;
 use crate::errors;

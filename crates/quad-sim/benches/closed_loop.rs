@@ -42,8 +42,9 @@ fn closed_loop(c: &mut Criterion) {
 
 fn plant_and_controller(c: &mut Criterion) {
     use nalgebra::Vector3;
+    use quad_control::{Measurement, PositionReference, Setpoint};
     use quad_model::{Environment, Params, Plant, State};
-    use quad_smc::{Config, Controller, Measurement, PositionReference, Setpoint};
+    use quad_smc::{Config, Controller};
 
     let params = Params::paper();
     let mut initial = State::at_rest(Vector3::new(0.0, 0.0, 2.0));

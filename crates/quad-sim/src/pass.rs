@@ -115,7 +115,7 @@ impl PassCriteria {
             let landed_at_end = log
                 .rows()
                 .last()
-                .is_some_and(|r| r[ch::PHASE] == quad_smc::guidance::Phase::Landed as u8 as f64);
+                .is_some_and(|r| r[ch::PHASE] == quad_guidance::Phase::Landed as u8 as f64);
             if !landed_at_end {
                 failures.push(Failure {
                     criterion: "pass.landed",

@@ -3,11 +3,12 @@
 //! does no I/O and formats no strings.
 
 use nalgebra::Vector3;
+use quad_control::{Measurement, Setpoint};
+use quad_guidance::{Guidance, Phase};
 use quad_model::sensors::{Measured, SensorError, Sensors};
 use quad_model::wind::{Wind, WindError};
 use quad_model::{Environment, Euler, ParamError, Plant};
-use quad_smc::guidance::{Guidance, Phase};
-use quad_smc::{ConfigError, Controller, Measurement, Output, Setpoint};
+use quad_smc::{ConfigError, Controller, Output};
 
 use crate::channels as ch;
 use crate::disturbance;

@@ -1,10 +1,10 @@
 //! Everything a run needs, typed and validated: what a scenario file becomes.
 
+use quad_guidance::Mission;
 use quad_model::sensors::SensorConfig;
 use quad_model::wind::WindConfig;
 use quad_model::{Params, State};
 use quad_smc::Config;
-use quad_smc::guidance::Mission;
 
 use crate::disturbance::Disturbance;
 use crate::termination::DivergenceLimits;

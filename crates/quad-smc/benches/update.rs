@@ -4,7 +4,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quad_smc::{Config, Controller, Measurement, PositionReference, Real, Setpoint};
+use quad_control::{Measurement, PositionReference, Real, Setpoint};
+use quad_smc::{Config, Controller};
 
 fn inputs<T: Real>() -> (Measurement<T>, Setpoint<T>) {
     let l = T::lit;

@@ -12,8 +12,7 @@
 //!
 //! Frames and signs: ARCHITECTURE.md.
 
-use crate::Real;
-use crate::config::ModelParams;
+use quad_control::{ModelParams, Real};
 
 /// |cos θ| is floored at this value in eq. (7) (gimbal lock at θ = ±90°).
 pub const COS_PITCH_FLOOR: f64 = 1.0e-3;

@@ -1,91 +1,10 @@
-//! Controller configuration: the controller's own model of the vehicle, the
-//! sliding-mode gains, the switching functions, and their validation.
-//!
-//! The model here is the *controller's* model. It may differ from the plant's
-//! parameters (that is the model uncertainty the sliding-mode design is meant
-//! to reject). Derivations: `docs/control-law.md`.
+//! Controller configuration: the controller's own model of the vehicle
+//! (quad-control's [`ModelParams`]), the sliding-mode gains, the switching
+//! functions, and their validation. Derivations: `docs/control-law.md`.
 
 use core::fmt;
 
-use crate::Real;
-
-/// The controller's model of the vehicle (eqs. (8), (9), (14) of the paper).
-///
-/// Defaults ([`ModelParams::paper`]) are Table 1 of the paper, with the thrust
-/// and drag coefficients of Bouabdallah's OS4 (the vehicle Table 1 is
-/// "adopted from", see ERRATA.md).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ModelParams<T> {
-    /// Total mass m, kg (0.65 kg, Table 1). Typical range 0.1..10 kg.
-    pub mass: T,
-    /// Gravitational acceleration g, m/s² (9.8 m/s², Table 1).
-    pub gravity: T,
-    /// Arm length l, centre of gravity to rotor axis, m (0.23 m, Table 1).
-    pub arm_length: T,
-    /// Roll moment of inertia Ixx, kg·m² (0.0075 kg·m², Table 1).
-    pub ixx: T,
-    /// Pitch moment of inertia Iyy, kg·m² (0.007 kg·m², Table 1).
-    pub iyy: T,
-    /// Yaw moment of inertia Izz, kg·m² (0.013 kg·m², Table 1).
-    pub izz: T,
-    /// Rotor (propeller + motor) moment of inertia J_r, kg·m² (6e-6 kg·m²,
-    /// Table 1). Zero switches the gyroscopic compensation off.
-    pub rotor_inertia: T,
-    /// Thrust coefficient b, N·s² (f_i = b ω_i²; 3.13e-5 N·s², OS4).
-    pub thrust_coefficient: T,
-    /// Drag (yaw reaction) coefficient d, N·m·s² (7.5e-7 N·m·s², OS4).
-    pub drag_coefficient: T,
-    /// Lowest rotor speed the controller commands, rad/s (0 rad/s).
-    pub rotor_speed_min: T,
-    /// Highest rotor speed the controller commands, rad/s (400 rad/s).
-    pub rotor_speed_max: T,
-}
-
-impl<T: Real> ModelParams<T> {
-    /// Table 1 of the paper, b and d of OS4, rotor speed 0..400 rad/s.
-    pub fn paper() -> Self {
-        Self {
-            mass: T::lit(0.65),
-            gravity: T::lit(9.8),
-            arm_length: T::lit(0.23),
-            ixx: T::lit(0.0075),
-            iyy: T::lit(0.007),
-            izz: T::lit(0.013),
-            rotor_inertia: T::lit(6e-6),
-            thrust_coefficient: T::lit(3.13e-5),
-            drag_coefficient: T::lit(7.5e-7),
-            rotor_speed_min: T::lit(0.0),
-            rotor_speed_max: T::lit(400.0),
-        }
-    }
-
-    /// Thrust that balances gravity, m g, N.
-    pub fn hover_thrust(&self) -> T {
-        self.mass * self.gravity
-    }
-
-    /// Rotor speed at which four rotors carry the weight, sqrt(m g / 4 b),
-    /// rad/s.
-    pub fn hover_rotor_speed(&self) -> T {
-        (self.hover_thrust() / (T::lit(4.0) * self.thrust_coefficient)).fsqrt()
-    }
-
-    /// Largest collective thrust, 4 b ω_max², N.
-    pub fn max_thrust(&self) -> T {
-        T::lit(4.0) * self.thrust_coefficient * self.rotor_speed_max * self.rotor_speed_max
-    }
-
-    /// Smallest collective thrust, 4 b ω_min², N.
-    pub fn min_thrust(&self) -> T {
-        T::lit(4.0) * self.thrust_coefficient * self.rotor_speed_min * self.rotor_speed_min
-    }
-}
-
-impl<T: Real> Default for ModelParams<T> {
-    fn default() -> Self {
-        Self::paper()
-    }
-}
+use quad_control::{ModelError, ModelParams, Real};
 
 /// The three gains of one sliding-mode loop (see `docs/control-law.md`).
 ///
@@ -319,30 +238,7 @@ impl<T: Real> Config<T> {
 
     /// Checks every field; the first offending one is named in the error.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let m = &self.model;
-        positive("model.mass", m.mass)?;
-        positive("model.gravity", m.gravity)?;
-        positive("model.arm_length", m.arm_length)?;
-        positive("model.ixx", m.ixx)?;
-        positive("model.iyy", m.iyy)?;
-        positive("model.izz", m.izz)?;
-        non_negative("model.rotor_inertia", m.rotor_inertia)?;
-        positive("model.thrust_coefficient", m.thrust_coefficient)?;
-        positive("model.drag_coefficient", m.drag_coefficient)?;
-        non_negative("model.rotor_speed_min", m.rotor_speed_min)?;
-        positive("model.rotor_speed_max", m.rotor_speed_max)?;
-        if m.rotor_speed_min >= m.rotor_speed_max {
-            return Err(ConfigError::RotorSpeedRange {
-                min: m.rotor_speed_min.to_f64_lossy(),
-                max: m.rotor_speed_max.to_f64_lossy(),
-            });
-        }
-        if m.max_thrust() <= m.hover_thrust() {
-            return Err(ConfigError::CannotHover {
-                max_thrust: m.max_thrust().to_f64_lossy(),
-                hover_thrust: m.hover_thrust().to_f64_lossy(),
-            });
-        }
+        self.model.validate().map_err(ConfigError::Model)?;
         let g = &self.gains;
         for (name, axis) in [
             ("roll", &g.roll),
@@ -398,14 +294,14 @@ pub const MAX_GAIN: f64 = 1.0e4;
 pub enum ConfigError {
     /// A parameter that must be positive and finite is not.
     NotPositive {
-        /// The field, e.g. `model.mass`.
+        /// The field, e.g. `switching.attitude.boundary_layer`.
         field: &'static str,
         /// The offending value.
         value: f64,
     },
     /// A parameter that must be non-negative and finite is not.
     Negative {
-        /// The field, e.g. `model.rotor_inertia`.
+        /// The field, e.g. `attitude_reference_derivative.time_constant`.
         field: &'static str,
         /// The offending value.
         value: f64,
@@ -437,20 +333,8 @@ pub enum ConfigError {
         /// The accepted range, in words.
         range: &'static str,
     },
-    /// `model.rotor_speed_min` is not below `model.rotor_speed_max`.
-    RotorSpeedRange {
-        /// `model.rotor_speed_min`, rad/s.
-        min: f64,
-        /// `model.rotor_speed_max`, rad/s.
-        max: f64,
-    },
-    /// Four rotors at full speed cannot lift the model's weight.
-    CannotHover {
-        /// 4 b ω_max², N.
-        max_thrust: f64,
-        /// m g, N.
-        hover_thrust: f64,
-    },
+    /// The controller's model of the vehicle (`model.*`) is invalid.
+    Model(ModelError),
     /// Super-twisting was chosen for a loop other than the attitude loop.
     SuperTwistingNotAllowed {
         /// The field, e.g. `switching.altitude`.
@@ -481,17 +365,7 @@ impl fmt::Display for ConfigError {
                 value,
                 range,
             } => write!(f, "`{field}` must be in {range}, got {value}"),
-            Self::RotorSpeedRange { min, max } => write!(
-                f,
-                "`model.rotor_speed_min` ({min} rad/s) must be below `model.rotor_speed_max` ({max} rad/s)"
-            ),
-            Self::CannotHover {
-                max_thrust,
-                hover_thrust,
-            } => write!(
-                f,
-                "`model.rotor_speed_max` too low: maximum thrust {max_thrust} N does not exceed the weight {hover_thrust} N"
-            ),
+            Self::Model(e) => e.fmt(f),
             Self::SuperTwistingNotAllowed { field } => write!(
                 f,
                 "`{field}`: super-twisting is only available for the attitude loop"

@@ -1,12 +1,15 @@
 //! The cascaded controller: position and altitude (outer, slower) loops,
 //! attitude (inner, fast) loop, allocation to rotor speeds.
 
-use crate::allocation::{self, Allocation};
+use quad_control::allocation::{self, Allocation};
+use quad_control::{
+    Channel, Command, FlightController, Measurement, ModelParams, Real, Setpoint, Status, clip,
+};
+
 use crate::attitude;
 use crate::config::{Config, ConfigError, ReferenceDerivative};
-use crate::sliding::{AxisState, SlidingAxis, clip};
+use crate::sliding::{AxisState, SlidingAxis};
 use crate::tilt;
-use crate::{Measurement, Real, Setpoint};
 
 /// cφ cθ is floored at this value when the altitude law divides by it
 /// (eq. (27)); beyond ≈ 84° of tilt the thrust is no longer raised.
@@ -24,65 +27,6 @@ pub const BODY_RATE_LIMIT: f64 = 1.0e3;
 
 /// Angle differences are clipped to this magnitude (rad) before wrapping.
 const ANGLE_DIFF_LIMIT: f64 = 1.0e3;
-
-/// What happened in an update. Every flag is false in nominal flight.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Status {
-    /// The demanded U1 was not delivered: it was below the in-flight floor
-    /// (`Config::min_thrust_ratio`), outside [4bω_min², 4bω_max²], or lowered
-    /// by the allocation to make room for roll and pitch.
-    pub thrust_saturated: bool,
-    /// The unconstrained allocation asked for a rotor speed outside the limits.
-    pub rotor_saturated: bool,
-    /// The roll and pitch torques were scaled down by the allocation.
-    pub roll_pitch_reduced: bool,
-    /// The yaw torque was scaled down by the allocation.
-    pub yaw_reduced: bool,
-    /// The position loop asked for more tilt than `tilt_max`.
-    pub tilt_limited: bool,
-    /// A measurement or set-point was not finite: the inner loop commands
-    /// hover thrust with zero torques, the outer loop keeps its last demand.
-    pub non_finite_input: bool,
-    /// A finite input was beyond the controller's sanity range and clipped.
-    pub input_clamped: bool,
-    /// |cos θ| was floored in eq. (7) (pitch near ±90°).
-    pub attitude_singular: bool,
-    /// A time step was not finite and positive; integrators and filters did
-    /// not advance.
-    pub invalid_time_step: bool,
-    /// Motors off: every rotor at the minimum speed.
-    pub motors_off: bool,
-}
-
-impl Status {
-    /// True when no flag is set.
-    pub fn is_nominal(&self) -> bool {
-        *self == Self::default()
-    }
-
-    /// The flags as a bit set, bit 0 first in the order of the fields:
-    /// thrust_saturated (bit 0), rotor_saturated, roll_pitch_reduced,
-    /// yaw_reduced, tilt_limited, non_finite_input, input_clamped,
-    /// attitude_singular, invalid_time_step, motors_off (bit 9). This is the
-    /// `status` column of quad-sim's logs.
-    pub fn bits(&self) -> u32 {
-        [
-            self.thrust_saturated,
-            self.rotor_saturated,
-            self.roll_pitch_reduced,
-            self.yaw_reduced,
-            self.tilt_limited,
-            self.non_finite_input,
-            self.input_clamped,
-            self.attitude_singular,
-            self.invalid_time_step,
-            self.motors_off,
-        ]
-        .iter()
-        .enumerate()
-        .fold(0, |bits, (i, &on)| bits | (u32::from(on) << i))
-    }
-}
 
 /// The six loops' errors, sliding variables and Lyapunov values.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -115,7 +59,8 @@ impl<T: Real> Loops<T> {
     }
 }
 
-/// What one inner update produces.
+/// What one inner update produces: the common [`Command`] and the six
+/// loops behind it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Output<T> {
     /// Rotor speed commands ω1..ω4, rad/s, within the model's limits.
@@ -130,6 +75,30 @@ pub struct Output<T> {
     /// Saturation and fault flags.
     pub status: Status,
 }
+
+impl<T: Copy> Output<T> {
+    /// The part every flight controller produces.
+    pub fn command(&self) -> Command<T> {
+        Command {
+            rotor_speed: self.rotor_speed,
+            u: self.u,
+            attitude_reference: self.attitude_reference,
+            status: self.status,
+        }
+    }
+}
+
+/// The telemetry of the sliding-mode controller
+/// ([`FlightController::telemetry`]): the sliding variables of its six loops,
+/// in the order of [`Loops::sliding`].
+pub const TELEMETRY: [Channel; 6] = [
+    Channel::new("s_roll", "rad/s", "roll sliding variable"),
+    Channel::new("s_pitch", "rad/s", "pitch sliding variable"),
+    Channel::new("s_yaw", "rad/s", "yaw sliding variable"),
+    Channel::new("s_z", "m/s", "altitude sliding variable"),
+    Channel::new("s_x", "m/s", "x sliding variable"),
+    Channel::new("s_y", "m/s", "y sliding variable"),
+];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Mode {
@@ -197,6 +166,8 @@ pub struct Controller<T> {
     tilt_rate: [T; 2],
     /// sin(`config.tilt_max`), computed once.
     sin_tilt_max: T,
+    /// The sliding variables of the last inner update ([`TELEMETRY`]).
+    sliding: [T; 6],
 }
 
 /// `a` (rad) wrapped into [−π, π]. Errors are almost always inside already,
@@ -251,6 +222,7 @@ impl<T: Real> Controller<T> {
             tilt_previous: None,
             tilt_rate: [T::zero(); 2],
             sin_tilt_max: config.tilt_max.sincos().0,
+            sliding: [T::zero(); 6],
             config,
         })
     }
@@ -281,6 +253,7 @@ impl<T: Real> Controller<T> {
         self.rotor_speed = [self.config.model.rotor_speed_min; 4];
         self.tilt_previous = None;
         self.tilt_rate = [T::zero(); 2];
+        self.sliding = [T::zero(); 6];
     }
 
     /// Outer loops (position eq. (28) with the eq. (15) inversion, and
@@ -414,6 +387,7 @@ impl<T: Real> Controller<T> {
         if d.mode == Mode::Off {
             let w = model.rotor_speed_min;
             self.rotor_speed = [w; 4];
+            self.sliding = [T::zero(); 6];
             status.motors_off = true;
             return Output {
                 rotor_speed: self.rotor_speed,
@@ -477,6 +451,7 @@ impl<T: Real> Controller<T> {
         status.roll_pitch_reduced = a.roll_pitch_reduced;
         status.yaw_reduced = a.yaw_reduced;
         self.rotor_speed = a.rotor_speed;
+        self.sliding = loops.sliding();
         Output {
             rotor_speed: a.rotor_speed,
             u: a.u,
@@ -491,5 +466,31 @@ impl<T: Real> Controller<T> {
     pub fn update(&mut self, meas: &Measurement<T>, setpoint: &Setpoint<T>, dt: T) -> Output<T> {
         self.update_outer(meas, setpoint, dt);
         self.update_inner(meas, dt)
+    }
+}
+
+impl<T: Real> FlightController<T> for Controller<T> {
+    fn update_outer(&mut self, meas: &Measurement<T>, setpoint: &Setpoint<T>, dt: T) {
+        Controller::update_outer(self, meas, setpoint, dt);
+    }
+
+    fn update_inner(&mut self, meas: &Measurement<T>, dt: T) -> Command<T> {
+        Controller::update_inner(self, meas, dt).command()
+    }
+
+    fn reset(&mut self) {
+        Controller::reset(self);
+    }
+
+    fn model(&self) -> &ModelParams<T> {
+        &self.config.model
+    }
+
+    fn telemetry_channels(&self) -> &'static [Channel] {
+        &TELEMETRY
+    }
+
+    fn telemetry(&self) -> &[T] {
+        &self.sliding
     }
 }

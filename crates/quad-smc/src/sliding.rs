@@ -10,7 +10,8 @@
 //! V    = ½ (e² + s²),  V̇ = −λ e² − κ s² − η s sw(s) ≤ 0
 //! ```
 
-use crate::Real;
+use quad_control::{Real, clip};
+
 use crate::config::{AxisGains, Switching};
 
 /// Errors and rates beyond this magnitude are clipped before use, in the
@@ -46,13 +47,6 @@ pub fn sign<T: Real>(x: T) -> T {
     } else {
         T::zero()
     }
-}
-
-/// Clamps to `[-limit, limit]`; NaN maps to `-limit` (never returned for
-/// finite inputs, which is how this crate calls it).
-#[inline]
-pub(crate) fn clip<T: Real>(x: T, limit: T) -> T {
-    x.fmax(-limit).fmin(limit)
 }
 
 /// One sliding-mode loop: gains, switching function and (for

@@ -5,8 +5,7 @@
 //! R_WB z_b (Z-Y-X Euler angles, z up); its vertical component is cφ cθ, so
 //! |(u_x, u_y)| is the sine of the total tilt.
 
-use crate::Real;
-use crate::sliding::clip;
+use quad_control::{Real, clip};
 
 /// Eq. (15): the horizontal thrust direction `[u_x, u_y]` of the attitude
 /// `(roll φ, pitch θ, yaw ψ)` (rad).

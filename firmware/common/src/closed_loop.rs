@@ -13,8 +13,9 @@
 
 use nalgebra::Vector3;
 use quad_model::{Environment, ParamError, Params, Plant, State};
-use quad_smc::guidance::{Guidance, Land, Mission, MissionError, Phase, Segment, TakeOff};
-use quad_smc::{Config, ConfigError, Controller, Measurement, PositionReference, Setpoint};
+use quad_control::{FlightController, Measurement, PositionReference, Setpoint};
+use quad_guidance::{Guidance, Land, Mission, MissionError, Phase, Segment, TakeOff};
+use quad_smc::{Config, ConfigError, Controller};
 
 /// Plant (RK4) step, s (1 kHz).
 pub const PLANT_DT: f64 = 0.001;
@@ -171,10 +172,17 @@ pub fn measure(s: &State) -> Measurement<f32> {
 }
 
 /// Flies the mission from rest on the ground at the origin with the paper's
-/// vehicle (`Params::paper()`) and `Config::<f32>::tuned()`.
+/// vehicle (`Params::paper()`) and the sliding-mode controller,
+/// `Config::<f32>::tuned()`.
 pub fn run() -> Result<Report, SetupError> {
-    let mut plant = Plant::new(Params::paper(), State::on_ground()).map_err(SetupError::Plant)?;
     let mut controller = Controller::new(Config::<f32>::tuned()).map_err(SetupError::Controller)?;
+    fly(&mut controller)
+}
+
+/// Flies the mission with any flight controller, through quad-control's
+/// `FlightController` trait (the seam quad-sim's closed loop uses too).
+pub fn fly<C: FlightController<f32>>(controller: &mut C) -> Result<Report, SetupError> {
+    let mut plant = Plant::new(Params::paper(), State::on_ground()).map_err(SetupError::Plant)?;
     let mut guidance = Guidance::new(mission().map_err(SetupError::Mission)?);
 
     let env = Environment::CALM;

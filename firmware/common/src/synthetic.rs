@@ -3,7 +3,7 @@
 //! it. Smooth and bounded, so every update takes the nominal code path
 //! (no saturation shortcuts) and the commands stay within the limits.
 
-use quad_smc::{Measurement, PositionReference, Real, Setpoint};
+use quad_control::{Measurement, PositionReference, Real, Setpoint};
 
 /// The hover set-point of the controller-only images: hold `[0, 0, 1]` m,
 /// yaw 0.

@@ -1,5 +1,5 @@
 //! Instructions per call, in f32 on the Cortex-M4F, of the libm functions
-//! and of the `quad_smc::Real` operations that replace most of them (libm's
+//! and of the `quad_control::Real` operations that replace most of them (libm's
 //! f32 sin and cos evaluate their kernels in f64, which is soft-float here;
 //! its sqrtf, fmaxf and roundf are software routines). Explains where the
 //! controller's instructions go (docs/embedded.md). Needs QEMU's
@@ -11,7 +11,7 @@
 use core::hint::black_box;
 
 use panic_semihosting as _;
-use quad_smc::Real;
+use quad_control::Real;
 use quadsim_firmware::count::Counter;
 use quadsim_firmware::{Stats, Stdout, exit};
 

@@ -87,6 +87,6 @@ fn wrench_uses_the_actual_rotor_speeds_not_the_command() {
     let w = p.state().rotor_speed[0];
     assert!(w > 0.0 && w < 300.0);
     let u = p.wrench();
-    assert!((u.u1 - 4.0 * params.thrust_coeff * w * w).abs() < 1e-12);
+    assert!((u.u1 - 4.0 * params.thrust_coefficient * w * w).abs() < 1e-12);
     assert!(u.u2.abs() < 1e-15 && u.u3.abs() < 1e-15 && u.u4.abs() < 1e-15);
 }

@@ -45,8 +45,8 @@ fn gyroscopic_torque_matches_closed_form_of_eq_9() {
     let [ixx, iyy, izz] = [params.inertia.x, params.inertia.y, params.inertia.z];
     let (l, b, d, jr) = (
         params.arm_length,
-        params.thrust_coeff,
-        params.drag_coeff,
+        params.thrust_coefficient,
+        params.torque_coefficient,
         params.rotor_inertia,
     );
     let sq = |x: f64| x * x;
@@ -77,7 +77,7 @@ fn body_and_rotors_conserve_total_angular_momentum_without_external_torque() {
     };
     let w = [200.0, 260.0, 200.0, 260.0];
     let omega_r = -w[0] + w[1] - w[2] + w[3];
-    let yaw = params.drag_coeff * (-w[0] * w[0] + w[1] * w[1] - w[2] * w[2] + w[3] * w[3]);
+    let yaw = params.torque_coefficient * (-w[0] * w[0] + w[1] * w[1] - w[2] * w[2] + w[3] * w[3]);
     let env = Environment {
         torque: Vector3::new(0.0, 0.0, -yaw),
         ..Environment::CALM

@@ -40,7 +40,7 @@ fn roll_torque_from_rotors_4_and_2_gives_tau_over_ixx() {
     // thrust nor the yaw torque changes.
     let (p, h) = (gyro_off(), gyro_off().hover_rotor_speed());
     let e = 0.1 * h * h;
-    let tau = p.arm_length * p.thrust_coeff * 2.0 * e;
+    let tau = p.arm_length * p.thrust_coefficient * 2.0 * e;
     let (lo, hi) = ((h * h - e).sqrt(), (h * h + e).sqrt());
     check([h, lo, h, hi], Vector3::new(tau / p.inertia.x, 0.0, 0.0));
 }
@@ -51,7 +51,7 @@ fn pitch_torque_from_rotors_1_and_3_gives_tau_over_iyy() {
     // thrust nor the yaw torque changes.
     let (p, h) = (gyro_off(), gyro_off().hover_rotor_speed());
     let e = 0.1 * h * h;
-    let tau = p.arm_length * p.thrust_coeff * 2.0 * e;
+    let tau = p.arm_length * p.thrust_coefficient * 2.0 * e;
     let (lo, hi) = ((h * h - e).sqrt(), (h * h + e).sqrt());
     check([hi, h, lo, h], Vector3::new(0.0, tau / p.inertia.y, 0.0));
 }
@@ -61,7 +61,7 @@ fn yaw_torque_from_rotor_drag_uses_d_and_gives_tau_over_izz() {
     let (p, h, e) = (gyro_off(), gyro_off().hover_rotor_speed(), 10.0);
     // Rotors 2 and 4 (clockwise) faster: the reaction turns the body
     // counter-clockwise, positive yaw.
-    let tau = 2.0 * p.drag_coeff * ((h + e) * (h + e) - (h - e) * (h - e));
+    let tau = 2.0 * p.torque_coefficient * ((h + e) * (h + e) - (h - e) * (h - e));
     check(
         [h - e, h + e, h - e, h + e],
         Vector3::new(0.0, 0.0, tau / p.inertia.z),

@@ -39,7 +39,7 @@ class HoverEnv:
         p = self._plant.params
         self.action_low = np.full(4, p["rotor_speed_min"])
         self.action_high = np.full(4, p["rotor_speed_max"])
-        self.hover_action = np.full(4, np.sqrt(p["mass"] * p["gravity"] / (4 * p["thrust_coeff"])))
+        self.hover_action = np.full(4, np.sqrt(p["mass"] * p["gravity"] / (4 * p["thrust_coefficient"])))
 
     def _make(self, seed: int) -> Plant:
         state = {"position": self.start, "rotors": "hover"}

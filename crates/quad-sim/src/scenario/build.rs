@@ -3,14 +3,15 @@
 //! is allowed.
 
 use nalgebra::Vector3;
-use quad_model::sensors::{Noise, SensorConfig};
-use quad_model::wind::{DrydenConfig, Gust, Gusts, WindConfig};
-use quad_model::{Params, State};
-use quad_smc::guidance::{
+use quad_control::ModelParams;
+use quad_guidance::{
     Circle, Helix, Land, Lemniscate, MissionError, MotionLimits, Segment, TakeOff, Trajectory,
     Waypoint, YawPolicy,
 };
-use quad_smc::{Config, ModelParams, ReferenceDerivative, Switching};
+use quad_model::sensors::{Noise, SensorConfig};
+use quad_model::wind::{DrydenConfig, Gust, Gusts, WindConfig};
+use quad_model::{Params, State};
+use quad_smc::{Config, ReferenceDerivative, Switching};
 
 use super::error::ScenarioError;
 use super::schema::*;
@@ -269,8 +270,8 @@ impl Scenario {
             gravity,
             arm_length,
             rotor_inertia,
-            thrust_coeff,
-            drag_coeff,
+            thrust_coefficient,
+            torque_coefficient,
             rotor_speed_min,
             rotor_speed_max,
             motor_time_constant,
@@ -390,14 +391,23 @@ impl Scenario {
             iyy: inertia[1],
             izz: inertia[2],
             rotor_inertia: m.rotor_inertia.unwrap_or(plant.rotor_inertia),
-            thrust_coefficient: m.thrust_coeff.unwrap_or(plant.thrust_coeff),
-            drag_coefficient: m.drag_coeff.unwrap_or(plant.drag_coeff),
+            thrust_coefficient: m.thrust_coefficient.unwrap_or(plant.thrust_coefficient),
+            torque_coefficient: m.torque_coefficient.unwrap_or(plant.torque_coefficient),
             rotor_speed_min: m.rotor_speed_min.unwrap_or(plant.rotor_speed_min),
             rotor_speed_max: m.rotor_speed_max.unwrap_or(plant.rotor_speed_max),
         };
         config.validate().map_err(|e| {
             use quad_smc::ConfigError as E;
             let (key, value) = match e {
+                E::Model(m) => (
+                    map_model_field(&format!("model.{}", m.field())),
+                    match m {
+                        quad_control::ModelError::CannotHover { max_thrust, .. } => {
+                            format!("(max thrust {max_thrust:.3} N)")
+                        }
+                        _ => m.value().to_string(),
+                    },
+                ),
                 E::NotPositive { field, value } | E::Negative { field, value } => {
                     (map_model_field(field), value.to_string())
                 }
@@ -406,13 +416,6 @@ impl Scenario {
                 | E::GainTooLarge { axis, gain, value } => {
                     (format!("controller.gains.{axis}.{gain}"), value.to_string())
                 }
-                E::RotorSpeedRange { min, .. } => {
-                    ("controller.model.rotor_speed_min".into(), min.to_string())
-                }
-                E::CannotHover { max_thrust, .. } => (
-                    "controller.model.rotor_speed_max".into(),
-                    format!("(max thrust {max_thrust:.3} N)"),
-                ),
                 E::SuperTwistingNotAllowed { field } => {
                     (format!("controller.{field}"), "\"super_twisting\"".into())
                 }
@@ -823,14 +826,11 @@ impl Scenario {
 }
 
 fn map_model_field(field: &str) -> String {
-    let f = field
-        .replace("thrust_coefficient", "thrust_coeff")
-        .replace("drag_coefficient", "drag_coeff");
-    let f = match f.as_str() {
+    let f = match field {
         "model.ixx" => "model.inertia[0]".to_string(),
         "model.iyy" => "model.inertia[1]".to_string(),
         "model.izz" => "model.inertia[2]".to_string(),
-        _ => f,
+        f => f.to_string(),
     };
     format!("controller.{f}")
 }

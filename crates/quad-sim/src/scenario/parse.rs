@@ -71,7 +71,10 @@ fn classify(origin: &str, at: Option<Box<Location>>, path: &str, message: &str) 
             Some(p) => format!("{p}.{k}"),
             None => k.to_string(),
         };
-        let suggestion = nearest(field, &allowed).map(join);
+        let suggestion = renamed(field)
+            .filter(|new| allowed.iter().any(|a| a == new))
+            .or_else(|| nearest(field, &allowed))
+            .map(join);
         return ScenarioError::UnknownKey {
             origin,
             at,
@@ -105,6 +108,22 @@ fn classify(origin: &str, at: Option<Box<Location>>, path: &str, message: &str) 
         key,
         message: message.trim().to_string(),
     }
+}
+
+/// Keys that were renamed, with their new names: an old file gets the new
+/// name as its suggestion (the nearest name by spelling can be another
+/// quantity: `drag_coeff` is nearest to `drag_coefficient`, the
+/// translational drag, but was the rotor's torque coefficient).
+const RENAMED: [(&str, &str); 2] = [
+    ("thrust_coeff", "thrust_coefficient"),
+    ("drag_coeff", "torque_coefficient"),
+];
+
+fn renamed(key: &str) -> Option<&'static str> {
+    RENAMED
+        .iter()
+        .find(|(old, _)| *old == key)
+        .map(|(_, new)| *new)
 }
 
 /// The backticked words of serde's "expected one of `a`, `b`" text.
@@ -273,6 +292,19 @@ mod tests {
                 .starts_with("s.toml:3:1: unknown key `vehicle.masss`"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn renamed_keys_suggest_their_new_names() {
+        for (old, new) in RENAMED {
+            let src = format!("name = \"a\"\n[vehicle]\n{old} = 1e-5\n");
+            match parse(&src, "s.toml", &[]).unwrap_err() {
+                ScenarioError::UnknownKey { suggestion, .. } => {
+                    assert_eq!(suggestion, Some(format!("vehicle.{new}")));
+                }
+                other => panic!("{other:?}"),
+            }
+        }
     }
 
     #[test]

@@ -110,10 +110,11 @@ pub struct Vehicle {
     pub inertia: Option<[f64; 3]>,
     /// Rotor inertia J_r, kg·m².
     pub rotor_inertia: Option<f64>,
-    /// Thrust coefficient b, N·s².
-    pub thrust_coeff: Option<f64>,
-    /// Rotor drag-torque coefficient d, N·m·s².
-    pub drag_coeff: Option<f64>,
+    /// Thrust coefficient b, N·s² (thrust b ω² per rotor).
+    pub thrust_coefficient: Option<f64>,
+    /// Rotor reaction-torque coefficient d, N·m·s² (torque d ω² per rotor
+    /// about its axis; not the translational `drag_coefficient`).
+    pub torque_coefficient: Option<f64>,
     /// Lowest rotor speed, rad/s.
     pub rotor_speed_min: Option<f64>,
     /// Highest rotor speed, rad/s.
@@ -277,9 +278,9 @@ pub struct ControllerModel {
     /// Rotor inertia, kg·m².
     pub rotor_inertia: Option<f64>,
     /// Thrust coefficient b, N·s².
-    pub thrust_coeff: Option<f64>,
-    /// Drag-torque coefficient d, N·m·s².
-    pub drag_coeff: Option<f64>,
+    pub thrust_coefficient: Option<f64>,
+    /// Rotor reaction-torque coefficient d, N·m·s².
+    pub torque_coefficient: Option<f64>,
     /// Lowest rotor speed command, rad/s.
     pub rotor_speed_min: Option<f64>,
     /// Highest rotor speed command, rad/s.

@@ -1,6 +1,7 @@
 //! Helpers shared by the controller tests.
 
-use quad_smc::{Config, Controller, Measurement, Real};
+use quad_control::{Measurement, Real};
+use quad_smc::{Config, Controller};
 
 /// Level, at rest, at `position`.
 pub fn at_rest<T: Real>(position: [f64; 3]) -> Measurement<T> {

@@ -1,5 +1,6 @@
 //! Configuration errors name the offending field.
 
+use quad_control::ModelError;
 use quad_smc::{Config, ConfigError, Controller, ReferenceDerivative, Switching};
 
 fn err(config: Config<f64>) -> String {
@@ -37,7 +38,7 @@ fn bad_model_parameter_names_the_field() {
     c.model.rotor_speed_max = 100.0;
     assert!(matches!(
         Controller::new(c).unwrap_err(),
-        ConfigError::CannotHover { .. }
+        ConfigError::Model(ModelError::CannotHover { .. })
     ));
 }
 

@@ -3,10 +3,8 @@
 //! finite, flagged output.
 
 use proptest::prelude::*;
-use quad_smc::{
-    AttitudeReference, Config, Controller, Measurement, Output, PositionReference, Real, Setpoint,
-    Switching,
-};
+use quad_control::{AttitudeReference, Measurement, PositionReference, Real, Setpoint};
+use quad_smc::{Config, Controller, Output, Switching};
 
 fn configs<T: Real>() -> [Config<T>; 3] {
     let mut st = Config::<T>::tuned();

@@ -2,7 +2,8 @@
 //! rotor speeds sqrt(m g / 4 b).
 
 use approx::assert_relative_eq;
-use quad_smc::{Config, PositionReference, Real, Setpoint};
+use quad_control::{PositionReference, Real, Setpoint};
+use quad_smc::Config;
 
 use crate::common::{at_rest, controller, f};
 

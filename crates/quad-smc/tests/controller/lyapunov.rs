@@ -1,9 +1,8 @@
 //! V = ½(e² + s²) decreases monotonically outside the boundary layer, on a
 //! double integrator that is exactly the controller's model of one axis.
 
-use quad_smc::{
-    AttitudeReference, AxisGains, Config, Controller, Measurement, Setpoint, SlidingAxis, Switching,
-};
+use quad_control::{AttitudeReference, Measurement, Setpoint};
+use quad_smc::{AxisGains, Config, Controller, SlidingAxis, Switching};
 
 /// Exact zero-order-hold step of ẍ = a over dt.
 fn step(x: &mut f64, v: &mut f64, a: f64, dt: f64) {

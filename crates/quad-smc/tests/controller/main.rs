@@ -1,8 +1,7 @@
 //! Behaviour of the cascaded sliding-mode controller: signs, hover, the
-//! eq. (15) inversion, allocation, robustness to any input, Lyapunov descent,
+//! eq. (15) inversion, robustness to any input, Lyapunov descent,
 //! super-twisting, configuration errors.
 
-mod allocation;
 mod common;
 mod config_errors;
 mod finite_outputs;

@@ -1,8 +1,7 @@
 //! Outer and inner loops at separate rates; motors-off resets the controller.
 
-use quad_smc::{
-    AttitudeReference, Config, Controller, Measurement, PositionReference, Setpoint, Switching,
-};
+use quad_control::{AttitudeReference, Measurement, PositionReference, Setpoint};
+use quad_smc::{Config, Controller, Switching};
 
 use crate::common::at_rest;
 

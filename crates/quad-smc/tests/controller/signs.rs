@@ -1,7 +1,8 @@
 //! Each axis on its own pushes the right way (ARCHITECTURE.md conventions).
 
+use quad_control::{AttitudeReference, PositionReference, Setpoint};
 use quad_smc::tilt::virtual_inputs;
-use quad_smc::{AttitudeReference, Config, Output, PositionReference, Setpoint};
+use quad_smc::{Config, Output};
 
 use crate::common::{at_rest, controller};
 

@@ -4,8 +4,8 @@
 
 use approx::assert_relative_eq;
 use proptest::prelude::*;
-use quad_smc::ModelParams;
-use quad_smc::allocation::{allocate, wrench};
+use quad_control::ModelParams;
+use quad_control::allocation::{allocate, wrench};
 
 fn model() -> ModelParams<f64> {
     ModelParams::paper()
@@ -124,7 +124,7 @@ fn non_finite_demand_gives_finite_rotor_speeds() {
 
 #[test]
 fn residual_rotor_speed_follows_the_spin_directions() {
-    use quad_smc::allocation::residual_rotor_speed;
+    use quad_control::allocation::residual_rotor_speed;
     assert_eq!(
         residual_rotor_speed([1.0, 2.0, 3.0, 4.0]),
         -1.0 + 2.0 - 3.0 + 4.0

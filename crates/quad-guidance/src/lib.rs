@@ -1,13 +1,14 @@
 //! Guidance: take-off, hover, waypoints, trajectories, landing.
 //!
-//! On-board mission logic that produces the controller's reference
-//! ([`Setpoint`](crate::Setpoint)) each update: no heap, no panics, generic
+//! On-board mission logic that produces a flight controller's reference
+//! ([`Setpoint`](quad_control::Setpoint)) each update, for any controller
+//! behind quad-control's `FlightController`: no heap, no panics, generic
 //! over `f32`/`f64`. Build a [`Mission`] of [`Segment`]s, wrap it in a
 //! [`Guidance`] and call [`Guidance::update`] once per control period.
 //!
 //! ```
-//! use quad_smc::guidance::{Guidance, Land, Mission, Segment, TakeOff};
-//! use quad_smc::Measurement;
+//! use quad_guidance::{Guidance, Land, Mission, Segment, TakeOff};
+//! use quad_control::Measurement;
 //!
 //! let mut mission = Mission::<f64>::new();
 //! mission.push(Segment::TakeOff(TakeOff::to(1.0))).unwrap();
@@ -27,6 +28,8 @@
 //! - [`TakeOffRun`] / [`LandRun`] over [`AdaptiveAltitude`]: the paper's
 //!   take-off and landing that adapt z_d to the vehicle (section 3-2-2);
 //! - [`Mission`] / [`Guidance`]: the segment sequence and its state machine.
+
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
 
 mod altitude;
 mod landing;

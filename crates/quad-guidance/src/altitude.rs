@@ -26,9 +26,9 @@
 //! `z̈_d` is the change of `ż_d` over the step, limited to `±a`. So
 //! `|ż_d| ≤ v_max`, `|z̈_d| ≤ a`, and `(z_d - z) · s ≤ L` after every update.
 
-use crate::Real;
-use crate::reference::PositionReference;
-use crate::sliding::clip;
+use quad_control::PositionReference;
+use quad_control::Real;
+use quad_control::clip;
 
 /// On which side of the vehicle the reference may lead.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

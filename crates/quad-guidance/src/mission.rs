@@ -6,7 +6,7 @@ use super::landing::Land;
 use super::takeoff::TakeOff;
 use super::trajectory::{Trajectory, YawPolicy};
 use super::waypoints::{MotionLimits, Waypoint};
-use crate::Real;
+use quad_control::Real;
 
 /// Default capacity of a [`Mission`], segments.
 pub const DEFAULT_CAPACITY: usize = 16;

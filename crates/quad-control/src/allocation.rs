@@ -19,9 +19,7 @@
 //! in-flight thrust floor keeps that rare. Yaw then gets the largest feasible
 //! fraction of its demand. A final clamp absorbs rounding.
 
-use crate::Real;
-use crate::config::ModelParams;
-use crate::sliding::clip;
+use crate::{ModelParams, Real, clip};
 
 /// The rotor speeds and what the limits left of the demand.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -52,7 +50,7 @@ pub fn wrench<T: Real>(model: &ModelParams<T>, rotor_speed: [T; 4]) -> [T; 4] {
         b * (f1 + f2 + f3 + f4),
         lb * (f4 - f2),
         lb * (f1 - f3),
-        model.drag_coefficient * (-f1 + f2 - f3 + f4),
+        model.torque_coefficient * (-f1 + f2 - f3 + f4),
     ]
 }
 
@@ -93,7 +91,7 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
     let four = T::lit(4.0);
     let b = model.thrust_coefficient;
     let l = model.arm_length;
-    let d = model.drag_coefficient;
+    let d = model.torque_coefficient;
     let lo = model.rotor_speed_min * model.rotor_speed_min;
     let hi = model.rotor_speed_max * model.rotor_speed_max;
     let span = hi - lo;

@@ -2,7 +2,7 @@
 //! minimum-jerk (quintic) blend, the time scaling that starts and stops a
 //! trajectory at rest, and angle wrapping.
 
-use crate::Real;
+use quad_control::Real;
 
 /// Wraps an angle into (-π, π], rad (the yaw range of ARCHITECTURE.md).
 /// A non-finite angle is returned unchanged.

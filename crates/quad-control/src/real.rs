@@ -1,4 +1,5 @@
-//! The float type the controller is generic over.
+//! The float type every controller and the guidance are generic over, and
+//! the few float operations they share.
 
 use core::fmt::Debug;
 
@@ -54,6 +55,14 @@ pub trait Real:
     fn fsqrt(self) -> Self {
         num_traits::Float::sqrt(self)
     }
+}
+
+/// Clamps `x` to `[-limit, limit]` (`limit ≥ 0`); NaN maps to `-limit`
+/// (never returned for finite inputs, which is how the controllers call it).
+/// Branch-free through [`Real::fmax`] and [`Real::fmin`].
+#[inline]
+pub fn clip<T: Real>(x: T, limit: T) -> T {
+    x.fmax(-limit).fmin(limit)
 }
 
 impl Real for f32 {

@@ -5,8 +5,8 @@
 
 use super::altitude::{AdaptiveAltitude, AltitudeLimits, Lead};
 use super::mission::{MissionError, check_finite, check_non_negative, check_positive};
-use crate::reference::PositionReference;
-use crate::{Measurement, Real};
+use quad_control::PositionReference;
+use quad_control::{Measurement, Real};
 
 /// Parameters of a take-off segment.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,8 +7,8 @@
 
 use super::mission::{MissionError, check_finite, check_positive};
 use super::profile::{ScaledTime, wrap_angle};
-use crate::Real;
-use crate::reference::PositionReference;
+use quad_control::PositionReference;
+use quad_control::Real;
 
 /// A horizontal circle at constant altitude:
 /// `p(t) = (cx + r cos θ, cy + r sin θ, z)`, `θ = θ₀ + ω t`.

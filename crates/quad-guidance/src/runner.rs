@@ -7,8 +7,8 @@ use super::profile::{TimeScaling, wrap_angle};
 use super::takeoff::TakeOffRun;
 use super::trajectory::{Trajectory, YawPolicy};
 use super::waypoints::MinJerkMove;
-use crate::reference::{AttitudeReference, PositionReference};
-use crate::{Measurement, Real, Setpoint};
+use quad_control::{AttitudeReference, PositionReference};
+use quad_control::{Measurement, Real, Setpoint};
 
 /// Default height below which the vehicle counts as on the ground, m
 /// (0.05 m: the centre of gravity rests at `z = 0` in quad-model, plus

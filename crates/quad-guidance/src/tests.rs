@@ -3,8 +3,8 @@
 //! robustness.
 
 use super::*;
-use crate::reference::PositionReference;
-use crate::{Measurement, Real, Setpoint};
+use quad_control::PositionReference;
+use quad_control::{Measurement, Real, Setpoint};
 
 /// A vehicle that follows the previous reference exactly, stops on the
 /// ground (z ≥ 0) and stays where it is with the motors off.

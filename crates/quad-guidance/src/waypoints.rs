@@ -4,8 +4,8 @@
 
 use super::mission::{MissionError, check_finite, check_positive};
 use super::profile::{MIN_JERK_PEAK_ACCELERATION, MIN_JERK_PEAK_RATE, min_jerk, wrap_angle};
-use crate::Real;
-use crate::reference::PositionReference;
+use quad_control::PositionReference;
+use quad_control::Real;
 
 /// A point to fly to.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -10,8 +10,8 @@
 
 use super::altitude::{AdaptiveAltitude, AltitudeLimits, Lead};
 use super::mission::{MissionError, check_non_negative, check_positive};
-use crate::reference::PositionReference;
-use crate::{Measurement, Real};
+use quad_control::PositionReference;
+use quad_control::{Measurement, Real};
 
 /// Parameters of a landing segment.
 #[derive(Clone, Copy, Debug, PartialEq)]

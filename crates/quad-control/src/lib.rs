@@ -1,0 +1,21 @@
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
+#![doc = include_str!("../README.md")]
+
+pub mod allocation;
+pub mod command;
+pub mod controller;
+pub mod measurement;
+pub mod model;
+mod real;
+pub mod setpoint;
+pub mod status;
+pub mod telemetry;
+
+pub use command::Command;
+pub use controller::FlightController;
+pub use measurement::Measurement;
+pub use model::{ModelError, ModelParams};
+pub use real::{Real, clip};
+pub use setpoint::{AttitudeReference, PositionReference, Setpoint};
+pub use status::Status;
+pub use telemetry::Channel;
