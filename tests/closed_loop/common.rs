@@ -1,7 +1,7 @@
 //! Running shipped scenarios with overrides, and reading their metrics.
 
-use quad_sim::metrics::{self, AxisMetrics, Metrics, MetricsConfig};
-use quad_sim::{Outcome, Simulation, scenario};
+use quad_sim::metrics::{AxisMetrics, Metrics};
+use quad_sim::{Flight, flight, scenario};
 use std::path::PathBuf;
 
 /// The shipped scenario `scenarios/<name>.toml`.
@@ -11,27 +11,21 @@ pub fn scenario_path(name: &str) -> PathBuf {
         .join(format!("{name}.toml"))
 }
 
-/// Runs a shipped scenario with `overrides` (`KEY=VALUE`).
-pub fn run(name: &str, overrides: &[&str]) -> (Outcome, Metrics) {
+/// Flies a shipped scenario with `overrides` (`KEY=VALUE`), as `quad run`
+/// does; returns the flight and its metrics over `output.metrics_from..`.
+pub fn run(name: &str, overrides: &[&str]) -> (Flight, Metrics) {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let plan =
         scenario::plan_file(&scenario_path(name), &overrides).unwrap_or_else(|e| panic!("{e}"));
-    let from = plan.output.metrics_from;
-    let outcome = Simulation::new(plan.setup).unwrap().run();
+    let flight = flight::fly(&plan, |_| {}).unwrap();
+    let e = &flight.evaluation;
     assert!(
-        !outcome.termination.is_diverged(),
+        !e.termination.is_diverged(),
         "{name} {overrides:?}: {}",
-        outcome.termination
+        e.termination
     );
-    let m = metrics::compute(
-        &outcome.log,
-        &MetricsConfig {
-            t_from: Some(from),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    (outcome, m)
+    let m = e.metrics.clone().unwrap();
+    (flight, m)
 }
 
 /// The 2 % settling time of an axis' step, s; panics if it has no step or

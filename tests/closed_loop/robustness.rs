@@ -2,7 +2,8 @@
 //! (the paper's claim), and chattering of the switching functions.
 
 use crate::common::run;
-use quad_sim::metrics::max_position_error;
+use quad_sim::channels::T;
+use quad_sim::metrics::position_error;
 
 #[test]
 fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gusts_and_noise() {
@@ -16,7 +17,7 @@ fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gus
                 0.007 * inertia,
                 0.013 * inertia
             );
-            let (outcome, m) = run(
+            let (flight, m) = run(
                 "fig6-outer-loop-disturbed",
                 &[
                     "controller.preset=\"tuned\"",
@@ -29,7 +30,12 @@ fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gus
             );
             // Settled within 3 s of the step at t = 1 s, and held there
             // against the gust at t = 5 s and the turbulence.
-            let e = max_position_error(&outcome.log, 4.0);
+            let e = flight
+                .log
+                .rows()
+                .filter(|r| r[T] >= 4.0)
+                .map(position_error)
+                .fold(0.0, f64::max);
             for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y), ("z", &m.axes.z)] {
                 assert!(
                     axis.steady_state_error.abs() < 0.05,

@@ -90,4 +90,9 @@ def test_python_m_quadsim_plot_on_a_csv_and_an_mcap(result, tmp_path: Path):
     pytest.importorskip("mcap")
     result.to_mcap(tmp_path / "run.mcap")
     mlog = plot.load(tmp_path / "run.mcap")
-    np.testing.assert_array_equal(mlog["x"], result["x"])
+    # The MCAP file holds the rows at output.mcap_rate (100 Hz of the 1 kHz
+    # log: every 10th row and the last), as the CLI writes it.
+    rows = np.r_[np.arange(0, len(result), 10), len(result) - 1]
+    rows = np.unique(rows)
+    np.testing.assert_array_equal(mlog["t"], result["t"][rows])
+    np.testing.assert_array_equal(mlog["x"], result["x"][rows])

@@ -11,18 +11,17 @@ use crate::Verdict;
 use crate::cli::CheckArgs;
 use crate::error::CliError;
 
-/// A scenario read, validated and ready to run.
+/// A scenario read, validated and ready to fly.
 pub struct Loaded {
     /// The scenario as parsed (after the overrides).
     pub scenario: Scenario,
     /// What it became.
     pub plan: Plan,
-    /// The simulation, built from `plan.setup`.
-    pub simulation: Simulation,
 }
 
 /// Reads, parses and validates the scenario at `path` with the `--set`
-/// overrides `sets`, and builds its simulation.
+/// overrides `sets`, and builds its simulation once (so that every input
+/// error shows before anything is run or written).
 ///
 /// # Errors
 ///
@@ -31,13 +30,8 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Loaded, CliError> {
     let origin = path.display().to_string();
     let scenario = scenario::load(path, sets)?;
     let plan = scenario.plan(&origin)?;
-    let simulation =
-        Simulation::new(plan.setup.clone()).map_err(|source| CliError::Setup { origin, source })?;
-    Ok(Loaded {
-        scenario,
-        plan,
-        simulation,
-    })
+    Simulation::new(plan.setup.clone()).map_err(|source| CliError::Setup { origin, source })?;
+    Ok(Loaded { scenario, plan })
 }
 
 /// `quad check`: validates and prints one line.

@@ -4,7 +4,9 @@
 use std::ffi::{OsStr, OsString};
 use std::path::{Path, PathBuf};
 
+use clap::builder::PossibleValue;
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
+use quad_sim::output::Format;
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -28,15 +30,21 @@ Examples:
   quad run scenarios/full-mission.toml
   quad run mission.toml --out /tmp/run1 --format csv,summary
   quad run mission.toml --set sim.seed=7 --set vehicle.mass=0.8 --quiet
-  quad run mission.toml --set 'mission[1].points=[[1, 0, 1], [1, 1, 1]]'
+  quad run mission.toml --set 'mission[1].points=[[1, 0, 1], [1, 1, 1]]'";
 
-Output files (in --out DIR, by default out/<scenario name>/):
-  run.csv       every logged channel, one row per logged step, header = channel names
-  run.mcap      the same log for Foxglove: vehicle and reference poses, paths, /quadsim/state
-  summary.json  scenario, seed, termination (reason, time, message) and metrics
-
-Each file is written to a temporary name and renamed when complete, so an
-interrupted run never leaves a truncated file.";
+/// `quad run`'s after-help: examples, the output files (from
+/// [`Format::ALL`]), exit codes.
+fn run_after_help() -> String {
+    let files: String = Format::ALL
+        .iter()
+        .map(|f| format!("\n  {:<13} {}", f.file_name(), f.description()))
+        .collect();
+    format!(
+        "{RUN_EXAMPLES}\n\nOutput files (in --out DIR, by default out/<scenario name>/):{files}\n\n\
+         Each file is written to a temporary name and renamed when complete, so an\n\
+         interrupted run never leaves a truncated file.\n\n{EXIT_CODES}"
+    )
+}
 
 const CHECK_EXAMPLES: &str = "\
 Examples:
@@ -98,7 +106,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a scenario, write its files and print a summary
-    #[command(after_help = format!("{RUN_EXAMPLES}\n\n{EXIT_CODES}"))]
+    #[command(after_help = run_after_help())]
     Run(RunArgs),
     /// Validate a scenario without running it or writing anything
     #[command(after_help = format!("{CHECK_EXAMPLES}\n\n{EXIT_CODES}"))]
@@ -135,7 +143,7 @@ pub struct RunArgs {
     /// Files to write, comma separated; overrides the scenario's [output]
     /// flags [default: the scenario's, all three unless it says otherwise]
     #[arg(long, value_name = "FORMATS", value_delimiter = ',', num_args = 1)]
-    pub format: Option<Vec<Format>>,
+    pub format: Option<Vec<FormatArg>>,
     /// No progress bar and no summary table (errors and failures still go to
     /// stderr)
     #[arg(short, long)]
@@ -211,15 +219,28 @@ pub struct InitArgs {
     pub force: bool,
 }
 
-/// An output file of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// run.csv
-    Csv,
-    /// run.mcap
-    Mcap,
-    /// summary.json
-    Summary,
+/// An output format of `--format`: quad-sim's [`Format`], whose names and
+/// files clap lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FormatArg(pub Format);
+
+impl ValueEnum for FormatArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        const ALL: [FormatArg; Format::ALL.len()] = {
+            let mut all = [FormatArg(Format::Csv); Format::ALL.len()];
+            let mut i = 0;
+            while i < all.len() {
+                all[i] = FormatArg(Format::ALL[i]);
+                i += 1;
+            }
+            all
+        };
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.0.name()).help(self.0.file_name()))
+    }
 }
 
 /// Parses the process arguments (exits with clap's message, and code 2 for a

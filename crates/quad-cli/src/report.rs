@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use quad_sim::metrics::{AxisMetrics, Metrics};
-use quad_sim::{Failure, PassCriteria, Termination};
+use quad_sim::{Evaluation, PassCriteria};
 
 /// What a finished run reports.
 pub struct Report<'a> {
@@ -14,29 +14,23 @@ pub struct Report<'a> {
     pub headline: String,
     /// Metrics of the run.
     pub metrics: &'a Metrics,
-    /// Why the run stopped.
-    pub termination: &'a Termination,
+    /// How it ended, its failed criteria, its verdict.
+    pub evaluation: &'a Evaluation,
     /// The pass criteria of the scenario.
     pub criteria: &'a PassCriteria,
-    /// The criteria that did not hold.
-    pub failures: &'a [Failure],
     /// The files written.
     pub files: &'a [PathBuf],
 }
 
 impl Report<'_> {
-    /// True when the run neither diverged nor failed a criterion.
-    pub fn passed(&self) -> bool {
-        !self.termination.is_diverged() && self.failures.is_empty()
-    }
-
     /// The one-line verdict: `PASS (...)` or `FAIL (...)`.
     pub fn verdict(&self) -> String {
-        let set = criteria_count(self.criteria);
-        if self.termination.is_diverged() {
-            format!("FAIL: the run {}", self.termination)
-        } else if !self.failures.is_empty() {
-            let n = self.failures.len();
+        let set = self.criteria.count();
+        let e = self.evaluation;
+        if e.termination.is_diverged() {
+            format!("FAIL: the run {}", e.termination)
+        } else if !e.failures.is_empty() {
+            let n = e.failures.len();
             format!(
                 "FAIL: {n} of {set} pass criteri{} failed",
                 if set == 1 { "on" } else { "a" }
@@ -53,7 +47,11 @@ impl Report<'_> {
 
     /// The failed criteria, one per line, indented.
     pub fn failure_lines(&self) -> String {
-        self.failures.iter().map(|f| format!("  - {f}\n")).collect()
+        self.evaluation
+            .failures
+            .iter()
+            .map(|f| format!("  - {f}\n"))
+            .collect()
     }
 
     /// The whole text.
@@ -78,7 +76,7 @@ impl Report<'_> {
         }
         let _ = writeln!(s, "max tilt {:.2} deg", m.max_tilt.to_degrees());
         let _ = writeln!(s);
-        let _ = writeln!(s, "termination: {}", self.termination);
+        let _ = writeln!(s, "termination: {}", self.evaluation.termination);
         let _ = writeln!(s, "result: {}", self.verdict());
         s.push_str(&self.failure_lines());
         if self.files.is_empty() {
@@ -91,19 +89,6 @@ impl Report<'_> {
         }
         s
     }
-}
-
-fn criteria_count(c: &PassCriteria) -> usize {
-    [
-        c.max_position_error,
-        c.max_altitude_error,
-        c.max_attitude_error,
-        c.max_tilt,
-    ]
-    .iter()
-    .filter(|b| b.is_some())
-    .count()
-        + usize::from(c.landed)
 }
 
 fn axis_line(name: &str, a: &AxisMetrics, angle: bool) -> String {

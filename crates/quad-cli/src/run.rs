@@ -1,27 +1,19 @@
-//! `quad run`: load and validate, run, compute metrics and check the pass
-//! criteria, write the files atomically, report.
+//! `quad run`: load and validate, fly (metrics and pass criteria online),
+//! write the files atomically, report.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
-use quad_sim::Log;
-use quad_sim::evaluation;
-use quad_sim::output::summary::{self, Summary};
-use quad_sim::output::{OutputError, csv, mcap};
-use quad_sim::scenario::OutputPlan;
+use quad_sim::flight;
+use quad_sim::output::{self, Format};
 
 use crate::Verdict;
 use crate::check::{self, Loaded};
-use crate::cli::{Format, RunArgs};
+use crate::cli::RunArgs;
 use crate::error::CliError;
 use crate::progress::Progress;
 use crate::report::Report;
-
-/// File names inside the output folder.
-const CSV: &str = "run.csv";
-const MCAP: &str = "run.mcap";
-const SUMMARY: &str = "summary.json";
 
 /// `quad run`.
 ///
@@ -31,23 +23,16 @@ const SUMMARY: &str = "summary.json";
 /// run; an output that cannot be written after the run.
 pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     let mut timings = Timings::new(args.timings);
-    let Loaded {
-        scenario,
-        plan,
-        simulation,
-    } = check::load(&args.scenario, &args.overrides.set)?;
-    let mut output = plan.output.clone();
-    if let Some(formats) = &args.format {
-        output.csv = formats.contains(&Format::Csv);
-        output.mcap = formats.contains(&Format::Mcap);
-        output.summary = formats.contains(&Format::Summary);
-    }
+    let Loaded { scenario, plan } = check::load(&args.scenario, &args.overrides.set)?;
+    let formats = match &args.format {
+        Some(formats) => formats.iter().map(|f| f.0).collect(),
+        None => plan.output.formats,
+    };
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&plan.setup.name));
-    let files = Files::new(&dir, &output);
-    if files.any() {
+    if !formats.is_empty() {
         std::fs::create_dir_all(&dir).map_err(|source| CliError::CreateDir {
             path: dir.clone(),
             source,
@@ -56,36 +41,39 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
 
     timings.lap("load and validate");
     let mut progress = Progress::new(args.quiet, plan.setup.timing.duration);
-    let outcome = simulation.run_with_progress(|f| progress.update(f));
-    progress.finish();
-    timings.lap("simulate");
-
-    let (metrics, window_note) = evaluation::compute_metrics(&outcome.log, output.metrics_from)?;
-    let failures = plan.pass.evaluate(&outcome.log, &outcome.termination);
-    timings.lap("metrics and pass criteria");
-    let written = files.write(&outcome.log, &mut timings, || {
-        Summary::new(
-            plan.setup.name.clone(),
-            plan.setup.seed,
-            evaluation::termination_record(&outcome),
-            metrics.clone(),
-        )
-        .with_failures(&failures)
+    let flight = flight::fly(&plan, |f| progress.update(f)).map_err(|source| CliError::Setup {
+        origin: args.scenario.display().to_string(),
+        source,
     })?;
+    progress.finish();
+    timings.lap("simulate, with metrics and pass criteria");
+    let evaluation = &flight.evaluation;
+    let metrics = evaluation
+        .metrics
+        .as_ref()
+        .map_err(|e| CliError::Metrics(e.clone()))?;
+
+    let written = output::write_all(&dir, formats, &plan, &flight)?;
+    for w in &written {
+        if w.format != Format::Summary {
+            timings.record(w.format.file_name(), w.elapsed);
+        }
+    }
+    timings.lap("write the files");
+    let files: Vec<_> = written.into_iter().map(|w| w.path).collect();
 
     let report = Report {
         headline: check::describe(&plan.setup, scenario.mission.len()),
-        metrics: &metrics,
-        termination: &outcome.termination,
+        metrics,
+        evaluation,
         criteria: &plan.pass,
-        failures: &failures,
-        files: &written,
+        files: &files,
     };
-    if let Some(note) = window_note {
+    if let Some(note) = &evaluation.metrics_note {
         eprintln!("note: {note}");
     }
     if args.quiet {
-        if !report.passed() {
+        if !evaluation.passed {
             eprintln!("{}: {}", plan.setup.name, report.verdict());
             eprint!("{}", report.failure_lines());
         }
@@ -94,7 +82,7 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     }
     timings.lap("report");
     timings.print();
-    Ok(if report.passed() {
+    Ok(if evaluation.passed {
         Verdict::Success
     } else {
         Verdict::Failed
@@ -144,82 +132,6 @@ impl Timings {
             "total (after process start)",
             self.start.elapsed().as_secs_f64() * 1e3
         );
-    }
-}
-
-/// The output files of a run.
-struct Files {
-    csv: Option<PathBuf>,
-    mcap: Option<PathBuf>,
-    summary: Option<PathBuf>,
-    /// CSV columns (`output.channels`).
-    columns: Vec<usize>,
-    /// Log rows per MCAP message on the per-row topics (`output.mcap_rate`).
-    mcap_decimation: usize,
-}
-
-impl Files {
-    fn new(dir: &Path, output: &OutputPlan) -> Self {
-        let path = |on: bool, name: &str| on.then(|| dir.join(name));
-        Self {
-            csv: path(output.csv, CSV),
-            mcap: path(output.mcap, MCAP),
-            summary: path(output.summary, SUMMARY),
-            columns: output.columns.clone(),
-            mcap_decimation: output.mcap_decimation,
-        }
-    }
-
-    fn any(&self) -> bool {
-        self.csv.is_some() || self.mcap.is_some() || self.summary.is_some()
-    }
-
-    /// Writes the files (CSV and MCAP on two threads), each atomically;
-    /// returns the paths written.
-    fn write(
-        &self,
-        log: &Log,
-        timings: &mut Timings,
-        summary: impl FnOnce() -> Summary,
-    ) -> Result<Vec<PathBuf>, CliError> {
-        let timed = |f: &dyn Fn() -> Result<(), OutputError>| {
-            let start = Instant::now();
-            f().map(|()| start.elapsed())
-        };
-        let (csv_result, mcap_result) = std::thread::scope(|s| {
-            let mcap_job = self.mcap.as_deref().map(|p| {
-                let options = mcap::McapOptions {
-                    decimation: self.mcap_decimation,
-                    ..Default::default()
-                };
-                s.spawn(move || timed(&|| mcap::write_with(p, log, &options)))
-            });
-            let csv_result = self
-                .csv
-                .as_deref()
-                .map(|p| timed(&|| csv::write_columns(p, log, &self.columns)));
-            let mcap_result = mcap_job.map(|job| {
-                job.join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-            });
-            (csv_result, mcap_result)
-        });
-        if let Some(d) = csv_result.transpose()? {
-            timings.record("  run.csv (parallel)", d);
-        }
-        if let Some(d) = mcap_result.transpose()? {
-            timings.record("  run.mcap (parallel)", d);
-        }
-        timings.lap("csv and mcap");
-        if let Some(path) = &self.summary {
-            summary::write(path, &summary())?;
-            timings.lap("summary.json");
-        }
-        Ok([&self.csv, &self.mcap, &self.summary]
-            .into_iter()
-            .flatten()
-            .cloned()
-            .collect())
     }
 }
 

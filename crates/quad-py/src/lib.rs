@@ -21,13 +21,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add(
-        "CHANNELS",
-        quad_sim::channels::CHANNELS
-            .iter()
-            .map(|c| c.name)
-            .collect::<Vec<_>>(),
-    )?;
+    m.add("CHANNELS", smc_layout().names())?;
     errors::register(m)?;
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<result::RunResult>()?;
@@ -47,12 +41,20 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
-/// `channel_info() -> list[tuple[str, str, str]]`: every logged channel as
-/// `(name, unit, meaning)`, in column order.
+/// The columns of a run of the sliding-mode controller (the default
+/// `controller.kind`).
+fn smc_layout() -> quad_sim::channels::Layout {
+    quad_sim::channels::Layout::new(&quad_smc::TELEMETRY)
+}
+
+/// `channel_info() -> list[tuple[str, str, str]]`: every logged channel of
+/// a run of the sliding-mode controller as `(name, unit, meaning)`, in
+/// column order (another controller's runs have their own telemetry after
+/// `wind_z`: `Result.columns`).
 #[pyfunction]
 fn channel_info() -> Vec<(&'static str, &'static str, &'static str)> {
-    quad_sim::channels::CHANNELS
-        .iter()
+    smc_layout()
+        .channels()
         .map(|c| (c.name, c.unit, c.doc))
         .collect()
 }

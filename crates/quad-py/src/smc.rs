@@ -182,8 +182,13 @@ impl Smc {
             other => other,
         };
         let plan = convert::partial_plan("<Smc>", &[("vehicle", vehicle), ("controller", config)])?;
-        let controller = Controller::new(plan.setup.controller)
-            .map_err(|e| errors::simulation(format!("<Smc>: {e}")))?;
+        let quad_sim::controller::ControllerConfig::Smc(config) = plan.setup.controller else {
+            return Err(errors::simulation(
+                "<Smc>: the configuration is not the sliding-mode controller's".to_string(),
+            ));
+        };
+        let controller =
+            Controller::new(config).map_err(|e| errors::simulation(format!("<Smc>: {e}")))?;
         Ok(Self { controller })
     }
 

@@ -17,7 +17,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use quad_sim::sweep::output::{self, SweepSummary};
 use quad_sim::sweep::schema::BoundarySpec;
-use quad_sim::sweep::{self as qs, Adjustments, Law, METRICS, RunResult, SweepError};
+use quad_sim::sweep::{
+    self as qs, Adjustments, Law, RunEnd, RunMetrics, RunOutcome, RunResult, SweepError,
+};
 
 use crate::{convert, errors};
 
@@ -363,7 +365,7 @@ impl SweepResult {
     /// The metric names, in column order (`result[name]` is the column).
     #[getter]
     fn metrics(&self) -> Vec<&'static str> {
-        METRICS.to_vec()
+        RunMetrics::COLUMNS.to_vec()
     }
 
     /// The grid parameters and their values (`{key: [values]}`); random
@@ -394,19 +396,22 @@ impl SweepResult {
     /// Whether each run passed (did not diverge, was valid, met `[pass]`).
     #[getter]
     fn passed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        PyArray1::from_iter(py, self.runs.iter().map(|r| r.passed))
+        PyArray1::from_iter(py, self.runs.iter().map(|r| r.outcome.passed))
     }
 
     /// How each run ended: `completed`, `landed`, `diverged` or `invalid`.
     #[getter]
     fn termination(&self) -> Vec<&'static str> {
-        self.runs.iter().map(|r| r.termination).collect()
+        self.runs.iter().map(|r| r.outcome.end.name()).collect()
     }
 
     /// What happened in each run, for people (empty when it passed).
     #[getter]
     fn messages(&self) -> Vec<String> {
-        self.runs.iter().map(|r| r.message.clone()).collect()
+        self.runs
+            .iter()
+            .map(|r| r.outcome.message.clone())
+            .collect()
     }
 
     /// Each run's `KEY=VALUE` overrides on the base scenario: replay run
@@ -449,8 +454,10 @@ impl SweepResult {
         if let Some(i) = self.inner().parameters.iter().position(|p| p.key == name) {
             return Ok(self.floats(py, |r| r.values[i]).into_any());
         }
-        if let Some(j) = METRICS.iter().position(|m| *m == name) {
-            return Ok(self.floats(py, |r| r.metrics[j]).into_any());
+        if let Some(j) = RunMetrics::COLUMNS.iter().position(|m| *m == name) {
+            return Ok(self
+                .floats(py, |r| r.outcome.metrics.values()[j])
+                .into_any());
         }
         match name {
             "index" => Ok(self.index(py).into_any()),
@@ -499,7 +506,7 @@ impl SweepResult {
     }
 
     fn __repr__(&self) -> String {
-        let passed = self.runs.iter().filter(|r| r.passed).count();
+        let passed = self.runs.iter().filter(|r| r.outcome.passed).count();
         format!(
             "SweepResult(name={:?}, runs={}, passed={passed})",
             self.inner().name,
@@ -521,8 +528,9 @@ impl SweepResult {
             .map(|r| {
                 serde_json::json!({
                     "index": r.index, "seed": r.seed, "values": bits(&r.values),
-                    "termination": r.termination, "message": r.message, "passed": r.passed,
-                    "metrics": bits(&r.metrics), "overrides": r.overrides,
+                    "termination": r.outcome.end, "message": r.outcome.message,
+                    "passed": r.outcome.passed, "metrics": bits(&r.outcome.metrics.values()),
+                    "overrides": r.overrides,
                 })
             })
             .collect();
@@ -558,11 +566,13 @@ pub fn restore_sweep_result(sweep: &Bound<'_, Sweep>, rows: &str) -> PyResult<Sw
                 index: r["index"].as_u64().ok_or_else(|| bad("index".into()))? as usize,
                 seed: r["seed"].as_u64().ok_or_else(|| bad("seed".into()))?,
                 values: floats(r, "values")?,
-                termination: qs::termination(name)
-                    .ok_or_else(|| bad(format!("termination {name:?}")))?,
-                message: r["message"].as_str().unwrap_or("").to_string(),
-                passed: r["passed"].as_bool().ok_or_else(|| bad("passed".into()))?,
-                metrics: floats(r, "metrics")?,
+                outcome: RunOutcome {
+                    end: RunEnd::from_name(name)
+                        .ok_or_else(|| bad(format!("termination {name:?}")))?,
+                    message: r["message"].as_str().unwrap_or("").to_string(),
+                    passed: r["passed"].as_bool().ok_or_else(|| bad("passed".into()))?,
+                    metrics: RunMetrics::from_values(&floats(r, "metrics")?).map_err(bad)?,
+                },
                 overrides: serde_json::from_value(r["overrides"].clone())
                     .map_err(|e| bad(format!("overrides: {e}")))?,
             })

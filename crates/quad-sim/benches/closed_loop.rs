@@ -1,10 +1,14 @@
 //! Closed-loop speed, 1 kHz, 10 s (10,000 steps):
 //! - `fig5_tuned_10s_1khz`: the whole `Simulation` (plant RK4, sensors,
-//!   wind, guidance, controller, divergence checks, a log row every step) on
-//!   the Fig. 5 position step with the tuned preset;
-//! - `evaluate_10s_1khz`: what a front end does with that run's log
-//!   afterwards (metrics over the window, pass criteria, verdict), as
-//!   `quad run` and `quadsim.run` do;
+//!   wind, guidance, the controller through the `FlightController` trait,
+//!   divergence checks, a log row every step) on the Fig. 5 position step
+//!   with the tuned preset, recording into a `Log`;
+//! - `evaluate_10s_1khz`: that run's log evaluated afterwards (its rows
+//!   replayed through the `Evaluator`: metrics, pass criteria, verdict);
+//! - `fly_10s_1khz`: `flight::fly`, what `quad run` and `quadsim.run` do: the
+//!   simulation with the log and the evaluation online;
+//! - `evaluate_online_10s_1khz`: `flight::evaluate`, what a sweep run does:
+//!   the evaluation online, no log;
 //! - `plant_and_controller_10s_1khz`: the bare loop a hand-written C version
 //!   would have: RK4 plant step, Euler angles for the measurement, inner
 //!   update every step, outer update every 5th, no log.
@@ -12,7 +16,7 @@
 //! Steps per second = 10,000 / time (criterion prints it as throughput).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quad_sim::{Simulation, scenario};
+use quad_sim::{Evaluator, Log, Simulation, flight, scenario};
 use std::hint::black_box;
 use std::path::Path;
 
@@ -27,15 +31,30 @@ fn closed_loop(c: &mut Criterion) {
     let steps = plan.setup.timing.steps();
     let mut group = c.benchmark_group("closed_loop");
     group.throughput(criterion::Throughput::Elements(steps));
+    let simulate = |plan: &quad_sim::Plan| {
+        let mut sim = Simulation::new(plan.setup.clone()).unwrap();
+        let mut log = Log::with_capacity(sim.layout(), sim.max_rows());
+        let termination = sim.run(&mut log, |_| {});
+        (log, termination)
+    };
     group.bench_function("fig5_tuned_10s_1khz", |b| {
+        b.iter(|| black_box(simulate(black_box(&plan))))
+    });
+    let (log, termination) = simulate(&plan);
+    group.bench_function("evaluate_10s_1khz", |b| {
         b.iter(|| {
-            let sim = Simulation::new(black_box(plan.setup.clone())).unwrap();
-            black_box(sim.run())
+            let mut evaluator = Evaluator::new(&plan.evaluation());
+            for row in black_box(&log).rows() {
+                evaluator.push(row);
+            }
+            black_box(evaluator.finish(termination))
         })
     });
-    let outcome = Simulation::new(plan.setup.clone()).unwrap().run();
-    group.bench_function("evaluate_10s_1khz", |b| {
-        b.iter(|| quad_sim::evaluation::Evaluation::new(black_box(&plan), black_box(&outcome)))
+    group.bench_function("fly_10s_1khz", |b| {
+        b.iter(|| black_box(flight::fly(black_box(&plan), |_| {}).unwrap()))
+    });
+    group.bench_function("evaluate_online_10s_1khz", |b| {
+        b.iter(|| black_box(flight::evaluate(black_box(&plan)).unwrap()))
     });
     group.finish();
 }

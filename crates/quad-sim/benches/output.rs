@@ -6,22 +6,23 @@ use std::hint::black_box;
 use std::io::Cursor;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quad_sim::channels::{COUNT, T};
+use quad_sim::Log;
+use quad_sim::channels::{CORE_COUNT, Layout, T};
 use quad_sim::output::mcap::{Compression, McapOptions};
 use quad_sim::output::{csv, mcap};
-use quad_sim::{Log, Row};
 
-/// 10,000 rows whose values have full-length decimal forms, like a real run.
+/// 10,000 rows of the sliding-mode controller's layout whose values have
+/// full-length decimal forms, like a real run.
 fn log() -> Log {
-    let mut log = Log::with_capacity(10_000);
+    let mut log = Log::with_capacity(Layout::new(&quad_smc::TELEMETRY), 10_000);
     for k in 0..10_000 {
         let t = k as f64 * 1e-3;
-        let mut row: Row = [0.0; COUNT];
+        let mut row = [0.0; CORE_COUNT + 6];
         for (i, v) in row.iter_mut().enumerate() {
             *v = (0.37 * i as f64 + t * (1.0 + 0.1 * i as f64)).sin() * (1.0 + i as f64);
         }
         row[T] = t;
-        log.push(row);
+        log.push(&row);
     }
     log
 }

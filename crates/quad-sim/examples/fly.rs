@@ -1,7 +1,7 @@
 //! Runs a shipped scenario once and prints why it stopped and how long the
 //! simulation took: `cargo run --release -p quad-sim --example fly -- scenarios/fig5-outer-loop.toml [KEY=VALUE...]`.
 
-use quad_sim::{Simulation, scenario};
+use quad_sim::{flight, scenario};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -21,12 +21,12 @@ fn main() {
     };
     let steps = plan.setup.timing.steps();
     let start = Instant::now();
-    let outcome = Simulation::new(plan.setup).expect("validated").run();
+    let flight = flight::fly(&plan, |_| {}).expect("validated");
     let elapsed = start.elapsed().as_secs_f64();
     println!(
-        "{}: {} rows, {steps} plant steps in {:.2} ms ({:.2} M steps/s)",
-        outcome.termination,
-        outcome.log.len(),
+        "{}: {} rows, {steps} plant steps in {:.2} ms ({:.2} M steps/s, evaluation included)",
+        flight.evaluation.termination,
+        flight.log.len(),
         elapsed * 1e3,
         steps as f64 / elapsed / 1e6
     );

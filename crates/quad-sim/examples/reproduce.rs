@@ -4,8 +4,8 @@
 //!
 //! `cargo run --release -p quad-sim --example reproduce`
 
-use quad_sim::metrics::{self, AxisMetrics, MetricsConfig};
-use quad_sim::{Simulation, scenario};
+use quad_sim::metrics::AxisMetrics;
+use quad_sim::{flight, scenario};
 use std::path::Path;
 
 fn fmt_axis(a: &AxisMetrics, unit: &str) -> String {
@@ -44,16 +44,7 @@ fn main() {
             let path = root.join(format!("scenarios/{file}.toml"));
             let plan =
                 scenario::plan_file(&path, &[format!("controller.preset=\"{preset}\"")]).unwrap();
-            let from = plan.output.metrics_from;
-            let outcome = Simulation::new(plan.setup).unwrap().run();
-            let m = metrics::compute(
-                &outcome.log,
-                &MetricsConfig {
-                    t_from: Some(from),
-                    ..Default::default()
-                },
-            )
-            .unwrap();
+            let m = flight::evaluate(&plan).unwrap().metrics.unwrap();
             let gains = if preset == "paper" {
                 "Table 2"
             } else {

@@ -1,25 +1,28 @@
-//! The logged channels: names, units and meaning, in column order.
+//! The logged channels: quad-sim's own (state, references, inputs, rotors,
+//! wind, measurements, status), the flight controller's telemetry, and the
+//! [`Layout`] that puts them in one row.
 //!
-//! The names are the CSV header and the MCAP message fields; they are stable.
-//! Add new channels at the end, never rename or reorder.
+//! A row holds quad-sim's [`CORE`] channels at the fixed indices of the
+//! constants below (`T`, `X`, ..., `SEGMENT`), then the controller's
+//! telemetry channels (`FlightController::telemetry_channels`, the
+//! sliding-mode controller's `s_roll` .. `s_y`). In files (CSV columns, MCAP
+//! fields, Python's `Result.columns`) the controller's block comes after
+//! `wind_z`, where the sliding variables have always been: see
+//! [`Layout::file_order`].
+//!
+//! The names are the CSV header and the MCAP message fields; they are
+//! stable. Add new core channels at the end of [`CORE`], never rename or
+//! reorder.
 
-/// One logged signal.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Channel {
-    /// Column name (CSV header, MCAP field), snake case.
-    pub name: &'static str,
-    /// SI unit, or "1" for a dimensionless value.
-    pub unit: &'static str,
-    /// What the value is.
-    pub doc: &'static str,
-}
+pub use quad_control::Channel;
+use quad_control::telemetry::MAX_CHANNELS;
 
 const fn ch(name: &'static str, unit: &'static str, doc: &'static str) -> Channel {
-    Channel { name, unit, doc }
+    Channel::new(name, unit, doc)
 }
 
-/// Every channel, in column order. Index with the `T`, `X`, ... constants.
-pub const CHANNELS: [Channel; COUNT] = [
+/// quad-sim's own channels, at the indices of the constants below.
+pub const CORE: [Channel; CORE_COUNT] = [
     ch("t", "s", "simulation time"),
     // True state (plant).
     ch("x", "m", "position x, world frame"),
@@ -74,13 +77,7 @@ pub const CHANNELS: [Channel; COUNT] = [
     ch("wind_x", "m/s", "wind velocity x, world frame"),
     ch("wind_y", "m/s", "wind velocity y, world frame"),
     ch("wind_z", "m/s", "wind velocity z, world frame"),
-    // Sliding variables of the six loops.
-    ch("s_roll", "rad/s", "roll sliding variable"),
-    ch("s_pitch", "rad/s", "pitch sliding variable"),
-    ch("s_yaw", "rad/s", "yaw sliding variable"),
-    ch("s_z", "m/s", "altitude sliding variable"),
-    ch("s_x", "m/s", "x sliding variable"),
-    ch("s_y", "m/s", "y sliding variable"),
+    // (The controller's telemetry goes here in files.)
     // Measured state (what the controller saw, with noise and bias).
     ch("x_meas", "m", "measured position x"),
     ch("y_meas", "m", "measured position y"),
@@ -92,23 +89,27 @@ pub const CHANNELS: [Channel; COUNT] = [
     ch(
         "status",
         "1",
-        "controller status flags (bit set of quad_smc::Status::bits)",
+        "controller status flags (bit set of quad_control::Status::bits)",
     ),
     ch(
         "phase",
         "1",
-        "guidance phase (index, see quad-smc guidance)",
+        "guidance phase (index of quad_guidance::Phase, in declaration order)",
     ),
     ch("segment", "1", "index of the active mission segment"),
 ];
 
-/// Number of channels.
-pub const COUNT: usize = 49;
+/// Number of quad-sim's own channels.
+pub const CORE_COUNT: usize = 43;
+
+/// Most channels in a row: the core ones and a controller's largest
+/// telemetry.
+pub const MAX_WIDTH: usize = CORE_COUNT + MAX_CHANNELS;
 
 macro_rules! indices {
     ($($name:ident = $i:expr),* $(,)?) => {
         $(
-            #[doc = concat!("Column index of `", stringify!($name), "`.")]
+            #[doc = concat!("Row index of `", stringify!($name), "`.")]
             pub const $name: usize = $i;
         )*
     };
@@ -122,23 +123,104 @@ indices! {
     W1_CMD = 23, W2_CMD = 24, W3_CMD = 25, W4_CMD = 26,
     W1 = 27, W2 = 28, W3 = 29, W4 = 30,
     WIND_X = 31, WIND_Y = 32, WIND_Z = 33,
-    S_ROLL = 34, S_PITCH = 35, S_YAW = 36, S_Z = 37, S_X = 38, S_Y = 39,
-    X_MEAS = 40, Y_MEAS = 41, Z_MEAS = 42, ROLL_MEAS = 43, PITCH_MEAS = 44, YAW_MEAS = 45,
-    STATUS = 46, PHASE = 47, SEGMENT = 48,
+    X_MEAS = 34, Y_MEAS = 35, Z_MEAS = 36, ROLL_MEAS = 37, PITCH_MEAS = 38, YAW_MEAS = 39,
+    STATUS = 40, PHASE = 41, SEGMENT = 42,
 }
 
-/// The 12 state columns in the order of the CSV (`x, y, z, vx, vy, vz, roll,
-/// pitch, yaw, p, q, r`).
+/// The 12 state columns (`x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r`).
 pub const STATE: [usize; 12] = [X, Y, Z, VX, VY, VZ, ROLL, PITCH, YAW, P, Q, R];
 
-/// Index of the channel called `name`.
-pub fn index_of(name: &str) -> Option<usize> {
-    CHANNELS.iter().position(|c| c.name == name)
+/// Where the controller's block starts in files: right after `wind_z`.
+pub const CONTROLLER_BLOCK: usize = WIND_Z + 1;
+
+/// Index of the core channel called `name`.
+pub fn core_index(name: &str) -> Option<usize> {
+    CORE.iter().position(|c| c.name == name)
+}
+
+/// The channels of a run's rows: quad-sim's [`CORE`] channels at their
+/// fixed indices, then the controller's telemetry channels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    controller: &'static [Channel],
+}
+
+impl Layout {
+    /// The rows of a run whose controller logs `controller` (its
+    /// `telemetry_channels`). At most [`MAX_CHANNELS`] of them are kept.
+    pub fn new(controller: &'static [Channel]) -> Self {
+        Self {
+            controller: &controller[..controller.len().min(MAX_CHANNELS)],
+        }
+    }
+
+    /// Values per row.
+    pub fn width(&self) -> usize {
+        CORE_COUNT + self.controller.len()
+    }
+
+    /// The controller's channels, at row indices `CORE_COUNT..width()`.
+    pub fn controller(&self) -> &'static [Channel] {
+        self.controller
+    }
+
+    /// The channel at row index `index`.
+    ///
+    /// # Panics
+    ///
+    /// When `index >= width()`.
+    pub fn channel(&self, index: usize) -> &'static Channel {
+        if index < CORE_COUNT {
+            &CORE[index]
+        } else {
+            &self.controller[index - CORE_COUNT]
+        }
+    }
+
+    /// Row indices in file order (CSV columns, MCAP fields, Python's
+    /// `Result.columns`): the core channels up to `wind_z`, the
+    /// controller's, then the rest of the core ones.
+    pub fn file_order(&self) -> impl ExactSizeIterator<Item = usize> + Clone + use<> {
+        let width = self.width();
+        (0..width).map(move |k| {
+            let block = width - CORE_COUNT;
+            if k < CONTROLLER_BLOCK {
+                k
+            } else if k < CONTROLLER_BLOCK + block {
+                CORE_COUNT + (k - CONTROLLER_BLOCK)
+            } else {
+                k - block
+            }
+        })
+    }
+
+    /// The channels in file order.
+    pub fn channels(&self) -> impl ExactSizeIterator<Item = &'static Channel> + Clone + use<> {
+        let layout = *self;
+        self.file_order().map(move |i| layout.channel(i))
+    }
+
+    /// The channel names in file order.
+    pub fn names(&self) -> Vec<&'static str> {
+        self.channels().map(|c| c.name).collect()
+    }
+
+    /// Row index of the channel called `name`.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        core_index(name).or_else(|| {
+            self.controller
+                .iter()
+                .position(|c| c.name == name)
+                .map(|i| CORE_COUNT + i)
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const TELEMETRY: [Channel; 2] = [ch("a", "1", "first"), ch("b", "1", "second")];
 
     #[test]
     fn index_constants_match_names() {
@@ -151,18 +233,48 @@ mod tests {
             (W1_CMD, "w1_cmd"),
             (W4, "w4"),
             (WIND_Z, "wind_z"),
-            (S_Y, "s_y"),
+            (X_MEAS, "x_meas"),
             (YAW_MEAS, "yaw_meas"),
+            (STATUS, "status"),
             (SEGMENT, "segment"),
         ] {
-            assert_eq!(CHANNELS[i].name, name);
+            assert_eq!(CORE[i].name, name);
         }
     }
 
     #[test]
-    fn names_are_unique() {
-        for (i, a) in CHANNELS.iter().enumerate() {
-            assert_eq!(index_of(a.name), Some(i), "duplicate {}", a.name);
+    fn names_are_unique_with_the_smc_telemetry() {
+        let layout = Layout::new(&quad_smc::TELEMETRY);
+        let names = layout.names();
+        for (i, a) in names.iter().enumerate() {
+            assert_eq!(names.iter().position(|b| b == a), Some(i), "duplicate {a}");
+            assert_eq!(layout.channel(layout.index_of(a).unwrap()).name, *a);
         }
+    }
+
+    #[test]
+    fn the_controller_block_follows_wind_z_in_files() {
+        let layout = Layout::new(&TELEMETRY);
+        assert_eq!(layout.width(), CORE_COUNT + 2);
+        let order: Vec<usize> = layout.file_order().collect();
+        assert_eq!(order.len(), layout.width());
+        assert_eq!(
+            &order[..CONTROLLER_BLOCK],
+            &(0..CONTROLLER_BLOCK).collect::<Vec<_>>()[..]
+        );
+        assert_eq!(
+            &order[CONTROLLER_BLOCK..CONTROLLER_BLOCK + 2],
+            &[CORE_COUNT, CORE_COUNT + 1]
+        );
+        assert_eq!(order[CONTROLLER_BLOCK + 2], X_MEAS);
+        assert_eq!(*order.last().unwrap(), SEGMENT);
+        let names = layout.names();
+        assert_eq!(
+            &names[CONTROLLER_BLOCK - 1..CONTROLLER_BLOCK + 3],
+            &["wind_z", "a", "b", "x_meas"]
+        );
+        // A controller without telemetry: the core channels in order.
+        let bare = Layout::new(&[]);
+        assert!(bare.file_order().eq(0..CORE_COUNT));
     }
 }

@@ -1,59 +1,94 @@
-//! The log of a run: one row of every channel per logged step.
+//! The log of a run: one row of every channel of its [`Layout`] per logged
+//! step, stored flat.
 
-use crate::channels::{self, COUNT};
+use crate::channels::Layout;
+use crate::record::Recorder;
 
-/// One logged step: every channel of [`channels::CHANNELS`], in column order.
-pub type Row = [f64; COUNT];
-
-/// Rows of a run, in time order. Memory is reserved before the run starts so
-/// that pushing rows in the per-step loop never allocates.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Rows of a run, in time order, `layout.width()` values each (row indices
+/// of [`crate::channels`]). Memory is reserved before the run starts so
+/// that recording rows in the per-step loop never allocates.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Log {
-    rows: Vec<Row>,
+    layout: Layout,
+    data: Vec<f64>,
 }
 
 impl Log {
-    /// An empty log with room for `capacity` rows.
-    pub fn with_capacity(capacity: usize) -> Self {
+    /// An empty log of rows laid out as `layout`, with room for `rows` rows.
+    pub fn with_capacity(layout: Layout, rows: usize) -> Self {
         Self {
-            rows: Vec::with_capacity(capacity),
+            layout,
+            data: Vec::with_capacity(rows.saturating_mul(layout.width())),
         }
     }
 
+    /// The channels of each row.
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
     /// Appends a row. Does not allocate while `len() < capacity`.
+    ///
+    /// # Panics
+    ///
+    /// When `row` is not `layout().width()` values long.
     #[inline]
-    pub fn push(&mut self, row: Row) {
-        self.rows.push(row);
+    pub fn push(&mut self, row: &[f64]) {
+        assert_eq!(row.len(), self.layout.width(), "a row of the wrong width");
+        self.data.extend_from_slice(row);
     }
 
     /// The rows, in time order.
-    pub fn rows(&self) -> &[Row] {
-        &self.rows
+    pub fn rows(&self) -> std::slice::ChunksExact<'_, f64> {
+        self.data.chunks_exact(self.layout.width())
+    }
+
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> Option<&[f64]> {
+        self.rows().nth(i)
+    }
+
+    /// The last row.
+    pub fn last(&self) -> Option<&[f64]> {
+        let w = self.layout.width();
+        self.data
+            .len()
+            .checked_sub(w)
+            .map(|start| &self.data[start..])
     }
 
     /// Number of rows.
     pub fn len(&self) -> usize {
-        self.rows.len()
+        self.data.len() / self.layout.width()
     }
 
     /// True when no row was logged.
     pub fn is_empty(&self) -> bool {
-        self.rows.is_empty()
+        self.data.is_empty()
     }
 
-    /// The rows as one row-major `len() x COUNT` slice of f64.
+    /// The rows as one row-major `len() x width` slice, in row-index order
+    /// (not file order: see [`Layout::file_order`]).
     pub fn as_flat(&self) -> &[f64] {
-        self.rows.as_flattened()
+        &self.data
     }
 
-    /// One channel over time, by column index (see the constants in
-    /// [`channels`]).
+    /// One channel over time, by row index (see the constants in
+    /// [`crate::channels`]).
     pub fn column(&self, index: usize) -> impl ExactSizeIterator<Item = f64> + '_ {
-        self.rows.iter().map(move |r| r[index])
+        self.rows().map(move |r| r[index])
     }
 
-    /// One channel over time, by name; `None` for an unknown name.
+    /// One channel over time, by name; `None` for a name the layout does not
+    /// have.
     pub fn column_by_name(&self, name: &str) -> Option<Vec<f64>> {
-        channels::index_of(name).map(|i| self.column(i).collect())
+        self.layout.index_of(name).map(|i| self.column(i).collect())
+    }
+}
+
+impl Recorder for Log {
+    #[inline]
+    fn record(&mut self, row: &[f64]) {
+        self.push(row);
     }
 }

@@ -4,8 +4,8 @@ use quad_guidance::Mission;
 use quad_model::sensors::SensorConfig;
 use quad_model::wind::WindConfig;
 use quad_model::{Params, State};
-use quad_smc::Config;
 
+use crate::controller::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::termination::DivergenceLimits;
 
@@ -63,8 +63,9 @@ pub struct Setup {
     pub plant: Params,
     /// The plant's initial state.
     pub initial: State,
-    /// The controller's configuration (its own model of the vehicle).
-    pub controller: Config<f64>,
+    /// The flight controller and its configuration (with its own model of
+    /// the vehicle).
+    pub controller: ControllerConfig,
     /// What guidance flies.
     pub mission: RunMission,
     /// Wind.

@@ -2,6 +2,8 @@
 
 use core::fmt;
 
+use serde::{Deserialize, Serialize};
+
 /// Bounds beyond which a run is declared diverged and stopped.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DivergenceLimits {
@@ -29,7 +31,8 @@ impl Default for DivergenceLimits {
 }
 
 /// What went wrong in a diverged run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Divergence {
     /// A state component became NaN or infinite.
     NonFinite,
@@ -56,7 +59,8 @@ pub enum Divergence {
 }
 
 /// Why a run stopped.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
 pub enum Termination {
     /// The scenario's duration elapsed.
     Completed,
@@ -72,13 +76,46 @@ pub enum Termination {
     },
 }
 
-impl Termination {
-    /// Short machine-readable reason: `completed`, `landed`, `diverged`.
-    pub fn reason(&self) -> &'static str {
+/// How a run ended, without the details: `summary.json`'s
+/// `termination.reason`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TerminationKind {
+    /// The scenario's duration elapsed.
+    Completed,
+    /// The mission ended landed and the run stopped then.
+    Landed,
+    /// The run diverged.
+    Diverged,
+}
+
+impl TerminationKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [Self; 3] = [Self::Completed, Self::Landed, Self::Diverged];
+
+    /// The machine-readable name: `completed`, `landed`, `diverged`.
+    pub fn name(self) -> &'static str {
         match self {
-            Termination::Completed => "completed",
-            Termination::Landed => "landed",
-            Termination::Diverged { .. } => "diverged",
+            Self::Completed => "completed",
+            Self::Landed => "landed",
+            Self::Diverged => "diverged",
+        }
+    }
+}
+
+impl fmt::Display for TerminationKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Termination {
+    /// The kind of ending.
+    pub fn kind(&self) -> TerminationKind {
+        match self {
+            Termination::Completed => TerminationKind::Completed,
+            Termination::Landed => TerminationKind::Landed,
+            Termination::Diverged { .. } => TerminationKind::Diverged,
         }
     }
 

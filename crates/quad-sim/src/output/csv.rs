@@ -1,35 +1,34 @@
-//! The log as CSV: a header of the channel names of
-//! [`CHANNELS`] in column order, then one line
-//! per logged row.
+//! The log as CSV: a header of channel names, then one line per logged row.
+//! By default every channel of the log's [`Layout`](crate::channels::Layout)
+//! in file order ([`Layout::file_order`](crate::channels::Layout::file_order));
+//! `output.channels` selects some.
 //!
 //! Numbers are printed with `zmij` (like `ryu`), the shortest decimal that
 //! parses back to the same `f64` (`1.0`, `0.1`, `1e-7`, `1e+21`, `-0.0`); non-finite values are
 //! `NaN`, `inf` and `-inf`, which Rust's `f64::from_str`, Python's `float`,
 //! numpy and pandas all read. Lines end with `\n`. Units are in
-//! [`CHANNELS`], not in the file.
+//! the channels' descriptions ([`crate::channels`]), not in the file.
 
 use std::io::{self, Write};
 use std::path::Path;
 
 use super::atomic::write_atomically;
 use super::{OutputError, blocks};
-use crate::channels::{CHANNELS, COUNT};
 use crate::log::Log;
 
-/// Writes `log` as CSV to the file at `path`, atomically (see
-/// [`atomic`](super::atomic)).
+/// Writes every channel of `log` as CSV, in file order, to the file at
+/// `path`, atomically (see [`atomic`](super::atomic)).
 ///
 /// # Errors
 ///
 /// [`OutputError::Io`] naming `path`.
 pub fn write(path: &Path, log: &Log) -> Result<(), OutputError> {
-    write_atomically(path, |w| {
-        write_to(w, log).map_err(|e| OutputError::io(path, e))
-    })
+    let columns: Vec<usize> = log.layout().file_order().collect();
+    write_columns(path, log, &columns)
 }
 
-/// Writes only the channels `columns` (indices into [`CHANNELS`], in that
-/// order) of `log` as CSV to the file at `path`, atomically.
+/// Writes only the channels `columns` (row indices of the log's layout, in
+/// that order) of `log` as CSV to the file at `path`, atomically.
 ///
 /// # Errors
 ///
@@ -40,30 +39,52 @@ pub fn write_columns(path: &Path, log: &Log, columns: &[usize]) -> Result<(), Ou
     })
 }
 
-/// [`write_columns`] to any writer. Indices out of range are an
-/// `InvalidInput` error.
-pub fn write_columns_to(mut w: impl Write, log: &Log, columns: &[usize]) -> io::Result<()> {
-    if columns.iter().any(|&c| c >= COUNT) {
+/// Every channel of `log`, in file order, as CSV to `w`, then flushes `w`.
+///
+/// # Errors
+///
+/// The first error of `w`.
+pub fn write_to(w: impl Write, log: &Log) -> io::Result<()> {
+    let columns: Vec<usize> = log.layout().file_order().collect();
+    write_columns_to(w, log, &columns)
+}
+
+/// [`write_columns`] to any writer, then flushes it. Rows are formatted in
+/// blocks of 512 rows on worker threads (see `output/blocks.rs`), and each
+/// block is handed to `w` in one `write_all`, so `w` need not be buffered.
+/// Indices out of range are an `InvalidInput` error.
+///
+/// # Errors
+///
+/// The first error of `w`.
+pub fn write_columns_to(w: impl Write, log: &Log, columns: &[usize]) -> io::Result<()> {
+    write_with_workers(w, log, columns, blocks::workers())
+}
+
+fn write_with_workers(
+    mut w: impl Write,
+    log: &Log,
+    columns: &[usize],
+    workers: usize,
+) -> io::Result<()> {
+    let layout = log.layout();
+    if columns.iter().any(|&c| c >= layout.width()) {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "CSV column index out of range",
         ));
     }
-    if columns.len() == COUNT && columns.iter().enumerate().all(|(i, &c)| i == c) {
-        return write_to(w, log);
-    }
-    let names: Vec<&str> = columns.iter().map(|&c| CHANNELS[c].name).collect();
-    w.write_all(names.join(",").as_bytes())?;
-    w.write_all(b"\n")?;
-    let rows = log.rows();
+    w.write_all(header(log, columns).as_bytes())?;
+    let rows = log.as_flat();
+    let width = layout.width();
     blocks::for_each_block(
-        rows.len(),
-        blocks::workers(),
+        log.len(),
+        workers,
         || Vec::with_capacity(blocks::BLOCK_ROWS * columns.len().max(1) * 24),
         |range, out: &mut Vec<u8>| {
             out.clear();
             let mut num = zmij::Buffer::new();
-            for row in &rows[range] {
+            for row in rows[range.start * width..range.end * width].chunks_exact(width) {
                 for (i, &c) in columns.iter().enumerate() {
                     if i > 0 {
                         out.push(b',');
@@ -78,47 +99,13 @@ pub fn write_columns_to(mut w: impl Write, log: &Log, columns: &[usize]) -> io::
     w.flush()
 }
 
-/// Writes `log` as CSV to `w`, then flushes `w`. Rows are formatted in
-/// blocks of 512 rows on worker threads (see `output/blocks.rs`), and each block is handed to `w` in one
-/// `write_all`, so `w` need not be buffered.
-///
-/// # Errors
-///
-/// The first error of `w`.
-pub fn write_to(w: impl Write, log: &Log) -> io::Result<()> {
-    write_with_workers(w, log, blocks::workers())
-}
-
-fn write_with_workers(mut w: impl Write, log: &Log, workers: usize) -> io::Result<()> {
-    w.write_all(header().as_bytes())?;
-    let rows = log.rows();
-    blocks::for_each_block(
-        rows.len(),
-        workers,
-        || Vec::with_capacity(blocks::BLOCK_ROWS * COUNT * 24),
-        |range, out: &mut Vec<u8>| {
-            out.clear();
-            let mut num = zmij::Buffer::new();
-            for row in &rows[range] {
-                for (i, &v) in row.iter().enumerate() {
-                    if i > 0 {
-                        out.push(b',');
-                    }
-                    out.extend_from_slice(num.format(v).as_bytes());
-                }
-                out.push(b'\n');
-            }
-        },
-        |_, out| w.write_all(out),
-    )?;
-    w.flush()
-}
-
-/// The header line, with its `\n`: the channel names, comma separated.
-pub fn header() -> String {
-    let mut line = CHANNELS
+/// The header line, with its `\n`: the names of `columns` (row indices of
+/// the log's layout), comma separated.
+pub fn header(log: &Log, columns: &[usize]) -> String {
+    let layout = log.layout();
+    let mut line = columns
         .iter()
-        .map(|c| c.name)
+        .map(|&c| layout.channel(c).name)
         .collect::<Vec<_>>()
         .join(",");
     line.push('\n');
@@ -127,10 +114,17 @@ pub fn header() -> String {
 
 #[cfg(test)]
 mod tests {
-    //! The CSV reads back bit for bit, under the header of `CHANNELS`.
+    //! The CSV reads back bit for bit, under the header of the layout.
 
     use super::*;
-    use crate::log::Row;
+    use crate::channels::{CORE_COUNT, Channel, Layout};
+
+    const TELEMETRY: [Channel; 3] = [
+        Channel::new("a", "1", "a"),
+        Channel::new("b", "1", "b"),
+        Channel::new("c", "1", "c"),
+    ];
+    const COUNT: usize = CORE_COUNT + 3;
 
     /// Rows with awkward values: shortest forms, subnormals, extremes, signed
     /// zero, non-finite values, and many digits.
@@ -153,10 +147,10 @@ mod tests {
             f64::NEG_INFINITY,
             123456789.0,
         ];
-        let mut log = Log::with_capacity(200);
+        let mut log = Log::with_capacity(Layout::new(&TELEMETRY), 200);
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
         for k in 0..200 {
-            let mut row: Row = [0.0; COUNT];
+            let mut row = [0.0; COUNT];
             for (i, v) in row.iter_mut().enumerate() {
                 *v = if (k + i) % 3 == 0 {
                     specials[(k * 7 + i) % specials.len()]
@@ -170,7 +164,7 @@ mod tests {
                 };
             }
             row[0] = k as f64 * 1e-3;
-            log.push(row);
+            log.push(&row);
         }
         log
     }
@@ -190,12 +184,13 @@ mod tests {
     }
 
     #[test]
-    fn header_is_the_channel_names_in_column_order() {
+    fn header_is_the_channel_names_in_file_order() {
+        let layout = Layout::new(&TELEMETRY);
         let mut out = Vec::new();
-        write_to(&mut out, &Log::default()).unwrap();
+        write_to(&mut out, &Log::with_capacity(layout, 0)).unwrap();
         let text = String::from_utf8(out).unwrap();
-        let names: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
-        assert_eq!(text, format!("{}\n", names.join(",")));
+        assert_eq!(text, format!("{}\n", layout.names().join(",")));
+        assert!(text.contains(",wind_z,a,b,c,x_meas,"), "{text}");
     }
 
     #[test]
@@ -206,9 +201,10 @@ mod tests {
         let (header, rows) = parse(std::str::from_utf8(&out).unwrap());
         assert_eq!(header.len(), COUNT);
         assert_eq!(rows.len(), log.len());
+        let order: Vec<usize> = log.layout().file_order().collect();
         for (parsed, row) in rows.iter().zip(log.rows()) {
             assert_eq!(parsed.len(), COUNT);
-            for (a, b) in parsed.iter().zip(row) {
+            for (a, b) in parsed.iter().zip(order.iter().map(|&c| &row[c])) {
                 // NaN payloads aside, every value keeps its bits.
                 if b.is_nan() {
                     assert!(a.is_nan());
@@ -221,14 +217,15 @@ mod tests {
 
     #[test]
     fn output_does_not_depend_on_the_thread_count() {
-        let mut log = Log::with_capacity(5000);
+        let mut log = Log::with_capacity(Layout::new(&TELEMETRY), 5000);
         for _ in 0..25 {
-            awkward_log().rows().iter().for_each(|r| log.push(*r));
+            awkward_log().rows().for_each(|r| log.push(r));
         }
+        let columns: Vec<usize> = log.layout().file_order().collect();
         let mut serial = Vec::new();
-        write_with_workers(&mut serial, &log, 1).unwrap();
+        write_with_workers(&mut serial, &log, &columns, 1).unwrap();
         let mut parallel = Vec::new();
-        write_with_workers(&mut parallel, &log, 3).unwrap();
+        write_with_workers(&mut parallel, &log, &columns, 3).unwrap();
         assert!(serial == parallel);
     }
 

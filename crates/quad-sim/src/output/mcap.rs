@@ -11,7 +11,7 @@
 //! | `/reference/pose` | `foxglove.PoseInFrame` | reference position and attitude (`x_ref`.., `roll_ref`..), frame `world`, one per row |
 //! | `/reference/path` | `foxglove.PosesInFrame` | the whole reference path, once, at the first row's time |
 //! | `/path` | `foxglove.PosesInFrame` | the flown path so far, [`McapOptions::path_updates`] times over the run, the last at the last row |
-//! | `/quadsim/state` | `quadsim.State` | every channel of [`CHANNELS`] as a JSON number field, one per row |
+//! | `/quadsim/state` | `quadsim.State` | every channel of the log's [`Layout`], in file order, as a JSON number field, one per row |
 //!
 //! Every signal is plottable by message path, e.g. `/quadsim/state.z` or
 //! `/tf.translation.z`. Message `log_time` and `publish_time` are the sim
@@ -39,9 +39,12 @@ use ::mcap::{McapError, WriteOptions, Writer};
 use super::atomic::write_atomically;
 use super::{OutputError, blocks};
 use crate::channels::{
-    CHANNELS, PITCH, PITCH_REF, ROLL, ROLL_REF, T, X, X_REF, Y, Y_REF, YAW, YAW_REF, Z, Z_REF,
+    Layout, PITCH, PITCH_REF, ROLL, ROLL_REF, T, X, X_REF, Y, Y_REF, YAW, YAW_REF, Z, Z_REF,
 };
-use crate::log::{Log, Row};
+use crate::log::Log;
+
+/// One logged row (row indices of [`crate::channels`]).
+type Row = [f64];
 
 /// Topic names.
 pub mod topics {
@@ -189,15 +192,20 @@ fn write_with_workers<W: Write + Seek>(
         "jsonschema",
         schemas::POSES_IN_FRAME.as_bytes(),
     )?;
-    let state_schema =
-        out.add_schema(STATE_SCHEMA_NAME, "jsonschema", state_schema().as_bytes())?;
+    let layout = *log.layout();
+    let state_schema = out.add_schema(
+        STATE_SCHEMA_NAME,
+        "jsonschema",
+        state_schema(&layout).as_bytes(),
+    )?;
     let tf = out.add_channel(tf_schema, topics::TF, "json", &no_metadata)?;
     let ref_pose = out.add_channel(pose_schema, topics::REFERENCE_POSE, "json", &no_metadata)?;
     let ref_path = out.add_channel(poses_schema, topics::REFERENCE_PATH, "json", &no_metadata)?;
     let path = out.add_channel(poses_schema, topics::PATH, "json", &no_metadata)?;
     let state = out.add_channel(state_schema, topics::STATE, "json", &no_metadata)?;
 
-    let rows = log.rows();
+    let rows: Vec<&Row> = log.rows().collect();
+    let rows = rows.as_slice();
     let mut json = Json::with_capacity(64 * 1024);
     let mut seq = Sequences::default();
 
@@ -214,7 +222,8 @@ fn write_with_workers<W: Write + Seek>(
         write_msg(&mut out, ref_path, &mut seq.ref_path, ns, &json.buf)?;
     }
 
-    let keys = state_keys();
+    let keys = state_keys(&layout);
+    let order: Vec<usize> = layout.file_order().collect();
     let decimation = options.decimation.max(1);
     let last = rows.len().saturating_sub(1);
     blocks::for_each_block(
@@ -224,7 +233,7 @@ fn write_with_workers<W: Write + Seek>(
         |range, block: &mut RowMessages| {
             block.clear();
             for i in range {
-                let row = &rows[i];
+                let row = rows[i];
                 if i % decimation != 0 && i != last {
                     block.spans.push([(0, 0); 3]);
                     continue;
@@ -244,7 +253,7 @@ fn write_with_workers<W: Write + Seek>(
                     Some(pose) => span(&mut |j| j.pose_in_frame(ns, &pose)),
                     None => (0, 0),
                 };
-                let state = span(&mut |j| j.state(&keys, row));
+                let state = span(&mut |j| j.state(&keys, &order, row));
                 block.spans.push([tf, reference, state]);
             }
         },
@@ -262,7 +271,7 @@ fn write_with_workers<W: Write + Seek>(
                     }
                 }
                 if next_update.next_if_eq(&i).is_some() {
-                    let current = Pose::of(&rows[i], FLOWN).filter(|_| !flown.has(i));
+                    let current = Pose::of(rows[i], FLOWN).filter(|_| !flown.has(i));
                     json.buf.clear();
                     json.poses_in_frame(ns, flown.up_to(i), current);
                     write_msg(&mut out, path, &mut seq.path, ns, &json.buf)?;
@@ -298,11 +307,11 @@ impl RowMessages {
 }
 
 /// The JSON schema of [`topics::STATE`]: an object with one `number`
-/// property per channel of [`CHANNELS`], its unit and meaning in the
-/// description, all required.
-pub fn state_schema() -> String {
-    let properties: serde_json::Map<String, serde_json::Value> = CHANNELS
-        .iter()
+/// property per channel of `layout` (in file order), its unit and meaning in
+/// the description, all required.
+pub fn state_schema(layout: &Layout) -> String {
+    let properties: serde_json::Map<String, serde_json::Value> = layout
+        .channels()
         .map(|c| {
             let doc = format!("{} [{}]", c.doc, c.unit);
             (
@@ -311,7 +320,7 @@ pub fn state_schema() -> String {
             )
         })
         .collect();
-    let required: Vec<&str> = CHANNELS.iter().map(|c| c.name).collect();
+    let required: Vec<&str> = layout.names();
     let schema = serde_json::json!({
         "title": STATE_SCHEMA_NAME,
         "description": "One logged row of a quadsim run: every channel, SI units (see quad-sim's channels.rs). A non-finite value is written as null.",
@@ -403,9 +412,9 @@ struct PathPoses {
 }
 
 impl PathPoses {
-    fn new(rows: &[Row], columns: PoseColumns, max_poses: usize) -> Self {
+    fn new(rows: &[&Row], columns: PoseColumns, max_poses: usize) -> Self {
         let valid: Vec<usize> = (0..rows.len())
-            .filter(|&i| Pose::of(&rows[i], columns).is_some())
+            .filter(|&i| Pose::of(rows[i], columns).is_some())
             .collect();
         let kept = decimate(&valid, max_poses);
         let mut json = Json::with_capacity(kept.len() * 160);
@@ -414,7 +423,7 @@ impl PathPoses {
             if k > 0 {
                 json.buf.push(b',');
             }
-            let pose = Pose::of(&rows[i], columns).expect("kept rows are valid");
+            let pose = Pose::of(rows[i], columns).expect("kept rows are valid");
             json.pose(&pose);
             ends.push(json.buf.len());
         }
@@ -474,11 +483,11 @@ fn path_update_rows(n: usize, updates: usize) -> Vec<usize> {
     rows
 }
 
-/// `"name":` keys of the state object, with the separators: `{"t":`,
-/// `,"x":`, ...
-fn state_keys() -> Vec<String> {
-    CHANNELS
-        .iter()
+/// `"name":` keys of the state object, in file order, with the separators:
+/// `{"t":`, `,"x":`, ...
+fn state_keys(layout: &Layout) -> Vec<String> {
+    layout
+        .channels()
         .enumerate()
         .map(|(i, c)| format!("{}\"{}\":", if i == 0 { '{' } else { ',' }, c.name))
         .collect()
@@ -608,8 +617,9 @@ impl Json {
         self.raw("]}");
     }
 
-    fn state(&mut self, keys: &[String], row: &Row) {
-        for (key, &v) in keys.iter().zip(row) {
+    fn state(&mut self, keys: &[String], order: &[usize], row: &Row) {
+        for (key, &i) in keys.iter().zip(order) {
+            let v = row[i];
             self.raw(key);
             self.num(v);
         }
@@ -627,14 +637,21 @@ mod tests {
     use std::io::Cursor;
 
     use super::*;
-    use crate::channels::{COUNT, STATUS, U1, VZ};
+    use crate::channels::{CORE_COUNT, Channel, STATUS, U1, VZ};
 
-    /// A helical flight at 1 kHz: every channel a distinct function of time.
+    const TELEMETRY: [Channel; 2] = [
+        Channel::new("s_a", "m/s", "first telemetry channel"),
+        Channel::new("s_b", "1", "second telemetry channel"),
+    ];
+    const COUNT: usize = CORE_COUNT + 2;
+
+    /// A helical flight at 1 kHz: every channel a distinct function of time,
+    /// two telemetry channels.
     pub(crate) fn helix_log(n: usize) -> Log {
-        let mut log = Log::with_capacity(n);
+        let mut log = Log::with_capacity(Layout::new(&TELEMETRY), n);
         for k in 0..n {
             let t = k as f64 * 1e-3;
-            let mut row: Row = [0.0; COUNT];
+            let mut row = [0.0; COUNT];
             for (i, v) in row.iter_mut().enumerate() {
                 *v = (i as f64 * 0.37 + t).sin() * (1.0 + i as f64);
             }
@@ -652,7 +669,7 @@ mod tests {
             row[PITCH_REF] = 0.0;
             row[YAW_REF] = 0.5;
             row[STATUS] = (k % 4) as f64;
-            log.push(row);
+            log.push(&row);
         }
         log
     }
@@ -794,18 +811,29 @@ mod tests {
         let topics = read_back(&to_bytes(&log, &McapOptions::default()));
         let states = &topics[topics::STATE];
         for (k, (time, value)) in states.iter().enumerate() {
-            let row = &log.rows()[k];
+            let row = log.row(k).unwrap();
             assert_eq!(*time, (row[T] * 1e9).round() as u64);
             let object = value.as_object().unwrap();
             assert_eq!(object.len(), COUNT);
-            for (c, channel) in CHANNELS.iter().enumerate() {
+            // Every field of the layout, bit for bit.
+            for (c, logged) in row.iter().enumerate() {
+                let channel = log.layout().channel(c);
                 let v = object[channel.name].as_f64().unwrap();
-                assert_eq!(v.to_bits(), row[c].to_bits(), "{} at row {k}", channel.name);
+                assert_eq!(v.to_bits(), logged.to_bits(), "{} at row {k}", channel.name);
             }
         }
+        // The schema lists the fields in file order.
+        let schema: serde_json::Value = serde_json::from_str(&state_schema(log.layout())).unwrap();
+        let required: Vec<&str> = schema["required"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        assert_eq!(required, log.layout().names());
         let (_, sample) = &states[123];
-        assert_eq!(sample["vz"].as_f64(), Some(log.rows()[123][VZ]));
-        assert_eq!(sample["u1"].as_f64(), Some(log.rows()[123][U1]));
+        assert_eq!(sample["vz"].as_f64(), Some(log.row(123).unwrap()[VZ]));
+        assert_eq!(sample["u1"].as_f64(), Some(log.row(123).unwrap()[U1]));
     }
 
     #[test]
@@ -813,7 +841,7 @@ mod tests {
         let log = helix_log(500);
         let topics = read_back(&to_bytes(&log, &McapOptions::default()));
         let (time, tf) = &topics[topics::TF][250];
-        let row = &log.rows()[250];
+        let row = log.row(250).unwrap();
         assert_eq!(*time, 250_000_000);
         assert_eq!(tf["timestamp"]["sec"], 0);
         assert_eq!(tf["timestamp"]["nsec"], 250_000_000);
@@ -851,7 +879,7 @@ mod tests {
         let (time, last) = paths.last().unwrap();
         assert_eq!(*time, 9_999_000_000);
         let end = &last["poses"].as_array().unwrap().last().unwrap()["position"];
-        assert_eq!(end["z"].as_f64(), Some(log.rows()[9_999][Z]));
+        assert_eq!(end["z"].as_f64(), Some(log.row(9_999).unwrap()[Z]));
 
         let reference = &topics[topics::REFERENCE_PATH];
         assert_eq!(reference.len(), 1);
@@ -862,11 +890,11 @@ mod tests {
     #[test]
     fn non_finite_values_never_reach_the_pose_topics() {
         let mut log = helix_log(100);
-        let mut rows: Vec<Row> = log.rows().to_vec();
+        let mut rows: Vec<Vec<f64>> = log.rows().map(<[f64]>::to_vec).collect();
         rows[40][X] = f64::NAN;
         rows[41][YAW_REF] = f64::INFINITY;
-        log = Log::with_capacity(rows.len());
-        rows.into_iter().for_each(|r| log.push(r));
+        log = Log::with_capacity(*log.layout(), rows.len());
+        rows.iter().for_each(|r| log.push(r));
         let topics = read_back(&to_bytes(&log, &McapOptions::default()));
         assert_eq!(topics[topics::TF].len(), 99);
         assert_eq!(topics[topics::REFERENCE_POSE].len(), 99);
@@ -903,7 +931,8 @@ mod tests {
 
     #[test]
     fn empty_log_is_a_valid_file() {
-        let topics = read_back(&to_bytes(&Log::default(), &McapOptions::default()));
+        let empty = Log::with_capacity(Layout::new(&TELEMETRY), 0);
+        let topics = read_back(&to_bytes(&empty, &McapOptions::default()));
         assert!(topics.is_empty());
     }
 

@@ -1,5 +1,6 @@
 //! Output files of a run: the CSV log ([`csv`]), the MCAP recording for
-//! Foxglove ([`mcap`]) and the JSON summary ([`summary`]).
+//! Foxglove ([`mcap`]) and the JSON summary ([`summary`]), listed once as
+//! [`Format`] and written by [`Format::write`] / [`write_all`].
 //!
 //! Every file is written atomically ([`atomic`]): to a temporary file in the
 //! same folder, renamed onto the final name only once it is complete and
@@ -15,8 +16,11 @@
 pub mod atomic;
 mod blocks;
 pub mod csv;
+mod format;
 pub mod mcap;
 pub mod summary;
+
+pub use format::{Format, Formats, Written, write_all};
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -52,13 +56,25 @@ pub enum OutputError {
         #[source]
         source: serde_json::Error,
     },
+    /// A summary was asked for a run without metrics.
+    #[error("cannot write the summary `{}`: no metrics: {reason}", path.display())]
+    NoMetrics {
+        /// The final path of the file.
+        path: PathBuf,
+        /// Why there are no metrics.
+        #[source]
+        reason: crate::metrics::MetricsError,
+    },
 }
 
 impl OutputError {
     /// The path of the file that could not be written.
     pub fn path(&self) -> &Path {
         match self {
-            Self::Io { path, .. } | Self::Mcap { path, .. } | Self::Json { path, .. } => path,
+            Self::Io { path, .. }
+            | Self::Mcap { path, .. }
+            | Self::Json { path, .. }
+            | Self::NoMetrics { path, .. } => path,
         }
     }
 

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::OutputError;
 use super::atomic::write_atomically;
 use crate::metrics::Metrics;
-use crate::termination::Termination;
+use crate::termination::{Termination, TerminationKind};
 
 /// The summary of one run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -56,7 +56,7 @@ impl Summary {
         termination: TerminationRecord,
         metrics: Metrics,
     ) -> Self {
-        let passed = termination.reason != "diverged";
+        let passed = termination.reason != TerminationKind::Diverged;
         Self {
             scenario: scenario.into(),
             seed,
@@ -73,9 +73,8 @@ impl Summary {
 /// [`Termination`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TerminationRecord {
-    /// Why it ended, a short snake_case word: [`Termination::reason`]
-    /// (`"completed"`, `"landed"`, `"diverged"`).
-    pub reason: String,
+    /// Why it ended: `"completed"`, `"landed"` or `"diverged"`.
+    pub reason: TerminationKind,
     /// Sim time at which the run ended, s.
     #[serde(deserialize_with = "nan_if_null")]
     pub time: f64,
@@ -87,7 +86,7 @@ impl TerminationRecord {
     /// The record of `termination`, the run having ended at `time` (s).
     pub fn new(termination: &Termination, time: f64) -> Self {
         Self {
-            reason: termination.reason().to_owned(),
+            reason: termination.kind(),
             time,
             message: termination.to_string(),
         }
@@ -142,19 +141,19 @@ mod tests {
     //! The summary is pretty JSON that reads back equal.
 
     use super::*;
-    use crate::channels::{COUNT, T, Z, Z_REF};
-    use crate::log::{Log, Row};
+    use crate::channels::{CORE_COUNT, Layout, T, Z, Z_REF};
+    use crate::log::Log;
     use crate::metrics::{MetricsConfig, compute};
 
     fn summary() -> Summary {
-        let mut log = Log::with_capacity(1001);
+        let mut log = Log::with_capacity(Layout::new(&[]), 1001);
         for k in 0..1001 {
             let t = k as f64 * 1e-3;
-            let mut row: Row = [0.0; COUNT];
+            let mut row = [0.0; CORE_COUNT];
             row[T] = t;
             row[Z_REF] = 1.0;
             row[Z] = 1.0 - (-t / 0.1).exp();
-            log.push(row);
+            log.push(&row);
         }
         let metrics = compute(&log, &MetricsConfig::default()).unwrap();
         Summary::new(
@@ -176,6 +175,10 @@ mod tests {
         assert!(text.ends_with("}\n"));
         assert!(text.contains("\"reason\": \"completed\""), "{text}");
         assert!(text.contains("\"message\": \"completed: "), "{text}");
-        assert_eq!(read_from(text.as_bytes()).unwrap(), s);
+        let mut back = read_from(text.as_bytes()).unwrap();
+        // Not in the file: the sweep's column.
+        assert!(back.metrics.position_max_error.is_nan());
+        back.metrics.position_max_error = s.metrics.position_max_error;
+        assert_eq!(back, s);
     }
 }

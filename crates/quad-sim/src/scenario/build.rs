@@ -15,8 +15,11 @@ use quad_smc::{Config, ReferenceDerivative, Switching};
 
 use super::error::ScenarioError;
 use super::schema::*;
-use crate::channels;
+use crate::channels::Layout;
+use crate::controller::ControllerConfig;
 use crate::disturbance::Disturbance;
+use crate::evaluation::EvaluationPlan;
+use crate::output::{Format, Formats};
 use crate::pass::PassCriteria;
 use crate::setup::{MISSION_CAPACITY, RunMission, Setup, Timing};
 use crate::termination::DivergenceLimits;
@@ -32,16 +35,24 @@ pub struct Plan {
     pub pass: PassCriteria,
 }
 
+impl Plan {
+    /// What the run's evaluation needs: the metrics window and the pass
+    /// criteria.
+    pub fn evaluation(&self) -> EvaluationPlan {
+        EvaluationPlan {
+            metrics_from: self.output.metrics_from,
+            pass: self.pass.clone(),
+        }
+    }
+}
+
 /// Which files and columns to write.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutputPlan {
-    /// Write `run.csv`.
-    pub csv: bool,
-    /// Write `run.mcap`.
-    pub mcap: bool,
-    /// Write `summary.json`.
-    pub summary: bool,
-    /// CSV column indices (into [`channels::CHANNELS`]), in order.
+    /// The files to write (`[output]`'s `csv`, `mcap`, `summary` flags).
+    pub formats: Formats,
+    /// CSV columns: row indices of the run's layout (see
+    /// [`crate::channels`]), in order.
     pub columns: Vec<usize>,
     /// Start of the metrics window, s.
     pub metrics_from: f64,
@@ -132,7 +143,7 @@ impl Scenario {
         }
         let timing = self.timing(&cx)?;
         let plant = self.vehicle(&cx)?;
-        let controller = self.controller_config(&cx, &plant)?;
+        let controller = ControllerConfig::Smc(self.controller_config(&cx, &plant)?);
         let initial = self.initial_state(&cx, &plant)?;
         let mission = self.mission(&cx)?;
         let wind = self.wind_config(&cx)?;
@@ -140,7 +151,7 @@ impl Scenario {
         let disturbances = self.disturbances(&cx)?;
         let limits = self.divergence_limits(&cx)?;
         let pass = self.pass_criteria(&cx)?;
-        let output = self.output_plan(&cx)?;
+        let output = self.output_plan(&cx, &controller)?;
         let setup = Setup {
             name: self.name.clone(),
             seed: self.sim.seed,
@@ -232,8 +243,8 @@ impl Scenario {
                 "sim.duration",
                 format!("{duration} s"),
                 format!(
-                    "logs {rows:.3e} rows of {} bytes; at most {MAX_LOG_ROWS:e} fit the log: raise output.decimation",
-                    std::mem::size_of::<crate::Row>()
+                    "logs {rows:.3e} rows of at least {} bytes; at most {MAX_LOG_ROWS:e} fit the log: raise output.decimation",
+                    8 * crate::channels::CORE_COUNT
                 ),
             ));
         }
@@ -783,18 +794,21 @@ impl Scenario {
         })
     }
 
-    fn output_plan(&self, cx: &Ctx) -> Result<OutputPlan, ScenarioError> {
+    fn output_plan(
+        &self,
+        cx: &Ctx,
+        controller: &ControllerConfig,
+    ) -> Result<OutputPlan, ScenarioError> {
         let o = &self.output;
+        let layout = Layout::new(controller.telemetry_channels());
         let columns = match &o.channels {
-            None => (0..channels::COUNT).collect(),
+            None => layout.file_order().collect(),
             Some(names) => {
-                let mut cols = vec![channels::T];
+                let mut cols = vec![crate::channels::T];
                 for (i, name) in names.iter().enumerate() {
-                    let index = channels::index_of(name).ok_or_else(|| {
-                        let all: Vec<String> = channels::CHANNELS
-                            .iter()
-                            .map(|c| c.name.to_string())
-                            .collect();
+                    let index = layout.index_of(name).ok_or_else(|| {
+                        let all: Vec<String> =
+                            layout.names().into_iter().map(str::to_string).collect();
                         let hint = super::parse::nearest(name, &all)
                             .map(|n| format!("did you mean `{n}`? "))
                             .unwrap_or_default();
@@ -814,11 +828,13 @@ impl Scenario {
         let mcap_rate = cx.positive("output.mcap_rate", o.mcap_rate)?;
         let log_rate = 1.0 / (self.sim.plant_dt * f64::from(o.decimation.max(1)));
         let mcap_decimation = (log_rate / mcap_rate).round().max(1.0) as usize;
+        let formats = Formats::NONE
+            .with(Format::Csv, o.csv)
+            .with(Format::Mcap, o.mcap)
+            .with(Format::Summary, o.summary);
         Ok(OutputPlan {
             mcap_decimation,
-            csv: o.csv,
-            mcap: o.mcap,
-            summary: o.summary,
+            formats,
             columns,
             metrics_from: cx.non_negative("output.metrics_from", o.metrics_from)?,
         })

@@ -8,7 +8,7 @@
 
 use serde::Serialize;
 
-use super::{Boundary, Sweep, literal, sample};
+use super::{Boundary, RunEnd, Sweep, literal, sample};
 
 /// Upper bound on bisection steps (a tolerance below the f64 resolution
 /// stops here).
@@ -22,7 +22,7 @@ pub struct Probe {
     /// Whether it passed.
     pub passed: bool,
     /// `completed`, `landed`, `diverged` or `invalid`.
-    pub termination: &'static str,
+    pub termination: RunEnd,
 }
 
 /// How a search ended.
@@ -90,7 +90,7 @@ impl Sweep {
             probes.push(Probe {
                 value,
                 passed: e.passed,
-                termination: e.termination,
+                termination: e.end,
             });
             e.passed
         };

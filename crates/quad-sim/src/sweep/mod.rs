@@ -28,60 +28,21 @@
 
 pub mod boundary;
 pub mod output;
+mod row;
 pub mod sample;
 pub mod schema;
+
+pub use row::{RunEnd, RunMetrics, RunOutcome};
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::log::Log;
-use crate::metrics::{self, MetricsConfig};
-use crate::runner::{SetupError, Simulation};
+use crate::flight;
 use crate::scenario::{self, ScenarioError};
+use crate::simulation::{SetupError, Simulation};
 use schema::{DistributionKind, ParameterSpec, SweepFile, SweepSpec};
-
-/// Bits of the `status` channel counted as saturation (thrust and rotor
-/// saturated), as in `quad run`.
-const SATURATED_MASK: u32 = 0b11;
-
-/// The metric columns of `runs.csv`, in order. Settling times are empty
-/// (NaN) when the axis has no step or never settles.
-pub const METRICS: [&str; 17] = [
-    "x_rmse",
-    "y_rmse",
-    "z_rmse",
-    "x_max_error",
-    "y_max_error",
-    "z_max_error",
-    "position_max_error",
-    "max_tilt",
-    "x_settling_time",
-    "y_settling_time",
-    "z_settling_time",
-    "chattering_u1",
-    "chattering_u2",
-    "chattering_u3",
-    "chattering_u4",
-    "chattering_sum",
-    "saturated_fraction",
-];
-
-/// Index of `position_max_error` in [`METRICS`] (the "worst run" measure).
-pub const POSITION_MAX_ERROR: usize = 6;
-
-/// Every [`RunResult::termination`]: how a run ended (`invalid`: the
-/// scenario rejected its sampled values).
-pub const TERMINATIONS: [&str; 4] = ["completed", "landed", "diverged", INVALID];
-
-const INVALID: &str = "invalid";
-
-/// The [`TERMINATIONS`] entry spelled `name` (to rebuild a [`RunResult`]
-/// from its text form, e.g. a row sent back by another process), or `None`.
-pub fn termination(name: &str) -> Option<&'static str> {
-    TERMINATIONS.into_iter().find(|t| *t == name)
-}
 
 /// A sweep could not be read, validated, run or written.
 #[derive(Debug, thiserror::Error)]
@@ -257,7 +218,7 @@ pub struct Adjustments {
     pub boundary: Option<schema::BoundarySpec>,
 }
 
-/// The result of one run.
+/// The result of one run: a row of `runs.csv`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
     /// Run index, from 0.
@@ -266,14 +227,8 @@ pub struct RunResult {
     pub seed: u64,
     /// Parameter values, in the order of [`Sweep::parameters`].
     pub values: Vec<f64>,
-    /// `completed`, `landed`, `diverged` or `invalid`.
-    pub termination: &'static str,
-    /// What happened, for people (divergence, failed criteria, rejection).
-    pub message: String,
-    /// Not diverged, valid, and the pass criteria held.
-    pub passed: bool,
-    /// In the order of [`METRICS`]; NaN where undefined.
-    pub metrics: Vec<f64>,
+    /// How it ended, what happened, the verdict and the metrics.
+    pub outcome: RunOutcome,
     /// The overrides that replay the run on the base scenario.
     pub overrides: Vec<String>,
 }
@@ -669,21 +624,17 @@ impl Sweep {
     /// Flies run `index`.
     pub fn run_one(&self, index: usize) -> RunResult {
         let (seed, values, overrides) = self.run_overrides(index);
-        let e = self.evaluate(&overrides);
         RunResult {
             index,
             seed,
             values,
-            termination: e.termination,
-            message: e.message,
-            passed: e.passed,
-            metrics: e.metrics,
+            outcome: self.evaluate(&overrides),
             overrides,
         }
     }
 
     /// Flies the base scenario with `overrides`.
-    pub fn evaluate(&self, overrides: &[String]) -> Evaluation {
+    pub fn evaluate(&self, overrides: &[String]) -> RunOutcome {
         evaluate(&self.source, &self.scenario_origin(), overrides)
     }
 
@@ -894,104 +845,16 @@ fn name_of(d: DistributionKind) -> &'static str {
     }
 }
 
-/// The outcome of one flight of the base scenario.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Evaluation {
-    /// `completed`, `landed`, `diverged` or `invalid`.
-    pub termination: &'static str,
-    /// What happened, for people.
-    pub message: String,
-    /// Valid, not diverged, and the pass criteria held.
-    pub passed: bool,
-    /// In the order of [`METRICS`].
-    pub metrics: Vec<f64>,
-}
-
-/// Parses `source` with `overrides`, plans, flies and measures it.
-pub fn evaluate(source: &str, origin: &str, overrides: &[String]) -> Evaluation {
-    let invalid = |message: String| Evaluation {
-        termination: INVALID,
-        message,
-        passed: false,
-        metrics: vec![f64::NAN; METRICS.len()],
-    };
+/// Parses `source` with `overrides`, plans, flies and evaluates it.
+pub fn evaluate(source: &str, origin: &str, overrides: &[String]) -> RunOutcome {
     let plan = match scenario::parse(source, origin, overrides).and_then(|s| s.plan(origin)) {
         Ok(p) => p,
-        Err(e) => return invalid(e.to_string()),
+        Err(e) => return RunOutcome::invalid(e.to_string()),
     };
-    let simulation = match Simulation::new(plan.setup) {
-        Ok(s) => s,
-        Err(e) => return invalid(e.to_string()),
-    };
-    let outcome = simulation.run();
-    let failures = plan.pass.evaluate(&outcome.log, &outcome.termination);
-    let diverged = outcome.termination.is_diverged();
-    let message = if diverged {
-        outcome.termination.to_string()
-    } else {
-        failures
-            .iter()
-            .map(ToString::to_string)
-            .collect::<Vec<_>>()
-            .join("; ")
-    };
-    Evaluation {
-        termination: outcome.termination.reason(),
-        message,
-        passed: !diverged && failures.is_empty(),
-        metrics: metric_values(&outcome.log, plan.output.metrics_from),
+    match flight::evaluate(&plan) {
+        Ok(evaluation) => RunOutcome::of(&evaluation),
+        Err(e) => RunOutcome::invalid(e.to_string()),
     }
-}
-
-/// The [`METRICS`] of a log from `from` s on (the whole log when that
-/// window is too short, e.g. after an early divergence).
-pub fn metric_values(log: &Log, from: f64) -> Vec<f64> {
-    let config = MetricsConfig {
-        t_from: Some(from),
-        saturated_mask: SATURATED_MASK,
-        ..MetricsConfig::default()
-    };
-    let (m, from) = match metrics::compute(log, &config) {
-        Ok(m) => (m, from),
-        Err(_) => match metrics::compute(
-            log,
-            &MetricsConfig {
-                t_from: None,
-                ..config
-            },
-        ) {
-            Ok(m) => (m, f64::NEG_INFINITY),
-            Err(_) => return vec![f64::NAN; METRICS.len()],
-        },
-    };
-    let position_max = metrics::max_position_error(log, from);
-    let settle = |a: &metrics::AxisMetrics| {
-        a.step
-            .as_ref()
-            .and_then(|s| s.settling_time)
-            .unwrap_or(f64::NAN)
-    };
-    let c = &m.chattering;
-    let ax = &m.axes;
-    vec![
-        ax.x.rmse,
-        ax.y.rmse,
-        ax.z.rmse,
-        ax.x.max_abs_error,
-        ax.y.max_abs_error,
-        ax.z.max_abs_error,
-        position_max,
-        m.max_tilt,
-        settle(&ax.x),
-        settle(&ax.y),
-        settle(&ax.z),
-        c.u1,
-        c.u2,
-        c.u3,
-        c.u4,
-        c.u1 + c.u2 + c.u3 + c.u4,
-        m.saturated_fraction,
-    ]
 }
 
 #[cfg(test)]

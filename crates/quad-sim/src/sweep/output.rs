@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::{METRICS, POSITION_MAX_ERROR, RunResult, Sweep};
+use super::{RunEnd, RunMetrics, RunResult, Sweep};
 use crate::output::OutputError;
 use crate::output::atomic::write_atomically_with;
 
@@ -15,12 +15,12 @@ use crate::output::atomic::write_atomically_with;
 pub const WORST: usize = 5;
 
 /// The columns of `runs.csv`, in order: `index`, `seed`, the parameter
-/// keys, `termination`, `passed`, the [`METRICS`].
+/// keys, `termination`, `passed`, the [`RunMetrics::COLUMNS`].
 pub fn columns(sweep: &Sweep) -> Vec<String> {
     let mut c: Vec<String> = vec!["index".into(), "seed".into()];
     c.extend(sweep.parameters.iter().map(|p| p.key.clone()));
     c.extend(["termination".into(), "passed".into()]);
-    c.extend(METRICS.iter().map(|m| (*m).to_string()));
+    c.extend(RunMetrics::COLUMNS.iter().map(|m| (*m).to_string()));
     c
 }
 
@@ -46,8 +46,8 @@ pub fn runs_csv(sweep: &Sweep, results: &[RunResult]) -> String {
             out.push(',');
             number(&mut out, *v);
         }
-        let _ = write!(out, ",{},{}", r.termination, u8::from(r.passed));
-        for m in &r.metrics {
+        let _ = write!(out, ",{},{}", r.outcome.end, u8::from(r.outcome.passed));
+        for m in &r.outcome.metrics.values() {
             out.push(',');
             number(&mut out, *m);
         }
@@ -119,7 +119,7 @@ pub struct WorstRun {
     /// Its `sim.seed`.
     pub seed: u64,
     /// `completed`, `landed`, `diverged` or `invalid`.
-    pub termination: &'static str,
+    pub termination: RunEnd,
     /// Whether it passed.
     pub passed: bool,
     /// Its largest position error, m.
@@ -162,13 +162,13 @@ pub struct SweepSummary {
 
 /// Rank of a run for the worst list: larger is worse.
 fn badness(r: &RunResult) -> (u8, f64) {
-    let class = match r.termination {
-        "invalid" => 3,
-        "diverged" => 2,
-        _ if !r.passed => 1,
+    let class = match r.outcome.end {
+        RunEnd::Invalid => 3,
+        RunEnd::Diverged => 2,
+        _ if !r.outcome.passed => 1,
         _ => 0,
     };
-    let e = r.metrics[POSITION_MAX_ERROR];
+    let e = r.outcome.metrics.position_max_error;
     (class, if e.is_nan() { f64::INFINITY } else { e })
 }
 
@@ -176,14 +176,15 @@ impl SweepSummary {
     /// Summarises the results of `sweep`.
     pub fn new(sweep: &Sweep, results: &[RunResult]) -> Self {
         let n = results.len();
-        let passed = results.iter().filter(|r| r.passed).count();
-        let metrics = METRICS
+        let passed = results.iter().filter(|r| r.outcome.passed).count();
+        let values: Vec<Vec<f64>> = results.iter().map(|r| r.outcome.metrics.values()).collect();
+        let metrics = RunMetrics::COLUMNS
             .iter()
             .enumerate()
             .map(|(j, name)| {
-                let mut v: Vec<f64> = results
+                let mut v: Vec<f64> = values
                     .iter()
-                    .map(|r| r.metrics[j])
+                    .map(|r| r[j])
                     .filter(|x| !x.is_nan())
                     .collect();
                 v.sort_by(f64::total_cmp);
@@ -211,10 +212,11 @@ impl SweepSummary {
             .map(|r| WorstRun {
                 index: r.index,
                 seed: r.seed,
-                termination: r.termination,
-                passed: r.passed,
-                position_max_error: Some(r.metrics[POSITION_MAX_ERROR]).filter(|x| x.is_finite()),
-                message: r.message.clone(),
+                termination: r.outcome.end,
+                passed: r.outcome.passed,
+                position_max_error: Some(r.outcome.metrics.position_max_error)
+                    .filter(|x| x.is_finite()),
+                message: r.outcome.message.clone(),
                 overrides: r.overrides.clone(),
             })
             .collect();
@@ -226,11 +228,11 @@ impl SweepSummary {
             passed,
             diverged: results
                 .iter()
-                .filter(|r| r.termination == "diverged")
+                .filter(|r| r.outcome.end == RunEnd::Diverged)
                 .count(),
             invalid: results
                 .iter()
-                .filter(|r| r.termination == "invalid")
+                .filter(|r| r.outcome.end == RunEnd::Invalid)
                 .count(),
             success_rate: if n == 0 {
                 0.0

@@ -165,7 +165,10 @@ fn same_seed_gives_identical_rows_with_one_and_two_threads() {
     let two = s.run(Some(2), &|| {}).unwrap();
     assert_eq!(runs_csv(&s, &one), runs_csv(&s, &two));
     assert_eq!(one.len(), 6);
-    assert!(one.iter().all(|r| r.termination == "completed"), "{one:?}");
+    assert!(
+        one.iter().all(|r| r.outcome.end == RunEnd::Completed),
+        "{one:?}"
+    );
     assert!(one.iter().enumerate().all(|(i, r)| r.index == i));
     let summary = SweepSummary::new(&s, &one);
     assert_eq!(summary.runs, 6);
@@ -184,11 +187,27 @@ fn replay_overrides_reproduce_a_run_exactly() {
             .plan("hover.toml")
             .unwrap();
         let from = plan.output.metrics_from;
-        let outcome = Simulation::new(plan.setup).unwrap().run();
-        let replayed = metric_values(&outcome.log, from);
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&replayed), bits(&r.metrics), "run {}", r.index);
-        assert_eq!(outcome.termination.reason(), r.termination);
+        let flight = crate::flight::fly(&plan, |_| {}).unwrap();
+        let replayed = RunOutcome::of(&flight.evaluation);
+        let bits = |m: &RunMetrics| m.values().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&replayed.metrics),
+            bits(&r.outcome.metrics),
+            "run {}",
+            r.index
+        );
+        assert_eq!(
+            (replayed.end, &replayed.message, replayed.passed),
+            (r.outcome.end, &r.outcome.message, r.outcome.passed)
+        );
+        // The row is the log's metrics: computed online by the sweep (no
+        // log), they equal those of the kept log replayed.
+        let config = crate::metrics::MetricsConfig {
+            t_from: Some(from),
+            ..Default::default()
+        };
+        let from_log = crate::metrics::compute(&flight.log, &config).unwrap();
+        assert_eq!(bits(&RunMetrics::of(&from_log)), bits(&r.outcome.metrics));
     }
 }
 
@@ -417,15 +436,16 @@ fn from_texts_rebuilds_the_sweep_without_reading_files() {
 
 #[test]
 fn termination_names_round_trip() {
-    for t in TERMINATIONS {
-        assert_eq!(termination(t), Some(t));
+    for t in RunEnd::ALL {
+        assert_eq!(RunEnd::from_name(t.name()), Some(t));
+        assert_eq!(serde_json::to_string(&t).unwrap(), format!("\"{t}\""));
     }
-    assert_eq!(termination("crashed"), None);
+    assert_eq!(RunEnd::from_name("crashed"), None);
     let s = sweep(&RANDOM.replace("low = 0.455", "low = -0.1")).unwrap();
     let index = (0..100)
         .find(|&i| s.values(i)[0] < 0.0)
         .expect("a negative mass among 100 draws");
     let invalid = s.run_one(index);
-    assert_eq!(invalid.termination, "invalid");
-    assert_eq!(termination(invalid.termination), Some("invalid"));
+    assert_eq!(invalid.outcome.end, RunEnd::Invalid);
+    assert!(!invalid.outcome.passed && invalid.outcome.metrics.x_rmse.is_nan());
 }

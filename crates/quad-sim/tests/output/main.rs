@@ -7,19 +7,19 @@
 use std::fs;
 use std::path::Path;
 
-use quad_sim::channels::{COUNT, STATUS, T, U1, X, X_REF, YAW, YAW_REF, Z, Z_REF};
+use quad_sim::channels::{CORE_COUNT, Layout, STATUS, T, U1, X, X_REF, YAW, YAW_REF, Z, Z_REF};
 use quad_sim::metrics::{self, MetricsConfig};
 use quad_sim::output::summary::{self, Summary, TerminationRecord};
 use quad_sim::output::{self, OutputError, csv, mcap};
-use quad_sim::{Log, Row, Termination};
+use quad_sim::{Log, Termination};
 
 /// 3 s at 1 kHz: a climb to 1 m (first-order, τ = 0.2 s), a yaw turn through
 /// ±π, and a step of x at 1.5 s.
 fn flight() -> Log {
-    let mut log = Log::with_capacity(3001);
+    let mut log = Log::with_capacity(Layout::new(&quad_smc::TELEMETRY), 3001);
     for k in 0..=3000 {
         let t = k as f64 * 1e-3;
-        let mut row: Row = [0.0; COUNT];
+        let mut row = [0.0; CORE_COUNT + 6];
         row[T] = t;
         row[Z_REF] = 1.0;
         row[Z] = 1.0 - (-t / 0.2).exp();
@@ -33,7 +33,7 @@ fn flight() -> Log {
         row[YAW] = metrics::wrap_angle(2.0 + t);
         row[U1] = 6.4 + 0.1 * (50.0 * t).sin();
         row[STATUS] = if k % 10 == 0 { 1.0 } else { 0.0 };
-        log.push(row);
+        log.push(&row);
     }
     log
 }
@@ -92,13 +92,16 @@ fn run_outputs_are_written_side_by_side_and_read_back() {
         let message = message.unwrap();
         if message.channel.topic == mcap::topics::STATE {
             let v: serde_json::Value = serde_json::from_slice(&message.data).unwrap();
-            assert_eq!(v["z"].as_f64(), Some(log.rows()[states][Z]));
+            assert_eq!(v["z"].as_f64(), Some(log.row(states).unwrap()[Z]));
             states += 1;
         }
     }
     assert_eq!(states, log.len());
 
-    let back = summary::read_from(fs::File::open(&json_path).unwrap()).unwrap();
+    let mut back = summary::read_from(fs::File::open(&json_path).unwrap()).unwrap();
+    // The sweep's position_max_error is not in the file.
+    assert!(back.metrics.position_max_error.is_nan());
+    back.metrics.position_max_error = s.metrics.position_max_error;
     assert_eq!(back, s);
 
     fs::copy(

@@ -1,18 +1,19 @@
-//! The closed loop: plant, sensors, guidance and controller stepped at fixed
-//! rates. The per-step loop allocates nothing (the log is reserved up front),
-//! does no I/O and formats no strings.
+//! The closed loop: plant, sensors, guidance and a flight controller (any
+//! `FlightController<f64>`) stepped at fixed rates, each logged row handed
+//! to a [`Recorder`]. The per-step loop allocates nothing, does no I/O and
+//! formats no strings.
 
 use nalgebra::Vector3;
-use quad_control::{Measurement, Setpoint};
+use quad_control::{Command, Measurement, Setpoint};
 use quad_guidance::{Guidance, Phase};
 use quad_model::sensors::{Measured, SensorError, Sensors};
 use quad_model::wind::{Wind, WindError};
 use quad_model::{Environment, Euler, ParamError, Plant};
-use quad_smc::{ConfigError, Controller, Output};
 
-use crate::channels as ch;
+use crate::channels::{self as ch, Layout, MAX_WIDTH};
+use crate::controller::DynController;
 use crate::disturbance;
-use crate::log::{Log, Row};
+use crate::record::Recorder;
 use crate::setup::{MISSION_CAPACITY, Setup};
 use crate::termination::{Divergence, Termination};
 
@@ -25,7 +26,7 @@ pub enum SetupError {
     Plant(#[from] ParamError),
     /// The controller's configuration.
     #[error("controller: {0}")]
-    Controller(#[from] ConfigError),
+    Controller(Box<dyn std::error::Error + Send + Sync>),
     /// The wind.
     #[error("wind: {0}")]
     Wind(#[from] WindError),
@@ -34,30 +35,20 @@ pub enum SetupError {
     Sensors(#[from] SensorError),
 }
 
-/// The result of a run.
-#[derive(Clone, Debug)]
-pub struct Outcome {
-    /// Every logged row, up to the end or the divergence.
-    pub log: Log,
-    /// Why the run stopped.
-    pub termination: Termination,
-}
-
 /// A closed-loop simulation, ready to step.
 pub struct Simulation {
     setup: Setup,
     plant: Plant,
-    controller: Controller<f64>,
+    controller: DynController,
     guidance: Guidance<f64, MISSION_CAPACITY>,
     wind: Wind,
     sensors: Sensors,
-    log: Log,
+    layout: Layout,
     step: u64,
     steps: u64,
     inner_tick: u64,
     // Held between controller ticks (zero-order hold).
-    command: [f64; 4],
-    output: Output<f64>,
+    command: Command<f64>,
     setpoint: Setpoint<f64>,
     reference_position: [f64; 3],
     measured: Measured,
@@ -70,14 +61,19 @@ pub struct Simulation {
 
 impl Simulation {
     /// Builds the plant, controller, guidance, wind and sensors of `setup`.
+    ///
+    /// # Errors
+    ///
+    /// [`SetupError`] naming the part that refused its configuration (a
+    /// validated scenario's setup builds).
     pub fn new(setup: Setup) -> Result<Self, SetupError> {
         let plant = Plant::new(setup.plant, setup.initial)?;
-        let controller = Controller::new(setup.controller)?;
+        let controller = setup.controller.build().map_err(SetupError::Controller)?;
+        let layout = Layout::new(controller.telemetry_channels());
         let guidance = Guidance::new(setup.mission);
         let wind = Wind::new(&setup.wind, setup.seed)?;
         let sensors = Sensors::new(&setup.sensors, setup.seed)?;
         let steps = setup.timing.steps();
-        let rows = steps / u64::from(setup.timing.log_every) + 2;
         let initial = setup.initial;
         Ok(Self {
             plant,
@@ -85,12 +81,11 @@ impl Simulation {
             guidance,
             wind,
             sensors,
-            log: Log::with_capacity(rows as usize),
+            layout,
             step: 0,
             steps,
             inner_tick: 0,
-            command: [0.0; 4],
-            output: Output::default(),
+            command: Command::default(),
             setpoint: Setpoint::MotorsOff,
             reference_position: [initial.position.x, initial.position.y, initial.position.z],
             measured: Measured {
@@ -113,6 +108,17 @@ impl Simulation {
         &self.setup
     }
 
+    /// The channels of the rows this simulation records.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// Most rows a whole run records (every `log_every`-th step, the last
+    /// and a divergence row): the capacity a log needs.
+    pub fn max_rows(&self) -> usize {
+        (self.steps / u64::from(self.setup.timing.log_every) + 2) as usize
+    }
+
     /// The plant (true state, parameters).
     pub fn plant(&self) -> &Plant {
         &self.plant
@@ -132,22 +138,19 @@ impl Simulation {
         }
     }
 
-    /// Runs to the end and returns the log and why it stopped.
-    pub fn run(self) -> Outcome {
-        self.run_with_progress(|_| {})
-    }
-
-    /// Runs to the end, calling `progress` with the fraction done about a
+    /// Runs to the end, handing every logged row to `recorder`, and returns
+    /// why it stopped; calls `progress` with the fraction done about a
     /// hundred times along the way.
-    pub fn run_with_progress(mut self, mut progress: impl FnMut(f64)) -> Outcome {
+    pub fn run(
+        &mut self,
+        recorder: &mut impl Recorder,
+        mut progress: impl FnMut(f64),
+    ) -> Termination {
         let every = (self.steps / 100).max(1);
         loop {
-            if let Some(termination) = self.step() {
+            if let Some(termination) = self.step(recorder) {
                 progress(1.0);
-                return Outcome {
-                    log: self.log,
-                    termination,
-                };
+                return termination;
             }
             if self.step % every == 0 {
                 progress(self.progress());
@@ -155,9 +158,10 @@ impl Simulation {
         }
     }
 
-    /// Advances one plant step (running the controller on its ticks).
-    /// Returns why the run stopped once it has.
-    pub fn step(&mut self) -> Option<Termination> {
+    /// Advances one plant step (running the controller on its ticks),
+    /// handing the step's row to `recorder` when it is logged. Returns why
+    /// the run stopped once it has.
+    pub fn step(&mut self, recorder: &mut impl Recorder) -> Option<Termination> {
         let timing = self.setup.timing;
         let dt = timing.plant_dt;
         let t = self.time();
@@ -188,21 +192,21 @@ impl Simulation {
             None
         };
         if log_tick {
-            self.log_row(t, &euler);
+            self.record(recorder, t, &euler);
         } else if finished.is_some() {
             // The last row is always logged, whatever the decimation.
             let euler = self.plant.state().euler();
-            self.log_row(t, &euler);
+            self.record(recorder, t, &euler);
         }
         if finished.is_some() {
             return finished;
         }
-        self.plant.step(&self.command, &env, dt);
+        self.plant.step(&self.command.rotor_speed, &env, dt);
         self.step += 1;
         if let Some(divergence) = self.check() {
             let time = self.time();
             let euler = self.plant.state().euler();
-            self.log_row(time, &euler);
+            self.record(recorder, time, &euler);
             return Some(Termination::Diverged { time, divergence });
         }
         None
@@ -228,8 +232,7 @@ impl Simulation {
             self.controller
                 .update_outer(&meas, &self.setpoint, timing.outer_dt());
         }
-        self.output = self.controller.update_inner(&meas, timing.inner_dt());
-        self.command = self.output.rotor_speed;
+        self.command = self.controller.update_inner(&meas, timing.inner_dt());
         self.inner_tick += 1;
     }
 
@@ -263,12 +266,12 @@ impl Simulation {
         None
     }
 
-    fn log_row(&mut self, t: f64, e: &Euler) {
+    /// Builds this step's row (on the stack) and hands it to `recorder`.
+    fn record(&mut self, recorder: &mut impl Recorder, t: f64, e: &Euler) {
         let s = self.plant.state();
-        let o = &self.output;
-        let w = s.rotor_speed;
+        let c = &self.command;
         let m = &self.measured;
-        let mut row: Row = [0.0; ch::COUNT];
+        let mut row = [0.0; MAX_WIDTH];
         row[ch::T] = t;
         row[ch::X..=ch::Z].copy_from_slice(s.position.as_slice());
         row[ch::VX..=ch::VZ].copy_from_slice(s.velocity.as_slice());
@@ -277,18 +280,21 @@ impl Simulation {
         row[ch::YAW] = e.yaw;
         row[ch::P..=ch::R].copy_from_slice(s.body_rate.as_slice());
         row[ch::X_REF..=ch::Z_REF].copy_from_slice(&self.reference_position);
-        row[ch::ROLL_REF..=ch::YAW_REF].copy_from_slice(&o.attitude_reference);
-        row[ch::U1..=ch::U4].copy_from_slice(&o.u);
-        row[ch::W1_CMD..=ch::W4_CMD].copy_from_slice(&self.command);
-        row[ch::W1..=ch::W4].copy_from_slice(&w);
+        row[ch::ROLL_REF..=ch::YAW_REF].copy_from_slice(&c.attitude_reference);
+        row[ch::U1..=ch::U4].copy_from_slice(&c.u);
+        row[ch::W1_CMD..=ch::W4_CMD].copy_from_slice(&c.rotor_speed);
+        row[ch::W1..=ch::W4].copy_from_slice(&s.rotor_speed);
         row[ch::WIND_X..=ch::WIND_Z].copy_from_slice(self.wind_now.as_slice());
-        row[ch::S_ROLL..=ch::S_Y].copy_from_slice(&o.loops.sliding());
         row[ch::X_MEAS..=ch::Z_MEAS].copy_from_slice(m.position.as_slice());
         row[ch::ROLL_MEAS..=ch::YAW_MEAS].copy_from_slice(m.attitude.as_slice());
-        row[ch::STATUS] = f64::from(o.status.bits());
+        row[ch::STATUS] = f64::from(c.status.bits());
         row[ch::PHASE] = self.phase as u8 as f64;
         row[ch::SEGMENT] = self.segment.map_or(-1.0, |s| s as f64);
-        self.log.push(row);
+        let width = self.layout.width();
+        let telemetry = self.controller.telemetry();
+        let n = telemetry.len().min(width - ch::CORE_COUNT);
+        row[ch::CORE_COUNT..ch::CORE_COUNT + n].copy_from_slice(&telemetry[..n]);
+        recorder.record(&row[..width]);
     }
 }
 

@@ -1,0 +1,159 @@
+//! What a finished run is worth: its metrics over the scenario's window,
+//! its pass criteria, its verdict and the record of how it ended. The
+//! `quad` CLI, the Python module and the sweeps all get these from an
+//! [`Evaluator`] that watched the run's rows go by, so they give the same
+//! answers; a sweep row is a projection of an [`Evaluation`].
+
+use crate::metrics::{Metrics, MetricsConfig, MetricsError, Window};
+use crate::output::summary::{Summary, TerminationRecord};
+use crate::pass::{Failure, PassCheck, PassCriteria};
+use crate::record::Recorder;
+use crate::setup::Setup;
+use crate::termination::Termination;
+
+/// What the [`Evaluator`] of a run needs from its plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EvaluationPlan {
+    /// Start of the metrics window, s (`output.metrics_from`).
+    pub metrics_from: f64,
+    /// The pass criteria (`[pass]`).
+    pub pass: PassCriteria,
+}
+
+/// Watches a run's rows (a [`Recorder`]) and evaluates the run when it ends:
+/// metrics over `[metrics_from, end]`, computed online, and the pass
+/// criteria.
+#[derive(Clone, Debug)]
+pub struct Evaluator {
+    metrics_from: f64,
+    window: Window,
+    /// The whole run's metrics, kept only while the window holds fewer than
+    /// two rows: the fallback of a run that ends before `metrics_from`.
+    whole: Option<Window>,
+    pass: PassCheck,
+    last_time: Option<f64>,
+}
+
+impl Evaluator {
+    /// An evaluator before the first row.
+    pub fn new(plan: &EvaluationPlan) -> Self {
+        let from = plan.metrics_from;
+        let config = |t_from| MetricsConfig {
+            t_from,
+            ..MetricsConfig::default()
+        };
+        Self {
+            metrics_from: from,
+            window: Window::new(config(Some(from))),
+            whole: (from > 0.0).then(|| Window::new(config(None))),
+            pass: PassCheck::new(plan.pass.clone()),
+            last_time: None,
+        }
+    }
+
+    /// Adds one row (row indices of [`crate::channels`]).
+    #[inline]
+    pub fn push(&mut self, row: &[f64]) {
+        self.last_time = Some(row[crate::channels::T]);
+        self.window.push(row);
+        if let Some(whole) = &mut self.whole {
+            whole.push(row);
+            if self.window.rows() >= 2 {
+                self.whole = None;
+            }
+        }
+        self.pass.push(row);
+    }
+
+    /// The evaluation of the run, which ended with `termination`.
+    pub fn finish(&self, termination: Termination) -> Evaluation {
+        let (metrics, metrics_note) = match self.window.finish() {
+            Ok(m) => (Ok(m), None),
+            Err(e) => match self.whole.as_ref().map(Window::finish) {
+                Some(Ok(m)) => {
+                    let note = format!(
+                        "the log ends at t = {:.3} s, before output.metrics_from = {} s; metrics cover the whole run",
+                        m.t_end, self.metrics_from
+                    );
+                    (Ok(m), Some(note))
+                }
+                _ => (Err(e), None),
+            },
+        };
+        let failures = self.pass.finish(&termination);
+        let end_time = match termination {
+            Termination::Diverged { time, .. } => time,
+            Termination::Completed | Termination::Landed => self.last_time.unwrap_or(0.0),
+        };
+        Evaluation {
+            passed: !termination.is_diverged() && failures.is_empty(),
+            termination,
+            end_time,
+            metrics,
+            metrics_note,
+            failures,
+        }
+    }
+}
+
+impl Recorder for Evaluator {
+    #[inline]
+    fn record(&mut self, row: &[f64]) {
+        self.push(row);
+    }
+}
+
+/// A finished run, evaluated.
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    /// Why the run stopped.
+    pub termination: Termination,
+    /// When it stopped: the divergence time, or the last row's time, s.
+    pub end_time: f64,
+    /// Metrics from `output.metrics_from` on (or over the whole run, see
+    /// `metrics_note`); the error when the log has fewer than two rows.
+    pub metrics: Result<Metrics, MetricsError>,
+    /// Set when the metrics window had to fall back to the whole run (the
+    /// run ended before `output.metrics_from`).
+    pub metrics_note: Option<String>,
+    /// The pass criteria that did not hold.
+    pub failures: Vec<Failure>,
+    /// True when the run did not diverge and met every pass criterion.
+    pub passed: bool,
+}
+
+impl Evaluation {
+    /// How the run ended, as `summary.json` records it.
+    pub fn termination_record(&self) -> TerminationRecord {
+        TerminationRecord::new(&self.termination, self.end_time)
+    }
+
+    /// What happened, for people: the divergence, or the failed criteria
+    /// joined by `; ` (empty for a run that passed).
+    pub fn message(&self) -> String {
+        if self.termination.is_diverged() {
+            self.termination.to_string()
+        } else {
+            self.failures
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join("; ")
+        }
+    }
+
+    /// The summary of the run of `setup` (`summary.json`), when it has
+    /// metrics.
+    pub fn summary(&self, setup: &Setup) -> Option<Summary> {
+        let metrics = self.metrics.as_ref().ok()?.clone();
+        Some(
+            Summary::new(
+                setup.name.clone(),
+                setup.seed,
+                self.termination_record(),
+                metrics,
+            )
+            .with_failures(&self.failures),
+        )
+    }
+}
