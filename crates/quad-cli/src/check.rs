@@ -28,8 +28,9 @@ pub struct Loaded {
 /// [`CliError::Scenario`] or [`CliError::Setup`].
 pub fn load(path: &Path, sets: &[String]) -> Result<Loaded, CliError> {
     let origin = path.display().to_string();
-    let scenario = scenario::load(path, sets)?;
-    let plan = scenario.plan(&origin)?;
+    let doc = scenario::document(path, sets)?;
+    let scenario = doc.scenario()?;
+    let plan = doc.plan_of(&scenario)?;
     Simulation::new(plan.setup.clone()).map_err(|source| CliError::Setup { origin, source })?;
     Ok(Loaded { scenario, plan })
 }

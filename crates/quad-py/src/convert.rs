@@ -5,6 +5,7 @@ use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use quad_sim::scenario::Override;
 
 /// A Python value as a TOML value: bool, int, float, str, a sequence (list,
 /// tuple, numpy array) or a mapping with str keys (entries whose value is
@@ -137,13 +138,14 @@ pub fn from_json<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bo
     })
 }
 
-/// `KEY=VALUE` override strings (the CLI's `--set`) from Python: a dict
+/// The overrides (the CLI's `--set`) of Python arguments: a dict
 /// `{key: value}`, or a list of `"KEY=VALUE"` strings, then the keyword
-/// arguments (where `__` stands for `.`: `sim__duration=5`).
+/// arguments (where `__` stands for `.`: `sim__duration=5`). Python values
+/// become TOML values directly; only `"KEY=VALUE"` strings are parsed.
 pub fn overrides(
     positional: Option<&Bound<'_, PyAny>>,
     keywords: Option<&Bound<'_, PyDict>>,
-) -> PyResult<Vec<String>> {
+) -> PyResult<Vec<Override>> {
     let mut out = Vec::new();
     if let Some(p) = positional.filter(|p| !p.is_none()) {
         if let Ok(dict) = p.cast::<PyDict>() {
@@ -156,11 +158,12 @@ pub fn overrides(
             ));
         } else {
             for item in p.try_iter()? {
-                out.push(item?.extract::<String>().map_err(|_| {
+                let text = item?.extract::<String>().map_err(|_| {
                     PyTypeError::new_err(
                         "overrides: a list of overrides must hold \"KEY=VALUE\" strings",
                     )
-                })?);
+                })?;
+                out.push(Override::parse(&text).map_err(|e| crate::errors::from_scenario(&e))?);
             }
         }
     }
@@ -173,10 +176,15 @@ pub fn overrides(
     Ok(out)
 }
 
-/// `key=<TOML literal of value>`.
-pub fn assignment(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
+/// The override of `key` with the TOML form of `value`.
+pub fn assignment(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Override> {
     let value = to_toml(value, key)?;
-    Ok(format!("{key}={value}"))
+    Override::new(key, value).map_err(|e| crate::errors::from_scenario(&e))
+}
+
+/// The overrides as `KEY=VALUE` strings (what the CLI's `--set` would say).
+pub fn args(overrides: &[Override]) -> Vec<String> {
+    overrides.iter().map(|o| o.arg.clone()).collect()
 }
 
 /// The value at dotted `key` in `root`, or `None` when it is not there
@@ -230,11 +238,7 @@ pub fn partial_plan(
             );
         }
     }
-    let text =
-        toml::to_string(&root).map_err(|e| crate::errors::scenario(format!("{origin}: {e}")))?;
-    let scenario = quad_sim::scenario::parse(&text, origin, &[])
-        .map_err(|e| crate::errors::from_scenario(&e))?;
-    scenario
-        .plan(origin)
+    quad_sim::scenario::Document::from_table(root, origin)
+        .plan()
         .map_err(|e| crate::errors::from_scenario(&e))
 }

@@ -53,6 +53,7 @@ pub fn run(
     let start = Instant::now();
     let overrides = convert::overrides(overrides, kwargs)?;
     let scenario = scenario::resolve(scenario, &overrides)?;
+    let overrides = convert::args(&overrides);
     let plan = scenario.plan()?;
     let (flight, sim_seconds) = py
         .detach(|| {
@@ -460,7 +461,7 @@ impl RunResult {
 /// its JSON metadata.
 #[pyfunction]
 #[pyo3(name = "_restore_result")]
-pub fn restore_result(data: &[u8], meta: &str) -> PyResult<RunResult> {
+pub fn restore_result(py: Python<'_>, data: &[u8], meta: &str) -> PyResult<RunResult> {
     let bad =
         |what: &str| PyValueError::new_err(format!("cannot unpickle a quadsim.Result: {what}"));
     let meta: serde_json::Value = serde_json::from_str(meta).map_err(|e| bad(&e.to_string()))?;
@@ -468,7 +469,7 @@ pub fn restore_result(data: &[u8], meta: &str) -> PyResult<RunResult> {
         .as_str()
         .ok_or_else(|| bad("no scenario"))?;
     let origin = meta["origin"].as_str().unwrap_or("<string>");
-    let scenario = scenario::restore_scenario(text, origin)?;
+    let scenario = scenario::restore_scenario(py, text, origin)?;
     let plan = scenario.plan()?;
     let layout = ch::Layout::new(plan.setup.controller.telemetry_channels());
     let width = 8 * layout.width();

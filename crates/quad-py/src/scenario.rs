@@ -5,13 +5,14 @@ use std::path::PathBuf;
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
-use quad_sim::scenario::{self as sc, Plan};
+use quad_sim::scenario::{self as sc, Override, Plan};
 
 use crate::convert;
 use crate::errors;
 
 /// A scenario: the typed content of a scenario file (`[sim]`, `[vehicle]`,
-/// `[[mission]]`, ...), with the name of where it came from for errors.
+/// `[[mission]]`, ...), with its parsed document (for errors located in its
+/// file) and the name of where it came from.
 ///
 /// Build it with `Scenario.load(path)`, `Scenario.from_toml(text)`,
 /// `Scenario.from_dict(d)` or `Scenario(source)`; edit it by dotted key
@@ -20,8 +21,11 @@ use crate::errors;
 #[pyclass(module = "quadsim", from_py_object)]
 #[derive(Clone)]
 pub struct Scenario {
-    /// The parsed scenario.
+    /// The typed scenario.
     pub inner: sc::Scenario,
+    /// The document it was typed from: overrides are set on it, and
+    /// validation errors are located in its source.
+    doc: sc::Document,
     /// Where it came from (a path, `<string>`, `<dict>`), for error messages.
     pub origin: String,
 }
@@ -30,6 +34,7 @@ pub struct Scenario {
 enum Source {
     Path(PathBuf),
     Text(String, &'static str),
+    Table(toml::Table),
     Typed(Box<Scenario>),
 }
 
@@ -38,9 +43,7 @@ fn source(obj: &Bound<'_, PyAny>) -> PyResult<Source> {
         return Ok(Source::Typed(Box::new(s.borrow().clone())));
     }
     if let Ok(dict) = obj.cast::<PyDict>() {
-        let table = convert::dict_to_table(dict, "")?;
-        let text = toml::to_string(&table).map_err(|e| errors::scenario(format!("<dict>: {e}")))?;
-        return Ok(Source::Text(text, "<dict>"));
+        return Ok(Source::Table(convert::dict_to_table(dict, "")?));
     }
     if obj.is_instance_of::<PyString>() {
         let s: String = obj.extract()?;
@@ -63,41 +66,36 @@ fn source(obj: &Bound<'_, PyAny>) -> PyResult<Source> {
     )))
 }
 
-/// Parses any scenario argument with `overrides` (`KEY=VALUE`) applied.
-pub fn resolve(obj: &Bound<'_, PyAny>, overrides: &[String]) -> PyResult<Scenario> {
+/// Parses any scenario argument with `overrides` set on its document.
+pub fn resolve(obj: &Bound<'_, PyAny>, overrides: &[Override]) -> PyResult<Scenario> {
     let py = obj.py();
-    match source(obj)? {
-        Source::Typed(s) if overrides.is_empty() => Ok(*s),
-        Source::Typed(s) => {
-            let text = s.toml_text()?;
-            let origin = s.origin.clone();
-            let inner = py
-                .detach(|| sc::parse(&text, &origin, overrides))
-                .map_err(|e| errors::from_scenario(&e))?;
-            Ok(Scenario { inner, origin })
-        }
-        Source::Text(text, origin) => {
-            let inner = py
-                .detach(|| sc::parse(&text, origin, overrides))
-                .map_err(|e| errors::from_scenario(&e))?;
-            Ok(Scenario {
-                inner,
-                origin: origin.to_string(),
-            })
-        }
-        Source::Path(path) => {
-            let inner = py
-                .detach(|| sc::load(&path, overrides))
-                .map_err(|e| errors::from_scenario(&e))?;
-            Ok(Scenario {
-                inner,
-                origin: path.display().to_string(),
-            })
-        }
-    }
+    let doc = match source(obj)? {
+        Source::Typed(s) if overrides.is_empty() => return Ok(*s),
+        Source::Typed(s) => s.doc,
+        Source::Table(table) => sc::Document::from_table(table, "<dict>"),
+        Source::Text(text, origin) => py
+            .detach(|| sc::Document::parse(&text, origin))
+            .map_err(|e| errors::from_scenario(&e))?,
+        Source::Path(path) => py
+            .detach(|| sc::Document::load(&path))
+            .map_err(|e| errors::from_scenario(&e))?,
+    };
+    Scenario::typed(py, doc, overrides)
 }
 
 impl Scenario {
+    /// `doc` with `overrides` set, typed.
+    fn typed(py: Python<'_>, mut doc: sc::Document, overrides: &[Override]) -> PyResult<Self> {
+        let inner = py
+            .detach(|| {
+                doc.apply(overrides)?;
+                doc.scenario()
+            })
+            .map_err(|e| errors::from_scenario(&e))?;
+        let origin = doc.origin().to_string();
+        Ok(Self { inner, doc, origin })
+    }
+
     /// The scenario as TOML text.
     pub fn toml_text(&self) -> PyResult<String> {
         toml::to_string(&self.inner).map_err(|e| {
@@ -118,10 +116,11 @@ impl Scenario {
         })
     }
 
-    /// Validates the scenario into a [`Plan`].
+    /// Validates the scenario into a [`Plan`], its errors located in its
+    /// file when it came from one.
     pub fn plan(&self) -> PyResult<Plan> {
-        self.inner
-            .plan(&self.origin)
+        self.doc
+            .plan_of(&self.inner)
             .map_err(|e| errors::from_scenario(&e))
     }
 }
@@ -142,23 +141,17 @@ impl Scenario {
 
     /// Reads and parses the scenario file at `path`.
     #[staticmethod]
-    fn load(path: PathBuf) -> PyResult<Self> {
-        let inner = sc::load(&path, &[]).map_err(|e| errors::from_scenario(&e))?;
-        Ok(Self {
-            inner,
-            origin: path.display().to_string(),
-        })
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let doc = sc::Document::load(&path).map_err(|e| errors::from_scenario(&e))?;
+        Self::typed(py, doc, &[])
     }
 
     /// Parses scenario TOML text; `origin` names it in errors.
     #[staticmethod]
     #[pyo3(signature = (text, origin = "<string>"))]
-    fn from_toml(text: &str, origin: &str) -> PyResult<Self> {
-        let inner = sc::parse(text, origin, &[]).map_err(|e| errors::from_scenario(&e))?;
-        Ok(Self {
-            inner,
-            origin: origin.to_string(),
-        })
+    fn from_toml(py: Python<'_>, text: &str, origin: &str) -> PyResult<Self> {
+        let doc = sc::Document::parse(text, origin).map_err(|e| errors::from_scenario(&e))?;
+        Self::typed(py, doc, &[])
     }
 
     /// A scenario from a dict with the file's structure
@@ -175,8 +168,11 @@ impl Scenario {
     }
 
     #[setter]
-    fn set_name(&mut self, name: String) {
-        self.inner.name = name;
+    fn set_name(&mut self, py: Python<'_>, name: String) -> PyResult<()> {
+        let set = Override::new("name", toml::Value::String(name))
+            .map_err(|e| errors::from_scenario(&e))?;
+        *self = Self::typed(py, self.doc.clone(), &[set])?;
+        Ok(())
     }
 
     /// Where the scenario came from: a path, `<string>` or `<dict>`.
@@ -207,17 +203,12 @@ impl Scenario {
     #[pyo3(signature = (overrides = None, **kwargs))]
     fn replace(
         &self,
+        py: Python<'_>,
         overrides: Option<&Bound<'_, PyAny>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let overrides = convert::overrides(overrides, kwargs)?;
-        let text = self.toml_text()?;
-        let inner =
-            sc::parse(&text, &self.origin, &overrides).map_err(|e| errors::from_scenario(&e))?;
-        Ok(Self {
-            inner,
-            origin: self.origin.clone(),
-        })
+        Self::typed(py, self.doc.clone(), &overrides)
     }
 
     /// The value at dotted `key` (`"sim.duration"`, `"mission[0].type"`);
@@ -256,9 +247,7 @@ impl Scenario {
     /// value of the wrong type. The scenario is unchanged on error.
     fn __setitem__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let assignment = convert::assignment(key, value)?;
-        let text = self.toml_text()?;
-        self.inner =
-            sc::parse(&text, &self.origin, &[assignment]).map_err(|e| errors::from_scenario(&e))?;
+        *self = Self::typed(value.py(), self.doc.clone(), &[assignment])?;
         Ok(())
     }
 
@@ -298,10 +287,7 @@ impl Scenario {
 /// Rebuilds a pickled [`Scenario`] from its TOML text and origin.
 #[pyfunction]
 #[pyo3(name = "_restore_scenario")]
-pub fn restore_scenario(text: &str, origin: &str) -> PyResult<Scenario> {
-    let inner = sc::parse(text, origin, &[]).map_err(|e| errors::from_scenario(&e))?;
-    Ok(Scenario {
-        inner,
-        origin: origin.to_string(),
-    })
+pub fn restore_scenario(py: Python<'_>, text: &str, origin: &str) -> PyResult<Scenario> {
+    let doc = sc::Document::parse(text, origin).map_err(|e| errors::from_scenario(&e))?;
+    Scenario::typed(py, doc, &[])
 }

@@ -125,7 +125,7 @@ impl Sweep {
         let adjust = Adjustments {
             runs,
             seed,
-            overrides: convert::overrides(overrides, None)?,
+            overrides: convert::args(&convert::overrides(overrides, None)?),
             boundary: None,
         };
         if let Ok(given) = sweep.cast::<Sweep>() {
@@ -148,7 +148,7 @@ impl Sweep {
         let more = Adjustments {
             runs,
             seed,
-            overrides: convert::overrides(overrides, None)?,
+            overrides: convert::args(&convert::overrides(overrides, None)?),
             boundary: None,
         };
         self.adjusted(py, more)
@@ -622,7 +622,7 @@ pub fn boundary<'py>(
     let adjust = Adjustments {
         runs: None,
         seed,
-        overrides: convert::overrides(overrides, None)?,
+        overrides: convert::args(&convert::overrides(overrides, None)?),
         boundary: spec,
     };
     let inner = match sweep.cast::<Sweep>() {

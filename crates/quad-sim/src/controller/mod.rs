@@ -1,13 +1,94 @@
-//! The flight controllers a scenario can fly (`[controller]`), behind
-//! quad-control's `FlightController` trait: the one place that names them.
-//! The closed loop, the setup and the outputs only see the trait.
+//! The flight controllers a scenario can fly, behind quad-control's
+//! `FlightController` trait: the one place that names them. A scenario's
+//! `[controller]` says which by `kind` (default `"smc"`); the closed loop,
+//! the setup and the outputs only see the trait.
 //!
-//! To add a controller: implement `FlightController<f64>` in its crate,
-//! add a variant to [`ControllerConfig`] and its arms below, and its
-//! scenario schema and validation beside `smc.rs` (ARCHITECTURE.md,
-//! "Extension points").
+//! To add a controller (ARCHITECTURE.md, "Extension points"): implement
+//! `FlightController<f64>` in its crate; add its `[controller]` schema and
+//! validation in a file beside `smc.rs`; add a variant to [`ControllerKind`],
+//! [`ControllerSpec`] and [`ControllerConfig`] and their arms below.
+
+mod model;
+mod smc;
 
 use quad_control::{Channel, FlightController};
+use quad_model::Params;
+use serde::de::Deserializer;
+use serde::{Deserialize, Serialize};
+
+pub use model::ModelSpec;
+pub use smc::{
+    AxisGainsSpec, GainsSpec, ReferenceDerivativeKind, SmcPreset, SmcSpec, SwitchingKind,
+    SwitchingSpec, SwitchingSpecs,
+};
+
+use crate::scenario::{Context, ScenarioError};
+
+/// The kinds of controller: the values of `controller.kind`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// The paper's cascaded sliding-mode controller (quad-smc).
+    #[default]
+    Smc,
+}
+
+impl ControllerKind {
+    /// The `kind` value: `"smc"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Smc => "smc",
+        }
+    }
+
+    /// Deserializes the `[controller]` table of this kind (its keys but
+    /// `kind`).
+    ///
+    /// # Errors
+    ///
+    /// The deserializer's: an unknown key (for this kind), a mistyped value.
+    pub fn deserialize<'de, D: Deserializer<'de>>(self, d: D) -> Result<ControllerSpec, D::Error> {
+        Ok(match self {
+            Self::Smc => ControllerSpec::Smc(SmcSpec::deserialize(d)?),
+        })
+    }
+}
+
+/// `[controller]`: the controller's kind and settings, as written.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ControllerSpec {
+    /// `kind = "smc"`.
+    Smc(SmcSpec),
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        Self::Smc(SmcSpec::default())
+    }
+}
+
+impl ControllerSpec {
+    /// The kind.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Self::Smc(_) => ControllerKind::Smc,
+        }
+    }
+
+    /// The validated configuration, with the controller's model of the
+    /// vehicle taken from `plant` where `[controller.model]` is silent.
+    pub(crate) fn config(
+        &self,
+        cx: &Context,
+        plant: &Params,
+    ) -> Result<ControllerConfig, ScenarioError> {
+        Ok(match self {
+            Self::Smc(spec) => ControllerConfig::Smc(spec.config(cx, plant)?),
+        })
+    }
+}
 
 /// A validated controller configuration, ready to build.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,7 +105,7 @@ impl ControllerConfig {
     /// The `controller.kind` of a scenario: `"smc"`.
     pub fn kind(&self) -> &'static str {
         match self {
-            Self::Smc(_) => "smc",
+            Self::Smc(_) => ControllerKind::Smc.name(),
         }
     }
 

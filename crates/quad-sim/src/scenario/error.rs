@@ -36,6 +36,9 @@ pub enum ScenarioError {
         suggestion: Option<String>,
         /// Every valid key at that place.
         allowed: Vec<String>,
+        /// What the place is, when its keys depend on a tag, and where else
+        /// the key belongs.
+        tagged: Option<Box<Tagged>>,
     },
     /// A value of the wrong type or form (e.g. a string where a number is
     /// expected, an unknown preset name).
@@ -53,6 +56,9 @@ pub enum ScenarioError {
     Invalid {
         /// Where the scenario came from.
         origin: String,
+        /// Position of the value in the file (absent for a key that is not
+        /// in the file: a default, an override, a dict).
+        at: Option<Box<Location>>,
         /// Dotted path of the key, e.g. `vehicle.mass`.
         key: String,
         /// The value, as written.
@@ -67,6 +73,16 @@ pub enum ScenarioError {
         /// Why.
         message: String,
     },
+}
+
+/// The table of an unknown key, when its keys depend on its tag (a
+/// mission segment's `type`, the controller's `kind`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Tagged {
+    /// What the table is: `` a `takeoff` segment ``.
+    pub of: String,
+    /// Where else the key belongs, if anywhere.
+    pub note: Option<String>,
 }
 
 /// A place in a text file, 1-based, with the line's text for a caret.
@@ -113,6 +129,17 @@ impl Location {
 }
 
 impl ScenarioError {
+    /// Where in the file the error is, if it is located.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            ScenarioError::Syntax { at, .. }
+            | ScenarioError::UnknownKey { at, .. }
+            | ScenarioError::Type { at, .. }
+            | ScenarioError::Invalid { at, .. } => at.as_deref(),
+            _ => None,
+        }
+    }
+
     /// The dotted key the error is about, if any.
     pub fn key(&self) -> Option<&str> {
         match self {
@@ -176,6 +203,7 @@ impl fmt::Display for ScenarioError {
                 key,
                 suggestion,
                 allowed,
+                tagged,
             } => {
                 write_place(f, origin, at)?;
                 write!(f, ": unknown key `{key}`")?;
@@ -184,7 +212,13 @@ impl fmt::Display for ScenarioError {
                     write!(f, "\nhelp: did you mean `{s}`?")?;
                 }
                 if !allowed.is_empty() {
-                    write!(f, "\nallowed keys here: {}", allowed.join(", "))?;
+                    match tagged {
+                        Some(t) => write!(f, "\nthe keys of {}: {}", t.of, allowed.join(", "))?,
+                        None => write!(f, "\nallowed keys here: {}", allowed.join(", "))?,
+                    }
+                }
+                if let Some(note) = tagged.as_ref().and_then(|t| t.note.as_ref()) {
+                    write!(f, "\nnote: {note}")?;
                 }
                 Ok(())
             }
@@ -200,30 +234,20 @@ impl fmt::Display for ScenarioError {
             }
             ScenarioError::Invalid {
                 origin,
-                key,
-                value,
-                allowed,
-            } if value.is_empty() => {
-                write!(f, "{origin}: `{key}` {allowed}")
-            }
-            ScenarioError::Invalid {
-                origin,
-                key,
-                value,
-                allowed,
-            } if value == "missing" => {
-                write!(f, "{origin}: missing key `{key}`: it {allowed}")
-            }
-            ScenarioError::Invalid {
-                origin,
+                at,
                 key,
                 value,
                 allowed,
             } => {
-                write!(
-                    f,
-                    "{origin}: invalid value for `{key}` = {value}: {allowed}"
-                )
+                write_place(f, origin, at)?;
+                if value.is_empty() {
+                    write!(f, ": `{key}` {allowed}")?;
+                } else if value == "missing" {
+                    write!(f, ": missing key `{key}`: it {allowed}")?;
+                } else {
+                    write!(f, ": invalid value for `{key}` = {value}: {allowed}")?;
+                }
+                write_snippet(f, at)
             }
             ScenarioError::Override { arg, message } => write!(f, "--set {arg}: {message}"),
         }

@@ -1,30 +1,59 @@
-//! Scenario files: the TOML schema, parsing with located errors and `--set`
-//! overrides, and validation into a [`Plan`].
+//! Scenario files: the TOML schema, one [`Document`] path from text,
+//! overrides and dicts to the typed [`Scenario`] (errors with file, line,
+//! column and key), and validation, section by section, into a [`Plan`].
 
 mod build;
+mod classify;
+mod document;
 mod error;
+mod key;
+mod overrides;
 mod parse;
 pub mod schema;
+mod spans;
 
 use std::path::Path;
 
-pub use build::{OutputPlan, Plan};
-pub use error::{Location, ScenarioError};
-pub use parse::{lookup, parse, parse_document};
+pub(crate) use build::Context;
+pub use build::{MAX_LOG_ROWS, OutputPlan, Plan};
+pub use document::Document;
+pub use error::{Location, ScenarioError, Tagged};
+pub use key::{KeyPart, KeyPath, lookup};
+pub use overrides::Override;
+pub use parse::{parse, parse_document};
 pub use schema::Scenario;
+pub use spans::Spans;
+
+#[cfg(test)]
+pub(crate) use build::testing;
 
 /// Reads and parses the scenario file at `path`, applying `overrides`
 /// (`KEY=VALUE`, dotted keys).
+///
+/// # Errors
+///
+/// The first [`ScenarioError`].
 pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, ScenarioError> {
-    let origin = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-        path: origin.clone(),
-        message: e.to_string(),
-    })?;
-    parse(&source, &origin, overrides)
+    document(path, overrides)?.scenario()
 }
 
-/// Reads, parses and validates the scenario at `path`.
+/// Reads, parses and validates the scenario at `path` with `overrides`; its
+/// errors are located in the file.
+///
+/// # Errors
+///
+/// The first [`ScenarioError`].
 pub fn plan_file(path: &Path, overrides: &[String]) -> Result<Plan, ScenarioError> {
-    load(path, overrides)?.plan(&path.display().to_string())
+    document(path, overrides)?.plan()
+}
+
+/// The document of the file at `path` with `overrides` set.
+///
+/// # Errors
+///
+/// The first [`ScenarioError`].
+pub fn document(path: &Path, overrides: &[String]) -> Result<Document, ScenarioError> {
+    let mut doc = Document::load(path)?;
+    doc.apply(&Override::parse_all(overrides)?)?;
+    Ok(doc)
 }

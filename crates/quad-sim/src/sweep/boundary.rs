@@ -8,11 +8,33 @@
 
 use serde::Serialize;
 
-use super::{Boundary, RunEnd, Sweep, literal, sample};
+use super::{RunEnd, Sweep, literal, sample};
+use crate::scenario::{KeyPath, Override};
 
 /// Upper bound on bisection steps (a tolerance below the f64 resolution
 /// stops here).
 const MAX_STEPS: usize = 200;
+
+/// The failure-boundary search of a sweep (`[sweep.boundary]` or `quad
+/// sweep --boundary`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Boundary {
+    /// Dotted scenario key.
+    pub key: String,
+    /// The key, parsed.
+    pub path: KeyPath,
+    /// Value expected to pass.
+    pub from: f64,
+    /// Value expected to fail.
+    pub to: f64,
+    /// Width of the final bracket (> 0).
+    pub tolerance: f64,
+    /// Alternative overrides, one search each (empty: one search), as
+    /// written.
+    pub options: Vec<String>,
+    /// The options, parsed.
+    pub option_sets: Vec<Override>,
+}
 
 /// One flight of the search.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -72,10 +94,15 @@ impl Sweep {
     /// The options' searches run in parallel.
     pub fn search(&self, boundary: &Boundary) -> Vec<BoundaryResult> {
         use rayon::prelude::*;
-        let options: Vec<Option<&str>> = if boundary.options.is_empty() {
+        let options: Vec<Option<(&str, &Override)>> = if boundary.options.is_empty() {
             vec![None]
         } else {
-            boundary.options.iter().map(|o| Some(o.as_str())).collect()
+            boundary
+                .options
+                .iter()
+                .zip(&boundary.option_sets)
+                .map(|(text, set)| Some((text.as_str(), set)))
+                .collect()
         };
         options
             .par_iter()
@@ -83,10 +110,26 @@ impl Sweep {
             .collect()
     }
 
-    fn search_one(&self, b: &Boundary, option: Option<&str>) -> BoundaryResult {
+    /// Flies one probe: the option, `key = value`, the seed of run 0.
+    fn probe(&self, b: &Boundary, option: Option<&Override>, value: f64) -> super::RunOutcome {
+        let seed = sample::run_seed(self.seed, 0);
+        self.fly(|doc| {
+            if let Some(set) = option {
+                doc.set(set)?;
+            }
+            doc.set_value(&b.path, toml::Value::Float(value))?;
+            doc.set_value(&super::seed_key(), toml::Value::Integer(seed as i64))
+        })
+    }
+
+    fn search_one(&self, b: &Boundary, option: Option<(&str, &Override)>) -> BoundaryResult {
+        let (option, set) = match option {
+            Some((text, set)) => (Some(text), Some(set)),
+            None => (None, None),
+        };
         let mut probes = Vec::new();
         let mut probe = |value: f64| {
-            let e = self.evaluate(&self.probe_overrides(&b.key, option, value));
+            let e = self.probe(b, set, value);
             probes.push(Probe {
                 value,
                 passed: e.passed,

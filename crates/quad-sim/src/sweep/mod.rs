@@ -16,10 +16,14 @@
 //!
 //! Run `i` gets `sim.seed` = [`sample::run_seed`]`(seed, i)` and its random
 //! values from a stream of its own, so results depend only on the master
-//! seed, never on the number of threads. Every run is the base scenario with
-//! the overrides of [`RunResult::overrides`], in order: the fixed overrides,
-//! one `KEY=VALUE` per parameter, and `sim.seed=<n>`; passing them as
-//! `quad run BASE.toml --set ...` replays the run exactly.
+//! seed, never on the number of threads. The base scenario is parsed once,
+//! with the fixed overrides set; each run sets its values (and `sim.seed`)
+//! on a copy of that document and flies it through
+//! [`flight::evaluate`](crate::flight::evaluate) (no log): its row is a
+//! projection of that [`Evaluation`](crate::Evaluation). The overrides of
+//! [`RunResult::overrides`] (the fixed ones, one `KEY=VALUE` per
+//! parameter, `sim.seed=<n>`) passed as `quad run BASE.toml --set ...`
+//! replay the run exactly.
 //!
 //! A run passes when it did not diverge and met the base scenario's `[pass]`
 //! criteria. A run whose sampled values the scenario rejects (e.g. a negative
@@ -27,22 +31,27 @@
 //! metrics.
 
 pub mod boundary;
+mod law;
 pub mod output;
 mod row;
 pub mod sample;
 pub mod schema;
-
-pub use row::{RunEnd, RunMetrics, RunOutcome};
+mod spec;
+mod validate;
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
+pub use law::{Law, MAX_GRID_VALUES, Parameter, literal};
+pub use row::{RunEnd, RunMetrics, RunOutcome};
+
 use crate::flight;
-use crate::scenario::{self, ScenarioError};
-use crate::simulation::{SetupError, Simulation};
-use schema::{DistributionKind, ParameterSpec, SweepFile, SweepSpec};
+use crate::scenario::{self, Document, KeyPath, Override, ScenarioError};
+use crate::simulation::SetupError;
+use boundary::Boundary;
+use schema::SweepFile;
 
 /// A sweep could not be read, validated, run or written.
 #[derive(Debug, thiserror::Error)]
@@ -104,84 +113,7 @@ impl From<ScenarioError> for SweepError {
     }
 }
 
-/// How a parameter's values are chosen.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Law {
-    /// Uniform in `[low, high]`.
-    Uniform {
-        /// Lower bound.
-        low: f64,
-        /// Upper bound.
-        high: f64,
-    },
-    /// Gaussian.
-    Normal {
-        /// Mean.
-        mean: f64,
-        /// Standard deviation (≥ 0).
-        std: f64,
-    },
-    /// Log-uniform in `[low, high]`, `0 < low`.
-    LogUniform {
-        /// Lower bound.
-        low: f64,
-        /// Upper bound.
-        high: f64,
-    },
-    /// Every listed value.
-    Grid(Vec<f64>),
-}
-
-impl Law {
-    /// A value the scenario is checked with at load time.
-    fn representative(&self) -> f64 {
-        match self {
-            Law::Uniform { low, high } => 0.5 * (low + high),
-            Law::Normal { mean, .. } => *mean,
-            Law::LogUniform { low, high } => (low * high).sqrt(),
-            Law::Grid(v) => v[0],
-        }
-    }
-
-    fn draw(&self, stream: &mut sample::Stream) -> f64 {
-        match *self {
-            Law::Uniform { low, high } => (low + stream.unit() * (high - low)).clamp(low, high),
-            Law::Normal { mean, std } => mean + std * stream.normal(),
-            Law::LogUniform { low, high } => {
-                let (a, b) = (low.ln(), high.ln());
-                (a + stream.unit() * (b - a)).exp().clamp(low, high)
-            }
-            Law::Grid(_) => unreachable!("grid values are not drawn"),
-        }
-    }
-}
-
-/// One varied parameter.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Parameter {
-    /// Dotted scenario key.
-    pub key: String,
-    /// Its law.
-    pub law: Law,
-}
-
-/// The failure-boundary search of a sweep (`[sweep.boundary]` or `quad
-/// sweep --boundary`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Boundary {
-    /// Dotted scenario key.
-    pub key: String,
-    /// Value expected to pass.
-    pub from: f64,
-    /// Value expected to fail.
-    pub to: f64,
-    /// Width of the final bracket (> 0).
-    pub tolerance: f64,
-    /// Alternative overrides, one search each (empty: one search).
-    pub options: Vec<String>,
-}
-
-/// A validated sweep, with its base scenario's text.
+/// A validated sweep, with its base scenario parsed once.
 #[derive(Clone, Debug)]
 pub struct Sweep {
     /// Name (default output folder).
@@ -203,6 +135,9 @@ pub struct Sweep {
     pub samples: usize,
     /// The boundary search, if configured.
     pub boundary: Option<Boundary>,
+    /// The base scenario with the fixed overrides set: every run starts
+    /// from a copy.
+    base: Document,
 }
 
 /// Changes to a sweep file given on the command line.
@@ -233,19 +168,6 @@ pub struct RunResult {
     pub overrides: Vec<String>,
 }
 
-/// A value as a TOML literal that parses back to the same `f64`.
-pub fn literal(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else if x.is_infinite() {
-        if x > 0.0 { "inf".into() } else { "-inf".into() }
-    } else {
-        // Debug prints the shortest text that round-trips, with a `.0` or
-        // an exponent, always a TOML float.
-        format!("{x:?}")
-    }
-}
-
 /// `a/b/../c` as `a/c` (lexically: for messages and replay commands).
 fn normalize(path: &Path) -> PathBuf {
     use std::path::Component;
@@ -268,15 +190,9 @@ fn normalize(path: &Path) -> PathBuf {
     }
 }
 
-fn flatten(prefix: &str, value: &toml::Value, out: &mut Vec<String>) {
-    match value {
-        toml::Value::Table(t) => {
-            for (k, v) in t {
-                flatten(&format!("{prefix}.{k}"), v, out);
-            }
-        }
-        v => out.push(format!("{prefix}={v}")),
-    }
+/// The key every run sets last.
+fn seed_key() -> KeyPath {
+    KeyPath::parse("sim.seed").expect("a valid key")
 }
 
 impl Sweep {
@@ -316,7 +232,7 @@ impl Sweep {
             path: scenario.display().to_string(),
             message: format!("{e} (the base scenario `sweep.scenario` of {origin})"),
         })?;
-        Self::build((text, file), origin, dir, scenario, source, adjust)
+        Self::build(text, file, origin, dir, scenario, source, adjust)
     }
 
     /// Like [`Sweep::parse`], with the base scenario's TOML text given as
@@ -339,14 +255,8 @@ impl Sweep {
     ) -> Result<Self, SweepError> {
         let file = Self::document(text, origin, adjust)?;
         let scenario = normalize(&dir.join(&file.sweep.scenario));
-        Self::build(
-            (text, file),
-            origin,
-            dir,
-            scenario,
-            scenario_source.to_string(),
-            adjust,
-        )
+        let source = scenario_source.to_string();
+        Self::build(text, file, origin, dir, scenario, source, adjust)
     }
 
     /// The sweep document with the `adjust`ments of runs, seed and boundary.
@@ -365,136 +275,37 @@ impl Sweep {
     }
 
     fn build(
-        (text, file): (&str, SweepFile),
+        text: &str,
+        file: SweepFile,
         origin: &str,
         dir: &Path,
         scenario: PathBuf,
         source: String,
         adjust: &Adjustments,
     ) -> Result<Self, SweepError> {
-        let mut sweep = Self::from_spec(file.sweep, origin, scenario, source)?;
-        sweep.text = text.to_string();
-        sweep.dir = dir.to_path_buf();
-        sweep.overrides.extend(adjust.overrides.iter().cloned());
-        sweep.validate()?;
-        Ok(sweep)
-    }
-
-    fn from_spec(
-        spec: SweepSpec,
-        origin: &str,
-        scenario: PathBuf,
-        source: String,
-    ) -> Result<Self, SweepError> {
-        let invalid = |key: String, value: String, allowed: &str| -> SweepError {
-            ScenarioError::Invalid {
-                origin: origin.to_string(),
-                key,
-                value,
-                allowed: allowed.to_string(),
-            }
-            .into()
-        };
-        if spec.name.trim().is_empty() || spec.name.contains(['/', '\\']) {
-            return Err(invalid(
-                "sweep.name".into(),
-                format!("{:?}", spec.name),
-                "must be a non-empty name without path separators",
-            ));
-        }
-        let mut overrides = Vec::new();
-        for (k, v) in &spec.overrides {
-            flatten(k, v, &mut overrides);
-        }
-        let mut parameters = Vec::new();
-        for (i, p) in spec.parameter.iter().enumerate() {
-            parameters.push(Parameter {
-                key: p.key.trim().to_string(),
-                law: law(p, &format!("sweep.parameter[{i}]"), &invalid)?,
-            });
-        }
-        let grid: usize = parameters
-            .iter()
-            .filter_map(|p| match &p.law {
-                Law::Grid(v) => Some(v.len()),
-                _ => None,
-            })
-            .product();
-        let any_grid = parameters.iter().any(|p| matches!(p.law, Law::Grid(_)));
-        let any_random = parameters.iter().any(|p| !matches!(p.law, Law::Grid(_)));
-        let samples = match (any_grid, any_random, spec.runs) {
-            (_, _, Some(0)) => {
-                return Err(invalid(
-                    "sweep.runs".into(),
-                    "0".into(),
-                    "must be at least 1",
-                ));
-            }
-            (true, false, None) => 1,
-            (true, false, Some(n)) if n == grid => 1,
-            (true, false, Some(n)) => {
-                return Err(invalid(
-                    "sweep.runs".into(),
-                    n.to_string(),
-                    &format!(
-                        "must be absent or equal to the number of grid points ({grid}) when every parameter is a grid"
-                    ),
-                ));
-            }
-            (_, _, Some(n)) => n,
-            // A boundary-only sweep: no Monte Carlo runs.
-            (false, false, None) if spec.boundary.is_some() => 0,
-            (_, _, None) => {
-                return Err(ScenarioError::Invalid {
-                    origin: origin.to_string(),
-                    key: "sweep.runs".into(),
-                    value: "missing".into(),
-                    allowed: "is required with random parameters (or none): the number of samples"
-                        .into(),
-                }
-                .into());
-            }
-        };
-        let boundary = spec
-            .boundary
-            .map(|b| -> Result<Boundary, SweepError> {
-                if !(b.from.is_finite() && b.to.is_finite()) || b.from == b.to {
-                    return Err(invalid(
-                        "sweep.boundary.to".into(),
-                        literal(b.to),
-                        "must be finite and differ from `from`",
-                    ));
-                }
-                let tolerance = b.tolerance.unwrap_or((b.to - b.from).abs() / 1000.0);
-                if !(tolerance > 0.0 && tolerance.is_finite()) {
-                    return Err(invalid(
-                        "sweep.boundary.tolerance".into(),
-                        literal(tolerance),
-                        "must be a positive number",
-                    ));
-                }
-                Ok(Boundary {
-                    key: b.key.trim().to_string(),
-                    from: b.from,
-                    to: b.to,
-                    tolerance,
-                    options: b.options,
-                })
-            })
-            .transpose()?;
-        Ok(Self {
-            name: spec.name,
+        let parts = spec::Parts::of(file.sweep, text, origin)?;
+        let mut overrides = parts.overrides;
+        overrides.extend(adjust.overrides.iter().cloned());
+        let scenario_origin = scenario.display().to_string();
+        // The base, parsed once, located for the load-time errors.
+        let mut located = Document::parse(&source, &scenario_origin)?;
+        located.apply(&Override::parse_all(&overrides)?)?;
+        let sweep = Self {
+            name: parts.name,
             origin: origin.to_string(),
             scenario,
             source,
-            text: String::new(),
-            dir: PathBuf::new(),
-            seed: spec.seed,
+            text: text.to_string(),
+            dir: dir.to_path_buf(),
+            seed: parts.seed,
             overrides,
-            parameters,
-            samples,
-            boundary,
-        })
+            parameters: parts.parameters,
+            samples: parts.samples,
+            boundary: parts.boundary,
+            base: located.clone().without_spans(),
+        };
+        sweep.validate(&located)?;
+        Ok(sweep)
     }
 
     /// The base scenario's path as text (for errors and replay commands).
@@ -519,76 +330,20 @@ impl Sweep {
         &self.source
     }
 
-    /// Tries the base scenario with the fixed overrides, then with each key.
-    fn validate(&self) -> Result<(), SweepError> {
-        let origin = self.scenario_origin();
-        let plan = scenario::parse(&self.source, &origin, &self.overrides)?.plan(&origin)?;
-        Simulation::new(plan.setup).map_err(|source| SweepError::Setup {
-            origin: origin.clone(),
-            source,
-        })?;
-        let mut keys: Vec<(String, String, f64)> = self
-            .parameters
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                (
-                    format!("sweep.parameter[{i}].key"),
-                    p.key.clone(),
-                    p.law.representative(),
-                )
-            })
-            .collect();
-        if let Some(b) = &self.boundary {
-            keys.push(("sweep.boundary.key".into(), b.key.clone(), b.from));
-            for (i, option) in b.options.iter().enumerate() {
-                let mut set = self.overrides.clone();
-                set.push(option.clone());
-                scenario::parse(&self.source, &origin, &set)
-                    .and_then(|s| s.plan(&origin))
-                    .map_err(|e| SweepError::Key {
-                        origin: self.origin.clone(),
-                        field: format!("sweep.boundary.options[{i}]"),
-                        key: option.clone(),
-                        source: Box::new(e),
-                    })?;
-            }
-        }
-        for (field, key, value) in keys {
-            let mut set = self.overrides.clone();
-            set.push(format!("{key}={}", literal(value)));
-            scenario::parse(&self.source, &origin, &set)
-                .and_then(|s| s.plan(&origin))
-                .map_err(|e| SweepError::Key {
-                    origin: self.origin.clone(),
-                    field,
-                    key,
-                    source: Box::new(e),
-                })?;
-        }
-        Ok(())
-    }
-
     /// Number of grid points (1 without grid parameters).
     pub fn grid_points(&self) -> usize {
-        self.parameters
-            .iter()
-            .filter_map(|p| match &p.law {
-                Law::Grid(v) => Some(v.len()),
-                _ => None,
-            })
-            .product()
+        spec::grid_points(&self.parameters).unwrap_or(usize::MAX)
     }
 
     /// Total number of Monte Carlo runs (0 for a sweep with only a
     /// boundary search).
     pub fn runs(&self) -> usize {
-        self.grid_points() * self.samples
+        self.grid_points().saturating_mul(self.samples)
     }
 
     /// The parameter values of run `index`.
     pub fn values(&self, index: usize) -> Vec<f64> {
-        let mut point = index / self.samples;
+        let mut point = index / self.samples.max(1);
         let mut values = vec![0.0; self.parameters.len()];
         // Mixed radix, last grid parameter fastest.
         for (i, p) in self.parameters.iter().enumerate().rev() {
@@ -606,36 +361,69 @@ impl Sweep {
         values
     }
 
-    /// The overrides of run `index`: fixed, parameters, `sim.seed`.
+    /// The overrides that replay run `index`: fixed, parameters, `sim.seed`.
     pub fn run_overrides(&self, index: usize) -> (u64, Vec<f64>, Vec<String>) {
         let seed = sample::run_seed(self.seed, index);
         let values = self.values(index);
+        let set = self.replay(&values, seed);
+        (seed, values, set)
+    }
+
+    fn replay(&self, values: &[f64], seed: u64) -> Vec<String> {
         let mut set = self.overrides.clone();
         set.extend(
             self.parameters
                 .iter()
-                .zip(&values)
+                .zip(values)
                 .map(|(p, v)| format!("{}={}", p.key, literal(*v))),
         );
         set.push(format!("sim.seed={seed}"));
-        (seed, values, set)
+        set
     }
 
     /// Flies run `index`.
     pub fn run_one(&self, index: usize) -> RunResult {
-        let (seed, values, overrides) = self.run_overrides(index);
+        let seed = sample::run_seed(self.seed, index);
+        let values = self.values(index);
+        let outcome = self.fly(|doc| {
+            for (p, v) in self.parameters.iter().zip(&values) {
+                doc.set_value(&p.path, toml::Value::Float(*v))?;
+            }
+            doc.set_value(&seed_key(), toml::Value::Integer(seed as i64))
+        });
         RunResult {
             index,
             seed,
+            overrides: self.replay(&values, seed),
             values,
-            outcome: self.evaluate(&overrides),
-            overrides,
+            outcome,
         }
     }
 
-    /// Flies the base scenario with `overrides`.
+    /// Flies the base scenario (with the fixed overrides) after `set` has
+    /// set its values on a copy of it.
+    pub(crate) fn fly(
+        &self,
+        set: impl FnOnce(&mut Document) -> Result<(), ScenarioError>,
+    ) -> RunOutcome {
+        let mut doc = self.base.clone();
+        let plan = match set(&mut doc).and_then(|()| doc.plan()) {
+            Ok(plan) => plan,
+            Err(e) => return RunOutcome::invalid(e.to_string()),
+        };
+        match flight::evaluate(&plan) {
+            Ok(evaluation) => RunOutcome::of(&evaluation),
+            Err(e) => RunOutcome::invalid(e.to_string()),
+        }
+    }
+
+    /// Flies the base scenario with `overrides` (`KEY=VALUE`, after the
+    /// fixed ones), as `quad run BASE --set ...` would.
     pub fn evaluate(&self, overrides: &[String]) -> RunOutcome {
-        evaluate(&self.source, &self.scenario_origin(), overrides)
+        match Override::parse_all(overrides) {
+            Ok(sets) => self.fly(|doc| doc.apply(&sets)),
+            Err(e) => RunOutcome::invalid(e.to_string()),
+        }
     }
 
     /// Flies every run in parallel on `threads` worker threads (the global
@@ -701,159 +489,6 @@ impl Sweep {
                 Ok(pool.install(all))
             }
         }
-    }
-}
-
-fn law(
-    p: &ParameterSpec,
-    at: &str,
-    invalid: &dyn Fn(String, String, &str) -> SweepError,
-) -> Result<Law, SweepError> {
-    let need = |v: Option<f64>, name: &str| -> Result<f64, SweepError> {
-        match v {
-            Some(x) if x.is_finite() => Ok(x),
-            Some(x) => Err(invalid(
-                format!("{at}.{name}"),
-                literal(x),
-                "must be a finite number",
-            )),
-            None => Err(invalid(
-                format!("{at}.{name}"),
-                "missing".into(),
-                &format!(
-                    "is required by distribution = {:?}",
-                    name_of(p.distribution)
-                ),
-            )),
-        }
-    };
-    let refuse = |present: bool, name: &str| -> Result<(), SweepError> {
-        if present {
-            Err(invalid(
-                format!("{at}.{name}"),
-                String::new(),
-                &format!(
-                    "is not used by distribution = {:?}",
-                    name_of(p.distribution)
-                ),
-            ))
-        } else {
-            Ok(())
-        }
-    };
-    let ordered = |low: f64, high: f64| -> Result<(), SweepError> {
-        if low <= high {
-            Ok(())
-        } else {
-            Err(invalid(
-                format!("{at}.high"),
-                literal(high),
-                &format!("must be at least low = {}", literal(low)),
-            ))
-        }
-    };
-    Ok(match p.distribution {
-        DistributionKind::Uniform | DistributionKind::LogUniform => {
-            refuse(p.mean.is_some(), "mean")?;
-            refuse(p.std.is_some(), "std")?;
-            refuse(p.values.is_some(), "values")?;
-            refuse(p.count.is_some(), "count")?;
-            let (low, high) = (need(p.low, "low")?, need(p.high, "high")?);
-            ordered(low, high)?;
-            if p.distribution == DistributionKind::Uniform {
-                Law::Uniform { low, high }
-            } else {
-                if low <= 0.0 {
-                    return Err(invalid(
-                        format!("{at}.low"),
-                        literal(low),
-                        "must be positive for log_uniform",
-                    ));
-                }
-                Law::LogUniform { low, high }
-            }
-        }
-        DistributionKind::Normal => {
-            refuse(p.low.is_some(), "low")?;
-            refuse(p.high.is_some(), "high")?;
-            refuse(p.values.is_some(), "values")?;
-            refuse(p.count.is_some(), "count")?;
-            let (mean, std) = (need(p.mean, "mean")?, need(p.std, "std")?);
-            if std < 0.0 {
-                return Err(invalid(
-                    format!("{at}.std"),
-                    literal(std),
-                    "must not be negative",
-                ));
-            }
-            Law::Normal { mean, std }
-        }
-        DistributionKind::Grid => {
-            refuse(p.mean.is_some(), "mean")?;
-            refuse(p.std.is_some(), "std")?;
-            match (&p.values, p.count) {
-                (Some(values), None) if p.low.is_none() && p.high.is_none() => {
-                    if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
-                        return Err(invalid(
-                            format!("{at}.values"),
-                            "[]".into(),
-                            "must list at least one finite value",
-                        ));
-                    }
-                    Law::Grid(values.clone())
-                }
-                (None, Some(count)) => {
-                    let (low, high) = (need(p.low, "low")?, need(p.high, "high")?);
-                    ordered(low, high)?;
-                    if count == 0 {
-                        return Err(invalid(
-                            format!("{at}.count"),
-                            "0".into(),
-                            "must be at least 1",
-                        ));
-                    }
-                    Law::Grid(
-                        (0..count)
-                            .map(|i| {
-                                if count == 1 {
-                                    low
-                                } else {
-                                    low + (high - low) * i as f64 / (count - 1) as f64
-                                }
-                            })
-                            .collect(),
-                    )
-                }
-                _ => {
-                    return Err(invalid(
-                        format!("{at}.values"),
-                        String::new(),
-                        "a grid needs either `values = [...]` or `low`, `high` and `count`",
-                    ));
-                }
-            }
-        }
-    })
-}
-
-fn name_of(d: DistributionKind) -> &'static str {
-    match d {
-        DistributionKind::Uniform => "uniform",
-        DistributionKind::Normal => "normal",
-        DistributionKind::LogUniform => "log_uniform",
-        DistributionKind::Grid => "grid",
-    }
-}
-
-/// Parses `source` with `overrides`, plans, flies and evaluates it.
-pub fn evaluate(source: &str, origin: &str, overrides: &[String]) -> RunOutcome {
-    let plan = match scenario::parse(source, origin, overrides).and_then(|s| s.plan(origin)) {
-        Ok(p) => p,
-        Err(e) => return RunOutcome::invalid(e.to_string()),
-    };
-    match flight::evaluate(&plan) {
-        Ok(evaluation) => RunOutcome::of(&evaluation),
-        Err(e) => RunOutcome::invalid(e.to_string()),
     }
 }
 
