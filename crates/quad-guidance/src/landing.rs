@@ -4,7 +4,7 @@
 //! then cuts the motors.
 //!
 //! The ground is the plane `z = 0` (ARCHITECTURE.md). The reference descends
-//! towards `z = -max_lag`: on the ground the leash holds it `max_lag` below
+//! towards `z = -max_lead`: on the ground the leash holds it `max_lead` below
 //! the vehicle, so the altitude loop keeps pressing the vehicle down gently
 //! rather than lifting it off again, until the motors are cut.
 
@@ -30,7 +30,7 @@ pub struct Land<T> {
     pub acceleration: T,
     /// Leash: the most z_d may lie below the measured altitude, m (> 0;
     /// default 0.3 m).
-    pub max_lag: T,
+    pub max_lead: T,
     /// Touchdown needs the measured altitude at most this, m (≥ 0; default
     /// 0.05 m) ...
     pub touchdown_height: T,
@@ -47,7 +47,7 @@ impl<T: Real> Default for Land<T> {
             final_descent_rate: T::lit(0.2),
             final_height: T::lit(0.5),
             acceleration: T::one(),
-            max_lag: T::lit(0.3),
+            max_lead: T::lit(0.3),
             touchdown_height: T::lit(0.05),
             touchdown_speed: T::lit(0.1),
             touchdown_time: T::lit(0.5),
@@ -68,7 +68,7 @@ impl<T: Real> Land<T> {
         }
         check_non_negative("Land.final_height", self.final_height)?;
         check_positive("Land.acceleration", self.acceleration)?;
-        check_positive("Land.max_lag", self.max_lag)?;
+        check_positive("Land.max_lead", self.max_lead)?;
         check_non_negative("Land.touchdown_height", self.touchdown_height)?;
         check_positive("Land.touchdown_speed", self.touchdown_speed)?;
         check_non_negative("Land.touchdown_time", self.touchdown_time)
@@ -123,10 +123,10 @@ impl<T: Real> LandRun<T> {
         let limits = AltitudeLimits {
             max_rate: c.rate_limit(self.altitude.z()),
             max_acceleration: c.acceleration,
-            max_lead: c.max_lag,
+            max_lead: c.max_lead,
             lead: Lead::Down,
         };
-        self.altitude.step(dt, -c.max_lag, &limits, z, vz);
+        self.altitude.step(dt, -c.max_lead, &limits, z, vz);
         if z <= c.touchdown_height && vz.abs() <= c.touchdown_speed {
             self.still = self.still + dt.fmax(T::zero());
         } else {
@@ -187,7 +187,7 @@ mod tests {
                     );
                     assert!(-r.velocity[2] <= config.descent_rate + 1e-12);
                     assert!(
-                        z - zd <= config.max_lag + 1e-12,
+                        z - zd <= config.max_lead + 1e-12,
                         "z_d runs away below z at t={t}"
                     );
                     if zd < config.final_height - 0.05 && zd > 0.0 {

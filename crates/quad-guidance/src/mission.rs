@@ -104,9 +104,9 @@ impl<T: Real> Segment<T> {
             } => {
                 waypoint.validate()?;
                 limits.validate([
-                    "GoTo.limits.max_speed",
-                    "GoTo.limits.max_acceleration",
-                    "GoTo.limits.max_yaw_rate",
+                    "GoTo.limits.speed",
+                    "GoTo.limits.acceleration",
+                    "GoTo.limits.yaw_rate",
                 ])?;
                 check_non_negative("GoTo.dwell", *dwell)
             }
@@ -131,9 +131,9 @@ impl<T: Real> Segment<T> {
                     });
                 }
                 approach.validate([
-                    "Trajectory.approach.max_speed",
-                    "Trajectory.approach.max_acceleration",
-                    "Trajectory.approach.max_yaw_rate",
+                    "Trajectory.approach.speed",
+                    "Trajectory.approach.acceleration",
+                    "Trajectory.approach.yaw_rate",
                 ])
             }
             Segment::AttitudeStep {
@@ -381,12 +381,12 @@ mod tests {
                 Segment::GoTo {
                     waypoint: Waypoint::at([0.0; 3]),
                     limits: MotionLimits {
-                        max_speed: 0.0,
+                        speed: 0.0,
                         ..MotionLimits::default()
                     },
                     dwell: 0.0,
                 },
-                "GoTo.limits.max_speed",
+                "GoTo.limits.speed",
             ),
             (
                 Segment::Land(Land {

@@ -42,28 +42,28 @@ impl<T: Real> Waypoint<T> {
 pub struct MotionLimits<T> {
     /// Peak speed along the path, m/s (> 0; default 1 m/s, a conservative
     /// indoor value, not from the paper).
-    pub max_speed: T,
+    pub speed: T,
     /// Peak acceleration along the path, m/s² (> 0; default 1 m/s²).
-    pub max_acceleration: T,
+    pub acceleration: T,
     /// Peak yaw rate, rad/s (> 0; default 1 rad/s).
-    pub max_yaw_rate: T,
+    pub yaw_rate: T,
 }
 
 impl<T: Real> Default for MotionLimits<T> {
     fn default() -> Self {
         Self {
-            max_speed: T::one(),
-            max_acceleration: T::one(),
-            max_yaw_rate: T::one(),
+            speed: T::one(),
+            acceleration: T::one(),
+            yaw_rate: T::one(),
         }
     }
 }
 
 impl<T: Real> MotionLimits<T> {
     pub(crate) fn validate(&self, names: [&'static str; 3]) -> Result<(), MissionError> {
-        check_positive(names[0], self.max_speed)?;
-        check_positive(names[1], self.max_acceleration)?;
-        check_positive(names[2], self.max_yaw_rate)
+        check_positive(names[0], self.speed)?;
+        check_positive(names[1], self.acceleration)?;
+        check_positive(names[2], self.yaw_rate)
     }
 }
 
@@ -92,10 +92,9 @@ impl<T: Real> MinJerkMove<T> {
         let distance = (delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2]).fsqrt();
         let yaw_delta = wrap_angle(to_yaw - from_yaw);
         let rate = T::lit(MIN_JERK_PEAK_RATE);
-        let by_speed = rate * distance / limits.max_speed;
-        let by_acc =
-            (T::lit(MIN_JERK_PEAK_ACCELERATION) * distance / limits.max_acceleration).fsqrt();
-        let by_yaw = rate * yaw_delta.abs() / limits.max_yaw_rate;
+        let by_speed = rate * distance / limits.speed;
+        let by_acc = (T::lit(MIN_JERK_PEAK_ACCELERATION) * distance / limits.acceleration).fsqrt();
+        let by_yaw = rate * yaw_delta.abs() / limits.yaw_rate;
         let duration = by_speed.fmax(by_acc).fmax(by_yaw);
         let duration = if duration.is_finite() {
             duration
@@ -168,9 +167,9 @@ mod tests {
     #[test]
     fn move_starts_and_ends_at_rest_at_the_given_points() {
         let limits = MotionLimits {
-            max_speed: 0.8,
-            max_acceleration: 2.0,
-            max_yaw_rate: 1.0,
+            speed: 0.8,
+            acceleration: 2.0,
+            yaw_rate: 1.0,
         };
         let m = MinJerkMove::new([1.0, 2.0, 1.0], 0.0, [4.0, -2.0, 2.5], 1.0, &limits);
         let a = m.sample(0.0);
@@ -196,9 +195,9 @@ mod tests {
     fn move_never_exceeds_its_speed_and_acceleration_limits() {
         for (vmax, amax) in [(0.5, 10.0), (5.0, 0.3), (1.0, 1.0)] {
             let limits = MotionLimits {
-                max_speed: vmax,
-                max_acceleration: amax,
-                max_yaw_rate: 10.0,
+                speed: vmax,
+                acceleration: amax,
+                yaw_rate: 10.0,
             };
             let m = MinJerkMove::new([0.0; 3], 0.0, [3.0, 4.0, 0.0], 0.0, &limits);
             let (mut vpeak, mut apeak) = (0.0_f64, 0.0_f64);

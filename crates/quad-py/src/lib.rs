@@ -14,6 +14,7 @@ mod result;
 mod scenario;
 mod smc;
 mod sweep;
+mod sweep_result;
 
 use pyo3::prelude::*;
 
@@ -28,16 +29,16 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plant::Plant>()?;
     m.add_class::<smc::Smc>()?;
     m.add_class::<sweep::Sweep>()?;
-    m.add_class::<sweep::SweepResult>()?;
+    m.add_class::<sweep_result::SweepResult>()?;
     m.add_function(wrap_pyfunction!(result::run, m)?)?;
     m.add_function(wrap_pyfunction!(result::restore_result, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::restore_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(channel_info, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::boundary, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::sweep_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::sweep_concat, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_result::sweep_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_result::sweep_concat, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::restore_sweep, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::restore_sweep_result, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_result::restore_sweep_result, m)?)?;
     Ok(())
 }
 

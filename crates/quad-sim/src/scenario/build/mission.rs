@@ -80,13 +80,11 @@ fn land(s: &LandSpec) -> Land<f64> {
         final_descent_rate,
         final_height,
         acceleration,
+        max_lead,
         touchdown_height,
         touchdown_speed,
         touchdown_time
     );
-    if let Some(v) = s.max_lead {
-        l.max_lag = v;
-    }
     l
 }
 
@@ -97,9 +95,9 @@ fn limits(
 ) -> MotionLimits<f64> {
     let d = MotionLimits::<f64>::default();
     MotionLimits {
-        max_speed: speed.unwrap_or(d.max_speed),
-        max_acceleration: acceleration.unwrap_or(d.max_acceleration),
-        max_yaw_rate: yaw_rate.unwrap_or(d.max_yaw_rate),
+        speed: speed.unwrap_or(d.speed),
+        acceleration: acceleration.unwrap_or(d.acceleration),
+        yaw_rate: yaw_rate.unwrap_or(d.yaw_rate),
     }
 }
 
@@ -213,16 +211,13 @@ fn mission_error(cx: &Context, i: usize, e: MissionError) -> ScenarioError {
             value,
             requirement,
         } => {
-            // quad-guidance's field (`Trajectory.approach.max_speed`) to the
-            // segment's key (`speed`).
+            // quad-guidance's fields have the segment's key names
+            // (`Trajectory.approach.speed` is `speed`), but where one key
+            // stands for several fields: a waypoint's position is one of
+            // `points`, a lemniscate's half width is `radius`.
             let name = field.rsplit('.').next().unwrap_or(field);
             let name = match name {
-                "max_speed" => "speed",
-                "max_acceleration" => "acceleration",
-                "max_yaw_rate" => "yaw_rate",
-                "angular_rate" => "period",
                 "half_width" => "radius",
-                "max_lag" => "max_lead",
                 n if n.starts_with("position[") && field.starts_with("Waypoint") => "points",
                 n => n,
             };
