@@ -175,3 +175,54 @@ fn run_shorter_than_one_logged_step_is_rejected() {
     let message = rejected(Some(HOVER), &["--set", "sim.duration=0.0001"]);
     assert!(message.contains("sim.duration"), "{message}");
 }
+
+/// The defects of a file that the `--set` path used to see differently.
+fn hover_defects() -> Vec<String> {
+    vec![
+        // One element too many (the file path dropped it silently).
+        hover_with(
+            "preset = \"paper\"",
+            "preset = \"paper\"\ndrag_coefficient = [1.0, 1.0, 1.0, \"junk\"]",
+        ),
+        // The issue's case.
+        format!("{HOVER}\n[wind]\nmean = [3.0, 0.0, 0.0, \"junk\"]\n"),
+        // Beyond TOML's integers (the file path took it).
+        hover_with("seed = 1", "seed = 18446744073709551615"),
+        hover_with("type = \"hover\"", "type = \"hoverr\""),
+        hover_with("altitude = 0.5", "altitude = \"high\""),
+        hover_with("preset = \"tuned\"", "kind = \"pid\""),
+        hover_with("duration = 3.0", "duration = -3.0"),
+    ]
+}
+
+#[test]
+fn a_file_and_the_file_with_a_no_op_set_are_refused_alike() {
+    for bad in hover_defects() {
+        let alone = rejected(Some(&bad), &[]);
+        // `sim.outer_rate` is 200 in the file: setting it again changes nothing.
+        let with_set = rejected(Some(&bad), &["--set", "sim.outer_rate=200.0"]);
+        assert_eq!(alone, with_set);
+        assert!(alone.starts_with("error: bad.toml:"), "located: {alone}");
+    }
+    // A good file is accepted both ways.
+    for args in [
+        &["check", "hover.toml"][..],
+        &["check", "hover.toml", "--set", "sim.outer_rate=200.0"],
+    ] {
+        let dir = folder_with(&[("hover.toml", HOVER)]);
+        assert_eq!(code(&run_in(dir.path(), args)), 0);
+    }
+}
+
+#[test]
+fn a_sweep_over_a_defective_base_is_refused_before_it_runs() {
+    let sweep = "[sweep]\nname = \"s\"\nscenario = \"bad.toml\"\nruns = 2\n\
+                 [[sweep.parameter]]\nkey = \"vehicle.mass\"\ndistribution = \"uniform\"\nlow = 0.6\nhigh = 0.7\n";
+    for bad in hover_defects() {
+        let dir = folder_with(&[("bad.toml", &bad), ("sweep.toml", sweep)]);
+        let out = run_in(dir.path(), &["sweep", "sweep.toml", "--out", "out"]);
+        assert_eq!(code(&out), 2, "{}", stderr(&out));
+        assert!(stderr(&out).contains("bad.toml:"), "{}", stderr(&out));
+        assert!(!dir.path().join("out").exists());
+    }
+}
