@@ -2,6 +2,7 @@
 //! reproducing the paper's four experiments (Figs. 3-6) and checking the
 //! controller's claims against physics.
 
+mod allocation;
 mod common;
 mod lyapunov;
 mod reproduction;

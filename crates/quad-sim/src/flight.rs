@@ -26,9 +26,10 @@ pub struct Flight {
 /// can).
 pub fn fly(plan: &Plan, progress: impl FnMut(f64)) -> Result<Flight, SetupError> {
     let mut simulation = Simulation::new(plan.setup.clone())?;
+    let rows = simulation.max_rows();
     let mut recorder = (
-        Log::with_capacity(simulation.layout(), simulation.max_rows()),
-        Evaluator::new(&plan.evaluation()),
+        Log::with_capacity(simulation.layout(), rows),
+        Evaluator::with_capacity(&plan.evaluation(), rows),
     );
     let termination = simulation.run(&mut recorder, progress);
     let (log, evaluator) = recorder;
@@ -46,7 +47,7 @@ pub fn fly(plan: &Plan, progress: impl FnMut(f64)) -> Result<Flight, SetupError>
 /// See [`fly`].
 pub fn evaluate(plan: &Plan) -> Result<Evaluation, SetupError> {
     let mut simulation = Simulation::new(plan.setup.clone())?;
-    let mut evaluator = Evaluator::new(&plan.evaluation());
+    let mut evaluator = Evaluator::with_capacity(&plan.evaluation(), simulation.max_rows());
     let termination = simulation.run(&mut evaluator, |_| {});
     Ok(evaluator.finish(termination))
 }

@@ -37,6 +37,12 @@ pub struct Evaluator {
 impl Evaluator {
     /// An evaluator before the first row.
     pub fn new(plan: &EvaluationPlan) -> Self {
+        Self::with_capacity(plan, 0)
+    }
+
+    /// An evaluator with room for `rows` rows: watching up to that many
+    /// allocates nothing (what the per-step loop needs).
+    pub fn with_capacity(plan: &EvaluationPlan, rows: usize) -> Self {
         let from = plan.metrics_from;
         let config = |t_from| MetricsConfig {
             t_from,
@@ -44,8 +50,8 @@ impl Evaluator {
         };
         Self {
             metrics_from: from,
-            window: Window::new(config(Some(from))),
-            whole: (from > 0.0).then(|| Window::new(config(None))),
+            window: Window::with_capacity(config(Some(from)), rows),
+            whole: (from > 0.0).then(|| Window::with_capacity(config(None), rows)),
             pass: PassCheck::new(plan.pass.clone()),
             last_time: None,
         }

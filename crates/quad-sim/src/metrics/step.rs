@@ -59,12 +59,13 @@ pub(super) struct Jumps {
 }
 
 impl Jumps {
-    pub(super) fn new(ratio: f64) -> Self {
+    /// Detectors with room for `rows` samples.
+    pub(super) fn with_capacity(ratio: f64, rows: usize) -> Self {
         Self {
             ratio,
             tracks: [Track::default(); 6],
             n: 0,
-            samples: Vec::new(),
+            samples: Vec::with_capacity(rows),
             base: 0,
             last_reference: [f64::NAN; 6],
         }

@@ -51,7 +51,16 @@ pub struct Window {
 impl Window {
     /// An empty window.
     pub fn new(config: MetricsConfig) -> Self {
+        Self::with_capacity(config, 0)
+    }
+
+    /// An empty window with room for `rows` rows: pushing up to that many
+    /// does not allocate.
+    pub fn with_capacity(config: MetricsConfig, rows: usize) -> Self {
         let ratio = config.step_jump_ratio;
+        // The tail holds a steady_state_fraction share of the rows, and a
+        // few more kept by the rounding margin.
+        let tail = (config.steady_state_fraction.clamp(0.0, 1.0) * rows as f64) as usize + 64;
         Self {
             config,
             first_seen: None,
@@ -66,8 +75,8 @@ impl Window {
             variation: [0.0; 4],
             previous_inputs: [0.0; 4],
             saturated: 0,
-            tail: VecDeque::new(),
-            jumps: Jumps::new(ratio),
+            tail: VecDeque::with_capacity(tail.min(rows + 1)),
+            jumps: Jumps::with_capacity(ratio, rows),
         }
     }
 
