@@ -141,7 +141,7 @@ pub struct RunArgs {
     #[command(flatten)]
     pub overrides: Overrides,
     /// Files to write, comma separated; overrides the scenario's [output]
-    /// flags [default: the scenario's, all three unless it says otherwise]
+    /// flags [default: the scenario's, every format unless it says otherwise]
     #[arg(long, value_name = "FORMATS", value_delimiter = ',', num_args = 1)]
     pub format: Option<Vec<FormatArg>>,
     /// No progress bar and no summary table (errors and failures still go to

@@ -4,9 +4,10 @@
 //! the setup and the outputs only see the trait.
 //!
 //! To add a controller (ARCHITECTURE.md, "Extension points"): implement
-//! `FlightController<f64>` in its crate; add its `[controller]` schema and
-//! validation in a file beside `smc.rs`; add a variant to [`ControllerKind`],
-//! [`ControllerSpec`] and [`ControllerConfig`] and their arms below.
+//! `FlightController<T>` for `T: Real` in its crate (quad-sim builds the
+//! `f64` one); add its `[controller]` schema and validation in a file beside
+//! `smc.rs`; here, its `mod` and `pub use` lines and a variant, with its
+//! arms, in [`ControllerKind`], [`ControllerSpec`] and [`ControllerConfig`].
 
 mod model;
 mod smc;
@@ -126,5 +127,16 @@ impl ControllerConfig {
         Ok(match self {
             Self::Smc(config) => Box::new(quad_smc::Controller::new(*config)?),
         })
+    }
+}
+
+/// The sliding-mode controller's configuration of `plan` (tests of the
+/// `smc` kind).
+#[cfg(test)]
+pub(crate) fn smc_config(plan: &crate::Plan) -> quad_smc::Config<f64> {
+    match &plan.setup.controller {
+        ControllerConfig::Smc(c) => *c,
+        #[allow(unreachable_patterns)] // one kind today
+        other => panic!("not the sliding-mode controller: {}", other.kind()),
     }
 }

@@ -325,12 +325,11 @@ mod tests {
 
     #[test]
     fn presets_and_gains() {
-        let crate::controller::ControllerConfig::Smc(c) = plan(&[
+        #[allow(irrefutable_let_patterns)] // one kind today
+        let c = crate::controller::smc_config(&plan(&[
             "controller.preset=\"paper\"",
             "controller.gains.z.switching=2.0",
-        ])
-        .setup
-        .controller;
+        ]));
         assert_eq!(c.gains.z.switching, 2.0);
         assert!(!c.feedforward);
         for (set, key, says) in [

@@ -190,8 +190,8 @@ pub struct Written {
 /// Writes the files `formats` of `flight`, a run of `plan`, into `dir`
 /// (which must exist), under their [`Format::file_name`]s. Checks first
 /// that every one can be written (nothing is written otherwise), then
-/// writes the CSV and the MCAP file on two threads, then the summary; each
-/// file atomically.
+/// writes the logs (every format but the summary) in parallel, one thread
+/// each, then the summary; each file atomically.
 ///
 /// # Errors
 ///

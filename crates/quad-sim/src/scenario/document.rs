@@ -329,73 +329,50 @@ impl Document {
 
 /// An unknown key of a tagged table (`of`, e.g. a `hover` segment) also
 /// allows its tag.
-fn with_tag(e: ScenarioError, tag: &str, of: String) -> ScenarioError {
-    match e {
-        ScenarioError::UnknownKey {
-            origin,
-            at,
-            key,
-            suggestion,
-            mut allowed,
-            tagged: None,
-        } => {
-            allowed.insert(0, tag.to_string());
-            ScenarioError::UnknownKey {
-                origin,
-                at,
-                key,
-                suggestion,
-                allowed,
-                tagged: Some(Box::new(Tagged { of, note: None })),
-            }
-        }
-        e => e,
+fn with_tag(mut e: ScenarioError, tag: &str, of: String) -> ScenarioError {
+    if let ScenarioError::UnknownKey {
+        allowed,
+        tagged: tagged @ None,
+        ..
+    } = &mut e
+    {
+        allowed.insert(0, tag.to_string());
+        *tagged = Some(Box::new(Tagged { of, note: None }));
     }
+    e
 }
 
 /// An unknown key of a segment that other kinds of segment take is not a
 /// typo: say which kinds take it instead of suggesting a spelling.
-fn other_kinds(e: ScenarioError) -> ScenarioError {
-    let ScenarioError::UnknownKey {
-        origin,
-        at,
+fn other_kinds(mut e: ScenarioError) -> ScenarioError {
+    if let ScenarioError::UnknownKey {
         key,
         suggestion,
-        allowed,
         tagged: Some(tagged),
-    } = e
-    else {
-        return e;
-    };
-    let field = key.rsplit('.').next().unwrap_or(&key);
-    let kinds: Vec<String> = SegmentKind::ALL
-        .into_iter()
-        .filter(|k| {
-            let mut probe = toml::Table::new();
-            probe.insert(field.to_string(), toml::Value::Boolean(true));
-            k.deserialize(toml::Value::Table(probe))
-                .err()
-                .is_none_or(|e| !e.message().starts_with("unknown field"))
-        })
-        .map(|k| format!("`{}`", k.name()))
-        .collect();
-    let (suggestion, note) = if kinds.is_empty() {
-        (suggestion, None)
-    } else {
-        let note = format!("`{field}` is a key of {} segments", kinds.join(", "));
-        (None, Some(note))
-    };
-    ScenarioError::UnknownKey {
-        origin,
-        at,
-        key,
-        suggestion,
-        allowed,
-        tagged: Some(Box::new(Tagged {
-            of: tagged.of,
-            note,
-        })),
+        ..
+    } = &mut e
+    {
+        let field = key.rsplit('.').next().unwrap_or(key);
+        let kinds: Vec<String> = SegmentKind::ALL
+            .into_iter()
+            .filter(|k| {
+                let mut probe = toml::Table::new();
+                probe.insert(field.to_string(), toml::Value::Boolean(true));
+                k.deserialize(toml::Value::Table(probe))
+                    .err()
+                    .is_none_or(|e| !e.message().starts_with("unknown field"))
+            })
+            .map(|k| format!("`{}`", k.name()))
+            .collect();
+        if !kinds.is_empty() {
+            *suggestion = None;
+            tagged.note = Some(format!(
+                "`{field}` is a key of {} segments",
+                kinds.join(", ")
+            ));
+        }
     }
+    e
 }
 
 /// A missing key of a segment is required by its kind.

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 use quad_model::sensors::{Noise, SensorConfig};
-use quad_model::wind::{DrydenConfig, Gust, Gusts, WindConfig};
+use quad_model::wind::{DrydenConfig, Gust, Gusts, WindConfig, WindError};
 
 use super::check::Context;
 use crate::disturbance::Disturbance;
@@ -26,7 +26,7 @@ pub(super) fn wind(cx: &Context, w: &WindSpec) -> Result<WindConfig, ScenarioErr
                 duration: g.duration,
                 peak,
             })
-            .map_err(|e| cx.invalid(format!("wind.gust[{i}]"), "", e.to_string()))?;
+            .map_err(|e| wind_error(cx, &e))?;
     }
     let turbulence = match &w.dryden {
         None => None,
@@ -37,10 +37,38 @@ pub(super) fn wind(cx: &Context, w: &WindSpec) -> Result<WindConfig, ScenarioErr
         gusts,
         turbulence,
     };
-    config
-        .validate()
-        .map_err(|e| cx.invalid("wind", "", e.to_string()))?;
+    config.validate().map_err(|e| wind_error(cx, &e))?;
     Ok(config)
+}
+
+/// quad-model's refusal of the wind, under its TOML key: quad-model names
+/// the fields of `WindConfig` (`mean.x`, `turbulence.sigma.z`,
+/// `gusts[2].duration`), the scenario's `[wind]` tables mirror them
+/// (`wind.mean[0]`, `wind.dryden.sigma[2]`, `wind.gust[2].duration`).
+fn wind_error(cx: &Context, e: &WindError) -> ScenarioError {
+    let vector = |f: &str| {
+        f.replace(".x", "[0]")
+            .replace(".y", "[1]")
+            .replace(".z", "[2]")
+    };
+    let (key, value) = match e {
+        WindError::NotFinite { field, value } | WindError::OutOfRange { field, value, .. } => {
+            let field = field.replacen("turbulence.", "dryden.", 1);
+            (format!("wind.{}", vector(&field)), value.to_string())
+        }
+        WindError::InvalidGust {
+            index,
+            field,
+            value,
+            ..
+        } => (
+            format!("wind.gust[{index}].{}", vector(field)),
+            value.to_string(),
+        ),
+        WindError::TooManyGusts { .. } => ("wind.gust".to_string(), String::new()),
+        _ => ("wind".to_string(), String::new()),
+    };
+    cx.invalid(key, value, e.to_string())
 }
 
 fn dryden(
@@ -86,8 +114,14 @@ fn dryden(
             })?;
             cx.non_negative("wind.dryden.wind_speed_20ft", w20)?;
             cx.finite("wind.dryden.altitude", h)?;
-            DrydenConfig::low_altitude(w20, h, airspeed)
-                .map_err(|e| cx.invalid("wind.dryden", "", e.to_string()))
+            DrydenConfig::low_altitude(w20, h, airspeed).map_err(|e| match e {
+                WindError::NotFinite { field, .. } | WindError::OutOfRange { field, .. }
+                    if !field.contains('.') =>
+                {
+                    cx.invalid(format!("wind.dryden.{field}"), "", e.to_string())
+                }
+                e => wind_error(cx, &e),
+            })
         }
         (false, false) => Err(cx.invalid(
             "wind.dryden",
@@ -171,6 +205,13 @@ mod tests {
             "wind.gust[0].peak[1]",
             "finite",
         );
+    }
+
+    #[test]
+    fn too_many_gusts_are_refused_by_key() {
+        let gust = "{ start = 1.0, duration = 0.5, peak = [1.0, 0.0, 0.0] }";
+        let many = [gust; quad_model::wind::MAX_GUSTS + 1].join(", ");
+        refused(&[&format!("wind.gust=[{many}]")], "wind.gust", "at most");
     }
 
     #[test]

@@ -49,7 +49,7 @@ impl Plan {
 /// Which files and columns to write.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutputPlan {
-    /// The files to write (`[output]`'s `csv`, `mcap`, `summary` flags).
+    /// The files to write (`[output]`'s flag of each format).
     pub formats: Formats,
     /// CSV columns: row indices of the run's layout (see
     /// [`crate::channels`]), in order.

@@ -44,10 +44,7 @@ pub(super) fn output(
     let mcap_rate = cx.positive("output.mcap_rate", o.mcap_rate)?;
     let log_rate = 1.0 / (sim.plant_dt * f64::from(o.decimation.max(1)));
     let mcap_decimation = (log_rate / mcap_rate).round().max(1.0) as usize;
-    let formats = Formats::NONE
-        .with(Format::Csv, o.csv)
-        .with(Format::Mcap, o.mcap)
-        .with(Format::Summary, o.summary);
+    let formats: Formats = Format::ALL.into_iter().filter(|f| o.flag(*f)).collect();
     Ok(OutputPlan {
         formats,
         columns,
@@ -75,6 +72,28 @@ mod tests {
             "is not a channel",
         );
         assert!(e.to_string().contains("did you mean `z`?"), "{e}");
+    }
+
+    #[test]
+    fn every_format_has_its_output_flag() {
+        // The `[output]` flags are the formats' names, each on by default
+        // and each turning its format off.
+        let spec = toml::Table::try_from(crate::scenario::schema::OutputSpec::default()).unwrap();
+        for format in Format::ALL {
+            assert_eq!(
+                spec.get(format.name()).and_then(toml::Value::as_bool),
+                Some(true),
+                "{format}"
+            );
+            let off = plan(&[&format!("output.{}=false", format.name())])
+                .output
+                .formats;
+            assert!(
+                !off.contains(format)
+                    && Format::ALL.iter().filter(|f| off.contains(**f)).count()
+                        == Format::ALL.len() - 1
+            );
+        }
     }
 
     #[test]

@@ -175,6 +175,19 @@ pub struct OutputSpec {
     pub metrics_from: f64,
 }
 
+impl OutputSpec {
+    /// The flag of `format`: whether to write its file. One key per
+    /// [`Format`](crate::output::Format), named by its `name`.
+    pub fn flag(&self, format: crate::output::Format) -> bool {
+        use crate::output::Format;
+        match format {
+            Format::Csv => self.csv,
+            Format::Mcap => self.mcap,
+            Format::Summary => self.summary,
+        }
+    }
+}
+
 impl Default for OutputSpec {
     fn default() -> Self {
         Self {
