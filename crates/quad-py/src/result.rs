@@ -14,7 +14,7 @@ use quad_sim::channels as ch;
 use quad_sim::metrics::wrap_angle;
 use quad_sim::output::Format;
 use quad_sim::output::summary::{Summary, TerminationRecord};
-use quad_sim::{Evaluator, Flight, Log, Plan, Termination, flight};
+use quad_sim::{Flight, Log, Plan, Termination, flight};
 
 use crate::convert;
 use crate::errors;
@@ -477,24 +477,19 @@ pub fn restore_result(py: Python<'_>, data: &[u8], meta: &str) -> PyResult<RunRe
         return Err(bad("the log's size is not a whole number of rows"));
     }
     let mut log = Log::with_capacity(layout, data.len() / width);
-    let mut evaluator = Evaluator::new(&plan.evaluation());
     let mut row = vec![0.0; layout.width()];
     for chunk in data.chunks_exact(width) {
         for (v, b) in row.iter_mut().zip(chunk.chunks_exact(8)) {
             *v = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
         }
         log.push(&row);
-        evaluator.push(&row);
     }
     let termination: Termination = serde_json::from_value(meta["termination"].clone())
         .map_err(|e| bad(&format!("termination: {e}")))?;
     let overrides: Vec<String> = serde_json::from_value(meta["overrides"].clone())
         .map_err(|e| bad(&format!("overrides: {e}")))?;
     Ok(RunResult {
-        flight: Flight {
-            log,
-            evaluation: evaluator.finish(termination),
-        },
+        flight: flight::replay(&plan, log, termination),
         plan,
         scenario,
         overrides,

@@ -47,7 +47,7 @@ fn closed_loop(c: &mut Criterion) {
             for row in black_box(&log).rows() {
                 evaluator.push(row);
             }
-            black_box(evaluator.finish(termination))
+            black_box(evaluator.finish(termination, || unreachable!("the window has rows")))
         })
     });
     group.bench_function("fly_10s_1khz", |b| {

@@ -127,6 +127,20 @@ indices! {
     STATUS = 40, PHASE = 41, SEGMENT = 42,
 }
 
+/// The core channels of `row` as an array, so that reading them by the
+/// constant indices above costs no bounds check (what the per-row
+/// evaluation needs).
+///
+/// # Panics
+///
+/// When `row` is shorter than [`CORE_COUNT`]: no row of a [`Layout`] is.
+#[inline]
+pub fn core(row: &[f64]) -> &[f64; CORE_COUNT] {
+    row[..CORE_COUNT]
+        .try_into()
+        .expect("a row holds at least the core channels")
+}
+
 /// The 12 state columns (`x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r`).
 pub const STATE: [usize; 12] = [X, Y, Z, VX, VY, VZ, ROLL, PITCH, YAW, P, Q, R];
 

@@ -57,6 +57,9 @@ pub struct Simulation {
     landed: bool,
     wind_now: Vector3<f64>,
     cos_max_tilt: f64,
+    /// The row being recorded: every channel of the layout is written each
+    /// time, so it is kept rather than zeroed per row.
+    row: [f64; MAX_WIDTH],
 }
 
 impl Simulation {
@@ -99,6 +102,7 @@ impl Simulation {
             landed: false,
             wind_now: Vector3::zeros(),
             cos_max_tilt: setup.limits.max_tilt.cos(),
+            row: [0.0; MAX_WIDTH],
             setup,
         })
     }
@@ -266,12 +270,12 @@ impl Simulation {
         None
     }
 
-    /// Builds this step's row (on the stack) and hands it to `recorder`.
+    /// Builds this step's row and hands it to `recorder`.
     fn record(&mut self, recorder: &mut impl Recorder, t: f64, e: &Euler) {
         let s = self.plant.state();
         let c = &self.command;
         let m = &self.measured;
-        let mut row = [0.0; MAX_WIDTH];
+        let row = &mut self.row;
         row[ch::T] = t;
         row[ch::X..=ch::Z].copy_from_slice(s.position.as_slice());
         row[ch::VX..=ch::VZ].copy_from_slice(s.velocity.as_slice());
@@ -294,7 +298,10 @@ impl Simulation {
         let telemetry = self.controller.telemetry();
         let n = telemetry.len().min(width - ch::CORE_COUNT);
         row[ch::CORE_COUNT..ch::CORE_COUNT + n].copy_from_slice(&telemetry[..n]);
-        recorder.record(&row[..width]);
+        // A controller that reports fewer values than it declared channels
+        // logs zeros for the rest.
+        row[ch::CORE_COUNT + n..width].fill(0.0);
+        recorder.record(&self.row[..width]);
     }
 }
 

@@ -430,6 +430,9 @@ impl<T: Real> Controller<T> {
                 ),
             ];
             [loops.roll, loops.pitch, loops.yaw] = st;
+            // NOTE: from `st` and `d`, not `loops.sliding()`: read back
+            // from `loops`, the values cost the x86 loop a stack round trip.
+            self.sliding = [st[0], st[1], st[2], d.z, d.x, d.y].map(|a| a.sliding);
             let euler_acc = [st[0].acceleration, st[1].acceleration, st[2].acceleration];
             let body_acc = attitude::body_acceleration_at(&trig, rate, euler_acc);
             let omega_r = allocation::residual_rotor_speed(self.rotor_speed);
@@ -442,6 +445,7 @@ impl<T: Real> Controller<T> {
             [u1.fmax(floor), tau[0], tau[1], tau[2]]
         } else {
             status.non_finite_input = true;
+            self.sliding = loops.sliding();
             [model.hover_thrust(), T::zero(), T::zero(), T::zero()]
         };
 
@@ -451,7 +455,6 @@ impl<T: Real> Controller<T> {
         status.roll_pitch_reduced = a.roll_pitch_reduced;
         status.yaw_reduced = a.yaw_reduced;
         self.rotor_speed = a.rotor_speed;
-        self.sliding = loops.sliding();
         Output {
             rotor_speed: a.rotor_speed,
             u: a.u,

@@ -23,13 +23,15 @@ pub struct EvaluationPlan {
 /// Watches a run's rows (a [`Recorder`]) and evaluates the run when it ends:
 /// metrics over `[metrics_from, end]`, computed online, and the pass
 /// criteria.
+///
+/// A run that ends before `metrics_from` (with fewer than two rows in the
+/// window) gets the metrics of the whole run instead; [`Evaluator::finish`]
+/// asks its caller for them then, and only then, so that the rows before
+/// the window cost nothing the rest of the time.
 #[derive(Clone, Debug)]
 pub struct Evaluator {
     metrics_from: f64,
     window: Window,
-    /// The whole run's metrics, kept only while the window holds fewer than
-    /// two rows: the fallback of a run that ends before `metrics_from`.
-    whole: Option<Window>,
     pass: PassCheck,
     last_time: Option<f64>,
 }
@@ -43,15 +45,13 @@ impl Evaluator {
     /// An evaluator with room for `rows` rows: watching up to that many
     /// allocates nothing (what the per-step loop needs).
     pub fn with_capacity(plan: &EvaluationPlan, rows: usize) -> Self {
-        let from = plan.metrics_from;
-        let config = |t_from| MetricsConfig {
-            t_from,
+        let config = MetricsConfig {
+            t_from: Some(plan.metrics_from),
             ..MetricsConfig::default()
         };
         Self {
-            metrics_from: from,
-            window: Window::with_capacity(config(Some(from)), rows),
-            whole: (from > 0.0).then(|| Window::with_capacity(config(None), rows)),
+            metrics_from: plan.metrics_from,
+            window: Window::with_capacity(config, rows),
             pass: PassCheck::new(plan.pass.clone()),
             last_time: None,
         }
@@ -62,28 +62,33 @@ impl Evaluator {
     pub fn push(&mut self, row: &[f64]) {
         self.last_time = Some(row[crate::channels::T]);
         self.window.push(row);
-        if let Some(whole) = &mut self.whole {
-            whole.push(row);
-            if self.window.rows() >= 2 {
-                self.whole = None;
-            }
-        }
         self.pass.push(row);
     }
 
     /// The evaluation of the run, which ended with `termination`.
-    pub fn finish(&self, termination: Termination) -> Evaluation {
+    ///
+    /// `whole` gives the metrics of every row of the run ([`MetricsConfig`]'s
+    /// default window, e.g. [`crate::metrics::compute`] over its log); it is
+    /// called only when the window holds fewer than two rows.
+    pub fn finish(
+        &self,
+        termination: Termination,
+        whole: impl FnOnce() -> Result<Metrics, MetricsError>,
+    ) -> Evaluation {
         let (metrics, metrics_note) = match self.window.finish() {
             Ok(m) => (Ok(m), None),
-            Err(e) => match self.whole.as_ref().map(Window::finish) {
-                Some(Ok(m)) => {
+            // With the window starting at the first row, the whole run is
+            // no longer than the window.
+            Err(e) if self.metrics_from <= 0.0 => (Err(e), None),
+            Err(e) => match whole() {
+                Ok(m) => {
                     let note = format!(
                         "the log ends at t = {:.3} s, before output.metrics_from = {} s; metrics cover the whole run",
                         m.t_end, self.metrics_from
                     );
                     (Ok(m), Some(note))
                 }
-                _ => (Err(e), None),
+                Err(_) => (Err(e), None),
             },
         };
         let failures = self.pass.finish(&termination);

@@ -9,7 +9,7 @@
 //! last jump wins, the window's first row without one.
 
 use super::{AXES, MetricsConfig, StepMetrics};
-use crate::channels::T;
+use crate::channels::{CORE_COUNT, T};
 
 /// Values kept per buffered row: `t`, then the measured value of the six
 /// axes.
@@ -54,8 +54,6 @@ pub(super) struct Jumps {
     /// Samples from window row `base` on.
     samples: Vec<Sample>,
     base: usize,
-    /// The last row's references (the final targets).
-    last_reference: [f64; 6],
 }
 
 impl Jumps {
@@ -67,12 +65,11 @@ impl Jumps {
             n: 0,
             samples: Vec::with_capacity(rows),
             base: 0,
-            last_reference: [f64::NAN; 6],
         }
     }
 
     /// Adds window row `i = n` (row indices of [`crate::channels`]).
-    pub(super) fn push(&mut self, row: &[f64]) {
+    pub(super) fn push(&mut self, row: &[f64; CORE_COUNT]) {
         let i = self.n;
         let mut sample = [0.0; 7];
         sample[0] = row[T];
@@ -88,7 +85,6 @@ impl Jumps {
             track.d2 = track.d1;
             track.d1 = d;
             sample[1 + k] = row[axis.y];
-            self.last_reference[k] = r;
         }
         self.samples.push(sample);
         self.n += 1;
@@ -105,7 +101,8 @@ impl Jumps {
         }
     }
 
-    /// Axis `k`'s samples from its last jump on, and its final reference;
+    /// Axis `k`'s samples from its last jump on, and its final reference
+    /// (the last row's, `r1`);
     /// `None` without rows.
     pub(super) fn since_last(&self, k: usize) -> Option<(&[Sample], f64)> {
         if self.n == 0 {
@@ -119,7 +116,7 @@ impl Jumps {
         } else {
             track.start
         };
-        Some((&self.samples[start - self.base..], self.last_reference[k]))
+        Some((&self.samples[start - self.base..], track.r1))
     }
 }
 

@@ -11,7 +11,7 @@ use std::collections::VecDeque;
 use super::step::{Jumps, step_metrics};
 use super::{AXES, Axes, AxisMetrics, Inputs, Metrics, MetricsConfig, MetricsError};
 use super::{position_error, tilt};
-use crate::channels::{PITCH, ROLL, STATUS, T, U1, U2, U3, U4};
+use crate::channels::{self, PITCH, ROLL, STATUS, T, U1, U2, U3, U4};
 use crate::record::Recorder;
 
 const INPUTS: [usize; 4] = [U1, U2, U3, U4];
@@ -87,7 +87,8 @@ impl Window {
 
     /// Adds one row (row indices of [`crate::channels`]); rows before
     /// `t_from` are skipped.
-    pub fn push(&mut self, r: &[f64]) {
+    pub fn push(&mut self, row: &[f64]) {
+        let r = channels::core(row);
         let t = r[T];
         self.first_seen.get_or_insert(t);
         if self.config.t_from.is_some_and(|from| t < from) {
