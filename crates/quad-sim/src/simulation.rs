@@ -166,8 +166,34 @@ impl Simulation {
     /// handing the step's row to `recorder` when it is logged. Returns why
     /// the run stopped once it has.
     pub fn step(&mut self, recorder: &mut impl Recorder) -> Option<Termination> {
+        let (logged, finished) = self.before_plant();
+        if logged {
+            recorder.record(self.row());
+        }
+        if finished.is_some() {
+            return finished;
+        }
+        let diverged = self.plant_step();
+        if diverged.is_some() {
+            recorder.record(self.row());
+        }
+        diverged
+    }
+
+    // NOTE: `step` is generic over the recorder and instantiated once per
+    // recorder type (the CLI has two, the benchmarks three); the physics
+    // lives in these two non-generic halves, kept out of line so that there
+    // is one copy of the plant, the sensors and the controller, inlined into
+    // each other (with a copy per instantiation, LLVM stopped inlining
+    // `Plant::step`: 11 % more instructions per step under callgrind).
+
+    /// The part of a step before the plant moves: the controller on its
+    /// tick, the wind, and the row at the step's time when it is logged
+    /// (left in `self.row`). Returns whether a row was built, and the
+    /// termination when the run ends at this step.
+    #[inline(never)]
+    fn before_plant(&mut self) -> (bool, Option<Termination>) {
         let timing = self.setup.timing;
-        let dt = timing.plant_dt;
         let t = self.time();
         let control_tick = self.step % u64::from(timing.inner_every) == 0;
         let log_tick = self.step % u64::from(timing.log_every) == 0;
@@ -181,13 +207,7 @@ impl Simulation {
         if control_tick {
             self.control(t, &euler);
         }
-        self.wind_now = self.wind.sample(t, dt);
-        let (force, torque) = disturbance::total(&self.setup.disturbances, t);
-        let env = Environment {
-            wind: self.wind_now,
-            force,
-            torque,
-        };
+        self.wind_now = self.wind.sample(t, timing.plant_dt);
         let finished = if self.step >= self.steps {
             Some(Termination::Completed)
         } else if self.landed && self.setup.stop_when_landed {
@@ -196,24 +216,38 @@ impl Simulation {
             None
         };
         if log_tick {
-            self.record(recorder, t, &euler);
+            self.build_row(t, &euler);
         } else if finished.is_some() {
             // The last row is always logged, whatever the decimation.
             let euler = self.plant.state().euler();
-            self.record(recorder, t, &euler);
+            self.build_row(t, &euler);
         }
-        if finished.is_some() {
-            return finished;
-        }
+        (log_tick || finished.is_some(), finished)
+    }
+
+    /// The plant's step under the held command, and the divergence check
+    /// after it; a diverged run's last row is left in `self.row`.
+    #[inline(never)]
+    fn plant_step(&mut self) -> Option<Termination> {
+        let dt = self.setup.timing.plant_dt;
+        let (force, torque) = disturbance::total(&self.setup.disturbances, self.time());
+        let env = Environment {
+            wind: self.wind_now,
+            force,
+            torque,
+        };
         self.plant.step(&self.command.rotor_speed, &env, dt);
         self.step += 1;
-        if let Some(divergence) = self.check() {
-            let time = self.time();
-            let euler = self.plant.state().euler();
-            self.record(recorder, time, &euler);
-            return Some(Termination::Diverged { time, divergence });
-        }
-        None
+        let divergence = self.check()?;
+        let time = self.time();
+        let euler = self.plant.state().euler();
+        self.build_row(time, &euler);
+        Some(Termination::Diverged { time, divergence })
+    }
+
+    /// The row last built.
+    fn row(&self) -> &[f64] {
+        &self.row[..self.layout.width()]
     }
 
     /// One controller tick: measure, guidance and outer loop on their ticks,
@@ -270,8 +304,8 @@ impl Simulation {
         None
     }
 
-    /// Builds this step's row and hands it to `recorder`.
-    fn record(&mut self, recorder: &mut impl Recorder, t: f64, e: &Euler) {
+    /// Builds the row of time `t` (s), Euler angles `e`, in `self.row`.
+    fn build_row(&mut self, t: f64, e: &Euler) {
         let s = self.plant.state();
         let c = &self.command;
         let m = &self.measured;
@@ -301,7 +335,6 @@ impl Simulation {
         // A controller that reports fewer values than it declared channels
         // logs zeros for the rest.
         row[ch::CORE_COUNT + n..width].fill(0.0);
-        recorder.record(&self.row[..width]);
     }
 }
 
