@@ -2,11 +2,16 @@
 //! evaluator are built, flying a whole scenario (plant, sensors, wind,
 //! guidance, the controller through the trait, the log row, the online
 //! metrics and pass criteria) makes no heap allocation, counted by a global
-//! allocator per thread.
+//! allocator per thread. And a sweep's files are written in memory that
+//! does not grow with its runs (the same allocator keeps the peak of the
+//! bytes live).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use quad_sim::sweep::journal::JournalError;
+use quad_sim::sweep::output::{self, RunSource, SweepSummary};
+use quad_sim::sweep::{Adjustments, RunEnd, RunMetrics, RunOutcome, RunResult, Sweep};
 use quad_sim::{Evaluator, Log, Simulation, scenario};
 
 use crate::common::scenario_path;
@@ -16,6 +21,16 @@ struct Counting;
 
 thread_local! {
     static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+    /// Bytes allocated and not yet freed by this thread, and their peak.
+    static LIVE: Cell<i64> = const { Cell::new(0) };
+    static PEAK: Cell<i64> = const { Cell::new(0) };
+}
+
+fn grow(bytes: i64) {
+    LIVE.with(|l| {
+        l.set(l.get() + bytes);
+        PEAK.with(|p| p.set(p.get().max(l.get())));
+    });
 }
 
 // SAFETY: forwards to the system allocator; the counter is a thread-local
@@ -24,15 +39,18 @@ thread_local! {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        grow(layout.size() as i64);
         // SAFETY: as the caller guarantees for `GlobalAlloc::alloc`.
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        grow(-(layout.size() as i64));
         // SAFETY: as the caller guarantees for `GlobalAlloc::dealloc`.
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        grow(new_size as i64 - layout.size() as i64);
         // SAFETY: as the caller guarantees for `GlobalAlloc::realloc`.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -75,4 +93,100 @@ fn flying_a_scenario_allocates_nothing_after_setup() {
         );
         assert!(recorder.0.len() > 1000, "{name}: {} rows", recorder.0.len());
     }
+}
+
+/// A sweep's runs made up on the fly from their index (none kept): the
+/// journal of a sweep too large to hold, without flying it.
+struct Synthetic<'a> {
+    sweep: &'a Sweep,
+    runs: usize,
+}
+
+impl Synthetic<'_> {
+    fn run(&self, index: usize) -> RunResult {
+        // A spread of errors with a heavy tail, some undefined, some runs
+        // failed or diverged, so that every part of the summary works.
+        let u =
+            ((index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11) as f64 / (1u64 << 53) as f64;
+        let mut values = vec![0.1 + u; RunMetrics::COLUMNS.len()];
+        let undefined = index % values.len();
+        values[undefined] = f64::NAN;
+        values[0] = (8.0 * u).exp() * 1e-3;
+        let end = match index % 1009 {
+            0 => RunEnd::Diverged,
+            1 => RunEnd::Invalid,
+            _ => RunEnd::Completed,
+        };
+        RunResult {
+            index,
+            seed: index as u64 * 7,
+            values: self.sweep.values(index),
+            outcome: RunOutcome {
+                end,
+                message: format!("run {index}"),
+                passed: end == RunEnd::Completed && u < 0.9,
+                metrics: RunMetrics::from_values(&values).unwrap(),
+            },
+            overrides: vec![format!("sim.seed={}", index * 7)],
+        }
+    }
+}
+
+impl RunSource for Synthetic<'_> {
+    fn for_each(&self, f: &mut dyn FnMut(&RunResult)) -> Result<(), JournalError> {
+        for i in 0..self.runs {
+            f(&self.run(i));
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn a_sweeps_files_take_memory_that_does_not_grow_with_its_runs() {
+    let path = scenario_path("sweeps/robustness");
+    let peak_of = |runs: usize| {
+        let sweep = Sweep::load(
+            &path,
+            &Adjustments {
+                runs: Some(runs),
+                ..Adjustments::default()
+            },
+        )
+        .unwrap();
+        let source = Synthetic {
+            sweep: &sweep,
+            runs,
+        };
+        let dir = std::env::temp_dir().join(format!("quadsim-flat-{}-{runs}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (csv, json) = (dir.join("runs.csv"), dir.join("sweep.json"));
+        let live = LIVE.with(Cell::get);
+        PEAK.with(|p| p.set(live));
+        let summary = SweepSummary::from_source(&sweep, &source).unwrap();
+        output::write_set(&csv, &json, &sweep, &source, &summary).unwrap();
+        let peak = PEAK.with(Cell::get) - live;
+        assert_eq!(summary.runs, runs);
+        // The same files as from the runs held in memory.
+        let all: Vec<RunResult> = (0..runs).map(|i| source.run(i)).collect();
+        assert_eq!(summary, SweepSummary::new(&sweep, &all));
+        assert_eq!(
+            std::fs::read_to_string(&csv).unwrap(),
+            output::runs_csv(&sweep, &all)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+        (peak, (all.len() * std::mem::size_of::<RunResult>()) as i64)
+    };
+    let (small, _) = peak_of(20_000);
+    let (large, held) = peak_of(200_000);
+    eprintln!("peak bytes: {small} for 20,000 runs, {large} for 200,000; holding them: {held}");
+    // Ten times the runs (past the percentiles' gather limit, so through
+    // their histogram passes): the peak stays within a few megabytes (the
+    // histograms, the gathered candidates, the write buffer), far below
+    // what holding the runs would take.
+    assert!(large < 8 << 20, "peak {large} bytes for 200,000 runs");
+    assert!(large < small + (1 << 20), "{small} -> {large} bytes");
+    assert!(
+        large * 4 < held,
+        "{large} bytes against {held} to hold the runs"
+    );
 }

@@ -16,7 +16,9 @@ Exit codes:
   2  bad input or usage: unreadable or invalid scenario, bad --set, bad
      arguments, an output folder or file that cannot be written, or
      standard output (a closed pipe is not an error: quiet, own code)
-  130  a sweep stopped by SIGINT or SIGTERM (its runs kept: --resume)";
+  130  stopped by SIGINT or SIGTERM: a run or init at once (its unfinished
+       files removed, the previous ones kept); a sweep between batches
+       (its runs kept: --resume; a second signal stops it at once)";
 
 const MAIN_EXAMPLES: &str = "\
 Examples:

@@ -14,6 +14,7 @@ mod out_dir;
 mod progress;
 mod report;
 mod run;
+mod signals;
 mod stdout;
 mod sweep;
 
@@ -29,7 +30,8 @@ pub enum Verdict {
     /// Exit 1: the run diverged or failed its pass criteria.
     Failed,
     /// Exit 130 (128 + SIGINT, the shell's convention): a sweep stopped by
-    /// SIGINT or SIGTERM, its finished runs kept for `--resume`.
+    /// SIGINT or SIGTERM, its finished runs kept for `--resume` (a run
+    /// stopped by a signal exits 130 from [`signals`]).
     Interrupted,
 }
 
@@ -41,7 +43,7 @@ fn main() -> ExitCode {
     match dispatch(cli) {
         Ok(Verdict::Success) => ExitCode::SUCCESS,
         Ok(Verdict::Failed) => ExitCode::from(1),
-        Ok(Verdict::Interrupted) => ExitCode::from(130),
+        Ok(Verdict::Interrupted) => ExitCode::from(signals::EXIT_INTERRUPTED as u8),
         Err(err) => {
             eprintln!("error: {err}");
             ExitCode::from(EXIT_BAD_INPUT)
@@ -51,9 +53,15 @@ fn main() -> ExitCode {
 
 fn dispatch(cli: Cli) -> anyhow::Result<Verdict> {
     Ok(match cli.command {
-        Command::Run(args) => run::run(&args)?,
+        Command::Run(args) => {
+            signals::stop_at_once();
+            run::run(&args)?
+        }
         Command::Check(args) => check::check(&args)?,
-        Command::Init(args) => init::init(&args)?,
+        Command::Init(args) => {
+            signals::stop_at_once();
+            init::init(&args)?
+        }
         Command::Sweep(args) => sweep::sweep(&args)?,
     })
 }

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -106,13 +106,8 @@ fn monte_carlo(
     base: &str,
 ) -> anyhow::Result<Option<String>> {
     let n = sweep.runs();
-    // NOTE: installed once per process; `quad` runs one sweep.
-    let _ = ctrlc::set_handler(|| {
-        if STOP.swap(true, Ordering::SeqCst) {
-            std::process::exit(130);
-        }
-    });
-    let (mut journal, mut results) = if args.resume {
+    crate::signals::stop_gently(&STOP);
+    let (mut journal, mut done) = if args.resume {
         Journal::resume(dir, sweep).map_err(|e| match e {
             JournalError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => anyhow::anyhow!(
                 "--resume: no journal in `{}` (a sweep removes it when it completes; run without --resume)",
@@ -121,7 +116,7 @@ fn monte_carlo(
             e => anyhow::anyhow!("--resume: {e}"),
         })?
     } else {
-        (Journal::create(dir, sweep)?, Vec::new())
+        (Journal::create(dir, sweep)?, 0)
     };
     let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
         let bar = ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::stderr());
@@ -134,10 +129,10 @@ fn monte_carlo(
         bar
     });
     if let Some(bar) = &bar {
-        bar.set_position(results.len() as u64);
+        bar.set_position(done as u64);
     }
     let start = Instant::now();
-    let resumed = results.len();
+    let resumed = done;
     let completed = sweep.run_batches(
         resumed..n,
         BATCH,
@@ -149,8 +144,10 @@ fn monte_carlo(
         },
         &STOP,
         |batch| {
+            // The runs live in the journal only: memory stays flat
+            // however many there are.
             journal.append(&batch)?;
-            results.extend(batch);
+            done += batch.len();
             Ok::<_, anyhow::Error>(())
         },
     )?;
@@ -162,7 +159,7 @@ fn monte_carlo(
             "{}: interrupted after {} of {n} runs; they are kept in {}\n\
              finish the sweep with the same command and --resume",
             sweep.name,
-            results.len(),
+            done,
             journal.path().display()
         );
         return Ok(None);
@@ -171,10 +168,11 @@ fn monte_carlo(
         bar.finish_and_clear();
     }
     let elapsed = start.elapsed().as_secs_f64();
-    let summary = SweepSummary::new(sweep, &results);
+    let runs = journal.runs(sweep);
+    let summary = SweepSummary::from_source(sweep, &runs)?;
     let runs_path = dir.join(RUNS);
     let summary_path = dir.join(SUMMARY);
-    output::write_set(&runs_path, &summary_path, sweep, &results, &summary)?;
+    output::write_set(&runs_path, &summary_path, sweep, &runs, &summary)?;
     journal.remove()?;
 
     let threads = args.threads.unwrap_or_else(rayon_threads);

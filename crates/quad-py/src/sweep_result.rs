@@ -220,7 +220,7 @@ impl SweepResult {
 
     /// Writes the rows as the CLI's runs.csv (the same bytes), atomically.
     fn to_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        py.detach(|| output::write_runs_csv(&path, self.inner(), &self.runs))
+        py.detach(|| output::write_runs_csv(&path, self.inner(), self.runs.as_slice()))
             .map_err(|e| errors::from_output(&e))
     }
 

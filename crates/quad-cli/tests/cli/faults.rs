@@ -311,3 +311,79 @@ fn a_sweeps_two_files_are_one_set() {
         [".sweep-journal.jsonl", "sweep.json"]
     );
 }
+
+#[test]
+fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones() {
+    // Issue "Reliability", item 4: a run stopped while writing left its
+    // temporary files (up to 220 MB) behind until the next run. Now SIGINT
+    // removes them, the folder keeps the previous run's files, exit 130.
+    let scenario = crate::common::workspace().join("scenarios/fig3-inner-loop.toml");
+    let scenario = scenario.display().to_string();
+    let dir = folder_with(&[]);
+    let first = run_in(dir.path(), &["run", &scenario, "--quiet", "--out", "o"]);
+    assert_eq!(code(&first), 0, "{}", stderr(&first));
+    let out = dir.path().join("o");
+    let before: Vec<(String, Vec<u8>)> = entries(&out)
+        .into_iter()
+        .map(|n| {
+            let bytes = std::fs::read(out.join(&n)).unwrap();
+            (n, bytes)
+        })
+        .collect();
+    assert!(before.len() >= 3, "{before:?}");
+    // A long run into the same folder, signalled while its files are being
+    // written (its staging folder exists).
+    let child = std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
+        .args([
+            "run",
+            &scenario,
+            "--quiet",
+            "--out",
+            "o",
+            "--set",
+            "sim.duration=400",
+        ])
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let staging = || {
+        entries(&out)
+            .iter()
+            .any(|n| n.starts_with(".quad-staging-"))
+    };
+    while !staging() {
+        assert!(start.elapsed().as_secs() < 300, "no staging folder");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    if done.status.code() == Some(0) {
+        // The files were moved in before the signal arrived: a whole set.
+        assert!(entries(&out).iter().all(|n| !n.starts_with('.')));
+        return;
+    }
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    let after: Vec<(String, Vec<u8>)> = entries(&out)
+        .into_iter()
+        .map(|n| {
+            let bytes = std::fs::read(out.join(&n)).unwrap();
+            (n, bytes)
+        })
+        .collect();
+    assert!(
+        after == before,
+        "the folder holds the previous run's files, nothing else: {:?}",
+        after.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+}

@@ -42,6 +42,7 @@ pub fn write_atomically<T>(
         .open(&tmp)
         .map_err(|e| OutputError::io(path, e))?;
     // From here on, the guard removes the temporary file unless it was renamed.
+    super::temporaries::register(&tmp);
     let guard = TempGuard(Some(tmp));
     let mut writer = BufWriter::with_capacity(BUFFER_BYTES, file);
     let value = write(&mut writer)?;
@@ -94,11 +95,20 @@ impl TempGuard {
     fn persist(mut self, path: &Path) -> io::Result<()> {
         let tmp = self
             .0
-            .as_ref()
+            .take()
             .expect("the guard holds its path until persisted");
-        fs::rename(tmp, path)?;
-        self.0 = None;
-        Ok(())
+        let mut live = super::temporaries::hold();
+        match fs::rename(&tmp, path) {
+            Ok(()) => {
+                super::temporaries::forget_in(&mut live, &tmp);
+                Ok(())
+            }
+            Err(e) => {
+                drop(live);
+                self.0 = Some(tmp);
+                Err(e)
+            }
+        }
     }
 }
 
@@ -106,7 +116,8 @@ impl Drop for TempGuard {
     fn drop(&mut self) {
         if let Some(tmp) = self.0.take() {
             // NOTE: best effort; the original error is what the caller needs.
-            let _ = fs::remove_file(tmp);
+            let _ = fs::remove_file(&tmp);
+            super::temporaries::forget(&tmp);
         }
     }
 }

@@ -20,8 +20,10 @@ mod format;
 pub mod mcap;
 pub(crate) mod staging;
 pub mod summary;
+mod temporaries;
 
 pub use format::{Format, Formats, Written, write_all};
+pub use temporaries::remove_all as remove_temporaries;
 
 use std::io;
 use std::path::{Path, PathBuf};

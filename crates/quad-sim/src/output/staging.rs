@@ -30,6 +30,7 @@ impl Staging {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let path = dir.join(format!("{PREFIX}{}-{n}", std::process::id()));
         fs::create_dir(&path)?;
+        super::temporaries::register(&path);
         Ok(Self { path })
     }
 
@@ -43,6 +44,7 @@ impl Drop for Staging {
     fn drop(&mut self) {
         // NOTE: best effort; after a commit the folder is empty.
         let _ = fs::remove_dir_all(&self.path);
+        super::temporaries::forget(&self.path);
     }
 }
 
@@ -61,6 +63,8 @@ pub(crate) fn commit(moves: &[(PathBuf, PathBuf)]) -> Result<(), (PathBuf, io::E
             return Err((target.clone(), e));
         }
     }
+    // A signal handler removing the temporaries waits for the whole set.
+    let _moving = super::temporaries::hold();
     for (staged, target) in moves {
         fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
     }

@@ -10,11 +10,12 @@
 //! line per run, in index order from 0.
 
 use std::fs::{File, OpenOptions};
-use std::io::{self, Write};
+use std::io::{self, BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
+use super::summary::RunSource;
 use super::{RunEnd, RunMetrics, RunOutcome, RunResult, Sweep};
 
 /// The journal's file name in the output folder.
@@ -116,57 +117,25 @@ impl Journal {
     }
 
     /// Opens the journal of `sweep` in `dir` to go on with it: returns it
-    /// and the runs it holds (indices 0..k, in order). A last line cut by
-    /// the interruption is dropped.
+    /// and how many runs it holds (indices 0..k, in order, each read back
+    /// and checked, none kept in memory). A last line cut by the
+    /// interruption is dropped.
     ///
     /// # Errors
     ///
     /// [`JournalError::Io`] when it cannot be read (none there: "not
     /// found"), [`JournalError::Invalid`] when it belongs to another sweep
     /// or is damaged.
-    pub fn resume(dir: &Path, sweep: &Sweep) -> Result<(Self, Vec<RunResult>), JournalError> {
+    pub fn resume(dir: &Path, sweep: &Sweep) -> Result<(Self, usize), JournalError> {
         let path = dir.join(FILE);
         let io = |source| JournalError::Io {
             path: path.clone(),
             source,
         };
-        let invalid = |message: String| JournalError::Invalid {
-            path: path.clone(),
-            message,
-        };
-        let text = std::fs::read_to_string(&path).map_err(io)?;
-        // Only lines with their `\n` are complete: a batch cut by a kill
-        // leaves a last line without one, which is dropped.
-        let mut lines = text.split_inclusive('\n').filter(|l| l.ends_with('\n'));
-        let first = lines.next().ok_or_else(|| invalid("empty".into()))?;
-        let found: Value =
-            serde_json::from_str(first).map_err(|e| invalid(format!("header: {e}")))?;
-        if found != header(sweep) {
-            return Err(invalid(
-                "belongs to another sweep (its file, base scenario, runs, seed or overrides differ): \
-                 run it without --resume to start again"
-                    .into(),
-            ));
-        }
-        let mut runs = Vec::new();
-        let mut good = first.len();
-        for line in lines {
-            let value: Value = serde_json::from_str(line)
-                .map_err(|e| invalid(format!("run {}: {e}", runs.len())))?;
-            let run = decode(&value).map_err(|e| invalid(format!("run {}: {e}", runs.len())))?;
-            if run.index != runs.len() {
-                return Err(invalid(format!(
-                    "run {} where run {} was expected",
-                    run.index,
-                    runs.len()
-                )));
-            }
-            good += line.len();
-            runs.push(run);
-        }
+        let (runs, good) = read(&path, sweep, &mut |_| {})?;
         let file = OpenOptions::new().write(true).open(&path).map_err(io)?;
         // Drop a cut last line, then append after the good ones.
-        file.set_len(good as u64).map_err(io)?;
+        file.set_len(good).map_err(io)?;
         let mut journal = Self { path, file };
         io::Seek::seek(&mut journal.file, io::SeekFrom::End(0)).map_err(|source| {
             JournalError::Io {
@@ -175,6 +144,15 @@ impl Journal {
             }
         })?;
         Ok((journal, runs))
+    }
+
+    /// The runs written so far, to be read back (after the last
+    /// [`append`](Self::append)): the source of a finished sweep's files.
+    pub fn runs<'a>(&self, sweep: &'a Sweep) -> JournalRuns<'a> {
+        JournalRuns {
+            path: self.path.clone(),
+            sweep,
+        }
     }
 
     /// Appends `runs` (the next indices) and flushes them to the file.
@@ -213,5 +191,89 @@ impl Journal {
             path: self.path,
             source,
         })
+    }
+}
+
+/// Reads the journal at `path` of `sweep`, calling `f` with each complete
+/// run in order; returns how many and the length of the complete lines.
+fn read(
+    path: &Path,
+    sweep: &Sweep,
+    f: &mut dyn FnMut(&RunResult),
+) -> Result<(usize, u64), JournalError> {
+    let io = |source| JournalError::Io {
+        path: path.to_owned(),
+        source,
+    };
+    let invalid = |message: String| JournalError::Invalid {
+        path: path.to_owned(),
+        message,
+    };
+    let mut reader = BufReader::new(File::open(path).map_err(io)?);
+    let mut line = String::new();
+    let mut good = 0u64;
+    let mut runs = 0usize;
+    loop {
+        line.clear();
+        let read = reader.read_line(&mut line).map_err(io)?;
+        // Only lines with their `\n` are complete: a batch cut by a kill
+        // leaves a last line without one, which is dropped.
+        if read == 0 || !line.ends_with('\n') {
+            break;
+        }
+        let value: Value = serde_json::from_str(&line).map_err(|e| {
+            invalid(if good == 0 {
+                format!("header: {e}")
+            } else {
+                format!("run {runs}: {e}")
+            })
+        })?;
+        if good == 0 {
+            if value != header(sweep) {
+                return Err(invalid(
+                    "belongs to another sweep (its file, base scenario, runs, seed or overrides differ): \
+                     run it without --resume to start again"
+                        .into(),
+                ));
+            }
+        } else {
+            let run = decode(&value).map_err(|e| invalid(format!("run {runs}: {e}")))?;
+            if run.index != runs {
+                return Err(invalid(format!(
+                    "run {} where run {runs} was expected",
+                    run.index
+                )));
+            }
+            f(&run);
+            runs += 1;
+        }
+        good += read as u64;
+    }
+    if good == 0 {
+        return Err(invalid("empty".into()));
+    }
+    Ok((runs, good))
+}
+
+/// The runs of a journal on disk, read again at each visit: a sweep's
+/// files are written from it in memory that does not grow with its runs.
+pub struct JournalRuns<'a> {
+    path: PathBuf,
+    sweep: &'a Sweep,
+}
+
+impl JournalRuns<'_> {
+    /// Reads back the journal at `path` (written for `sweep`).
+    pub fn open<'a>(path: &Path, sweep: &'a Sweep) -> JournalRuns<'a> {
+        JournalRuns {
+            path: path.to_owned(),
+            sweep,
+        }
+    }
+}
+
+impl RunSource for JournalRuns<'_> {
+    fn for_each(&self, f: &mut dyn FnMut(&RunResult)) -> Result<(), JournalError> {
+        read(&self.path, self.sweep, f).map(|_| ())
     }
 }

@@ -34,10 +34,12 @@ pub mod boundary;
 pub mod journal;
 mod law;
 pub mod output;
+mod quantile;
 mod row;
 pub mod sample;
 pub mod schema;
 mod spec;
+pub mod summary;
 mod validate;
 
 use std::ops::Range;

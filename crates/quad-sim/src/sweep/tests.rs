@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::boundary::Status;
-use super::output::{SweepSummary, runs_csv};
+use super::output::{RunSource, SweepSummary, runs_csv};
 use super::*;
 
 /// A 1.5 s hover at 1 m with a roll disturbance torque from 0.5 s on, and
@@ -466,15 +466,31 @@ fn a_journal_keeps_runs_exactly_drops_a_cut_line_and_knows_its_sweep() {
     text.push_str(&line[..line.len() / 2]);
     std::fs::write(&path, &text).unwrap();
     let (mut j, kept) = Journal::resume(dir.path(), &s).unwrap();
+    assert_eq!(kept, 3);
+    let read_back = |j: &Journal| {
+        let mut runs = Vec::new();
+        j.runs(&s).for_each(&mut |r| runs.push(r.clone())).unwrap();
+        runs
+    };
     assert_eq!(
-        format!("{kept:?}"),
+        format!("{:?}", read_back(&j)),
         format!("{:?}", &whole[..3]),
         "bit for bit"
     );
     j.append(&whole[3..]).unwrap();
     drop(j);
-    let (_, all) = Journal::resume(dir.path(), &s).unwrap();
-    assert_eq!(format!("{all:?}"), format!("{whole:?}"));
+    let (j, all) = Journal::resume(dir.path(), &s).unwrap();
+    assert_eq!(all, 7);
+    assert_eq!(format!("{:?}", read_back(&j)), format!("{whole:?}"));
+    // The files written from the journal are those written from memory.
+    let (runs_csv_path, json_path) = (dir.path().join("runs.csv"), dir.path().join("sweep.json"));
+    let from_disk = SweepSummary::from_source(&s, &j.runs(&s)).unwrap();
+    assert_eq!(from_disk, SweepSummary::new(&s, &whole));
+    super::output::write_set(&runs_csv_path, &json_path, &s, &j.runs(&s), &from_disk).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&runs_csv_path).unwrap(),
+        runs_csv(&s, &whole)
+    );
     // Another seed is another sweep.
     let other = sweep(
         &RANDOM

@@ -1,0 +1,42 @@
+//! SIGINT and SIGTERM (ctrlc's handler thread, not a signal context).
+//!
+//! `quad run` and `quad init` stop at once: the temporary files and the
+//! staging folder being written are removed (a long run's reach hundreds of
+//! megabytes), the output folder keeps its previous files, exit 130. A
+//! sweep stops between batches at the first signal (its runs kept for
+//! `--resume`), and at the second like `quad run`.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Exit code of a command stopped by a signal (128 + SIGINT).
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// Removes what this process was writing, says so, exits 130.
+fn stop_now() -> ! {
+    let removed = quad_sim::output::remove_temporaries();
+    eprintln!(
+        "quad: interrupted{}; the output folder keeps its previous files",
+        if removed > 0 {
+            " (its unfinished files removed)"
+        } else {
+            ""
+        }
+    );
+    std::process::exit(EXIT_INTERRUPTED)
+}
+
+/// The first signal ends the process (see the module's doc).
+pub fn stop_at_once() {
+    // NOTE: installed once per process; `quad` runs one command.
+    let _ = ctrlc::set_handler(|| stop_now());
+}
+
+/// The first signal sets `flag` (the caller stops at its next check), the
+/// second ends the process as [`stop_at_once`] does.
+pub fn stop_gently(flag: &'static AtomicBool) {
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            stop_now();
+        }
+    });
+}
