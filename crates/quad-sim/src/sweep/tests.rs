@@ -505,3 +505,28 @@ fn a_journal_keeps_runs_exactly_drops_a_cut_line_and_knows_its_sweep() {
         "{err}"
     );
 }
+
+#[test]
+fn sixty_four_grid_parameters_of_two_values_are_refused_not_wrapped_to_no_runs() {
+    // Issue "Reliability", item 1: 2^64 grid points wrapped the run count
+    // to 0, and the sweep wrote nothing with exit 0.
+    let keys = [
+        "vehicle.mass",
+        "wind.mean[0]",
+        "wind.mean[1]",
+        "wind.mean[2]",
+    ];
+    let mut text = String::from("[sweep]\nname = \"g\"\nscenario = \"hover.toml\"\n");
+    for i in 0..64 {
+        text.push_str(&format!(
+            "[[sweep.parameter]]\nkey = \"{}\"\ndistribution = \"grid\"\nvalues = [0.6, 0.7]\n",
+            keys[i % keys.len()]
+        ));
+    }
+    let err = sweep(&text).err().expect("refused");
+    let message = err.to_string();
+    assert!(
+        message.contains("more grid points than a count can hold"),
+        "{message}"
+    );
+}
