@@ -89,14 +89,18 @@ pub const CORE: [Channel; CORE_COUNT] = [
     ch(
         "status",
         "1",
-        "controller status flags (bit set of quad_control::Status::bits)",
+        "controller status bits (docs/outputs.md): 1 thrust saturated, 2 rotor saturated, 4 roll/pitch reduced, 8 yaw reduced, ...",
     ),
     ch(
         "phase",
         "1",
-        "guidance phase (index of quad_guidance::Phase, in declaration order)",
+        "guidance phase: 0 idle, 1 taking off, 2 hovering, 3 tracking, 4 step, 5 landing, 6 landed, 7 done",
     ),
-    ch("segment", "1", "index of the active mission segment"),
+    ch(
+        "segment",
+        "1",
+        "index (from 0) of the active [[mission]] entry of the scenario; -1 before the first",
+    ),
 ];
 
 /// Number of quad-sim's own channels.

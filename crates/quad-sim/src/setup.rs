@@ -68,6 +68,10 @@ pub struct Setup {
     pub controller: ControllerConfig,
     /// What guidance flies.
     pub mission: RunMission,
+    /// For each segment of `mission`, the index (from 0) of the scenario's
+    /// `[[mission]]` entry it comes from: a `waypoints` entry is one
+    /// guidance segment per point. The `segment` channel logs this index.
+    pub mission_entries: Vec<usize>,
     /// Wind.
     pub wind: WindConfig,
     /// Sensor noise and bias.

@@ -353,7 +353,10 @@ impl Simulation {
         row[ch::ROLL_MEAS..=ch::YAW_MEAS].copy_from_slice(m.attitude.as_slice());
         row[ch::STATUS] = f64::from(c.status.bits());
         row[ch::PHASE] = self.phase as u8 as f64;
-        row[ch::SEGMENT] = self.segment.map_or(-1.0, |s| s as f64);
+        row[ch::SEGMENT] = self
+            .segment
+            .and_then(|s| self.setup.mission_entries.get(s))
+            .map_or(-1.0, |&e| e as f64);
         let width = self.layout.width();
         let telemetry = self.controller.telemetry();
         let n = telemetry.len().min(width - ch::CORE_COUNT);

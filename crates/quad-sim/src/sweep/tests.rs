@@ -523,7 +523,9 @@ fn sixty_four_grid_parameters_of_two_values_are_refused_not_wrapped_to_no_runs()
             keys[i % keys.len()]
         ));
     }
-    let err = sweep(&text).err().expect("refused");
+    let Err(err) = sweep(&text) else {
+        panic!("2^64 grid points accepted");
+    };
     let message = err.to_string();
     assert!(
         message.contains("more grid points than a count can hold"),

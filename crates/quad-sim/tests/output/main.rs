@@ -4,6 +4,8 @@
 //! The MCAP file is also left at `$CARGO_TARGET_TMPDIR/quadsim-output.mcap`
 //! for `scripts/check_mcap.py` (the Python schema check).
 
+mod reference;
+
 use std::fs;
 use std::path::Path;
 

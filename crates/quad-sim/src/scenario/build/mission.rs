@@ -16,11 +16,17 @@ use crate::scenario::schema::{
 use crate::setup::{MISSION_CAPACITY, RunMission};
 
 /// The mission, segment by segment (a waypoints segment is one guidance
-/// segment per point).
-pub(super) fn mission(cx: &Context, segments: &[SegmentSpec]) -> Result<RunMission, ScenarioError> {
+/// segment per point), and for each guidance segment the index of the
+/// `[[mission]]` entry it comes from.
+pub(super) fn mission(
+    cx: &Context,
+    segments: &[SegmentSpec],
+) -> Result<(RunMission, Vec<usize>), ScenarioError> {
     let mut mission = RunMission::new();
+    let mut entries = Vec::new();
     for (i, spec) in segments.iter().enumerate() {
-        let push = |mission: &mut RunMission, segment: Segment<f64>| {
+        let mut push = |mission: &mut RunMission, segment: Segment<f64>| {
+            entries.push(i);
             mission.push(segment).map_err(|e| mission_error(cx, i, e))
         };
         match spec {
@@ -62,7 +68,7 @@ pub(super) fn mission(cx: &Context, segments: &[SegmentSpec]) -> Result<RunMissi
             )?,
         }
     }
-    Ok(mission)
+    Ok((mission, entries))
 }
 
 fn takeoff(s: &TakeoffSpec) -> TakeOff<f64> {
@@ -393,5 +399,29 @@ mod tests {
             "mission[0]",
             "the mission is full",
         );
+    }
+
+    #[test]
+    fn the_segment_channel_counts_mission_entries_not_waypoint_legs() {
+        // Issue "The first hour": 4 entries were logged as segments 0-6,
+        // one per waypoint, though `segment` is documented as the entry.
+        let text = "name = \"m\"\n[sim]\nduration = 40.0\n\
+                    [[mission]]\ntype = \"takeoff\"\naltitude = 1.0\n\
+                    [[mission]]\ntype = \"waypoints\"\npoints = [[1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]]\n\
+                    [[mission]]\ntype = \"hover\"\nduration = 1.0\n\
+                    [[mission]]\ntype = \"land\"\n";
+        let setup = crate::scenario::parse(text, "m.toml", &[])
+            .unwrap()
+            .plan("m.toml")
+            .unwrap()
+            .setup;
+        assert_eq!(setup.mission.len(), 6, "take-off, three legs, hover, land");
+        assert_eq!(setup.mission_entries, [0, 1, 1, 1, 2, 3]);
+        let mut simulation = crate::Simulation::new(setup).unwrap();
+        let mut log = crate::Log::with_capacity(simulation.layout(), simulation.max_rows());
+        simulation.run(&mut log, |_| {});
+        let mut order: Vec<f64> = log.column(crate::channels::SEGMENT).collect();
+        order.dedup();
+        assert_eq!(order, [0.0, 1.0, 2.0, 3.0], "each entry once, in order");
     }
 }

@@ -103,7 +103,7 @@ impl Scenario {
         let plant = vehicle::vehicle(cx, &self.vehicle)?;
         let controller = self.controller.config(cx, &plant)?;
         let initial = initial::initial_state(cx, &self.initial, &plant)?;
-        let mission = mission::mission(cx, &self.mission)?;
+        let (mission, mission_entries) = mission::mission(cx, &self.mission)?;
         let wind = environment::wind(cx, &self.wind)?;
         let sensors = environment::sensors(cx, &self.noise)?;
         let estimator = estimator::estimator(cx, &self.estimator)?;
@@ -119,6 +119,7 @@ impl Scenario {
             initial,
             controller,
             mission,
+            mission_entries,
             wind,
             sensors,
             estimator,
