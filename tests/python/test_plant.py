@@ -131,16 +131,20 @@ def test_smc_outer_inner_and_attitude_reference():
     assert off["status"]["motors_off"]
 
 
-def test_hover_env_has_the_gymnasium_interface():
+def test_hover_env_is_a_gymnasium_env():
+    gymnasium = pytest.importorskip("gymnasium")
     from quadsim.gym import HoverEnv
 
-    env = HoverEnv(max_steps=50)
+    env = HoverEnv(max_episode_steps=50, init_position=0.0, init_velocity=0.0, init_tilt=0.0,
+                   init_yaw=0.0, init_body_rate=0.0)
+    assert isinstance(env, gymnasium.Env)
     obs, info = env.reset(seed=1)
-    assert obs.shape == (12,)
+    assert obs.shape == (22,) and obs in env.observation_space
     total = 0.0
     for _ in range(50):
         obs, reward, terminated, truncated, info = env.step(env.hover_action)
         total += reward
         assert not terminated
     assert truncated
-    assert -1.0 < total <= 0.0
+    # Alive bonus 1 per step, costs near zero at the target.
+    assert 49.0 < total <= 50.0

@@ -2,6 +2,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod attitude;
+pub mod body_rate;
 pub mod config;
 pub mod control_math;
 pub mod controller;
@@ -12,5 +13,6 @@ pub mod position;
 pub mod rate;
 
 pub use attitude::AttitudeGains;
+pub use body_rate::BodyRateController;
 pub use config::{Config, ConfigError, Gains, Pid};
 pub use controller::{Controller, TELEMETRY};

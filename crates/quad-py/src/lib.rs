@@ -9,6 +9,7 @@
 
 mod controller;
 mod convert;
+mod env;
 mod errors;
 mod interrupt;
 mod plant;
@@ -33,6 +34,8 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Controller>()?;
     m.add_class::<controller::Pid>()?;
     m.add_class::<controller::Se3>()?;
+    m.add_class::<env::NativeEnv>()?;
+    m.add_class::<env::NativeVecEnv>()?;
     m.add_class::<sweep::Sweep>()?;
     m.add_class::<sweep_result::SweepResult>()?;
     m.add_function(wrap_pyfunction!(result::run, m)?)?;

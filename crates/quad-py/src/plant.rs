@@ -42,7 +42,7 @@ fn vec3(value: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Vector3<f64>> 
     }
 }
 
-fn params_dict<'py>(py: Python<'py>, p: &Params) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn params_dict<'py>(py: Python<'py>, p: &Params) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("mass", p.mass)?;
     d.set_item("gravity", p.gravity)?;

@@ -10,6 +10,7 @@
 pub mod channels;
 pub mod controller;
 pub mod disturbance;
+pub mod env;
 pub mod evaluation;
 pub mod flight;
 pub mod log;

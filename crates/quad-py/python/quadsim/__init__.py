@@ -17,6 +17,11 @@ returns a ``SweepResult`` (runs.csv's columns as numpy arrays, sweep.json as
 Step-wise use: ``quadsim.Plant`` and the controllers ``quadsim.Smc``,
 ``quadsim.Pid`` and ``quadsim.Se3`` (``quadsim.Controller(kind)`` for any); a Gymnasium-style
 environment: ``quadsim.gym.HoverEnv``; plots: ``quadsim.plot`` (matplotlib).
+
+Reinforcement learning (docs/rl.md): with gymnasium installed, ``import
+quadsim`` registers ``quadsim/Hover-v0``, ``quadsim/Track-v0`` and
+``quadsim/Recover-v0``; ``gymnasium.make_vec(id, num_envs=N)`` gives the Rust
+vector env ``quadsim.gym.QuadVectorEnv``.
 """
 
 from ._quadsim import (
@@ -40,6 +45,15 @@ from ._quadsim import (
     run,
 )
 from ._sweep import sweep
+
+try:  # gymnasium is optional: the environments register when it is installed
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:
+    pass
+else:
+    from ._registry import register as _register_envs
+
+    _register_envs()
 
 __all__ = [
     "CHANNELS",

@@ -11,6 +11,8 @@ __version__: str
 __all__ = [
     "CHANNELS",
     "Controller",
+    "NativeEnv",
+    "NativeVecEnv",
     "OutputError",
     "Pid",
     "Plant",
@@ -198,6 +200,59 @@ class Plant:
     @property
     def params(self) -> Dict[str, Any]: ...
     def measure(self) -> _F64: ...
+
+_F32 = npt.NDArray[np.float32]
+
+@final
+class NativeEnv:
+    def __new__(
+        cls,
+        task: str = "hover",
+        action_mode: str = "rotor",
+        kwargs: Optional[Mapping[str, Any]] = None,
+        seed: int = 0,
+    ) -> NativeEnv: ...
+    def reset(self, seed: Optional[int] = None) -> _F32: ...
+    def step(self, action: Any) -> Tuple[_F32, float, bool, bool, Dict[str, Any]]: ...
+    @property
+    def hover_action(self) -> _F32: ...
+    @property
+    def observation_bounds(self) -> Tuple[_F32, _F32]: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    def pose(self) -> Tuple[_F64, _F64, _F64]: ...
+    @property
+    def params(self) -> Dict[str, Any]: ...
+    @property
+    def wind(self) -> _F64: ...
+
+@final
+class NativeVecEnv:
+    def __new__(
+        cls,
+        num_envs: int,
+        task: str = "hover",
+        action_mode: str = "rotor",
+        kwargs: Optional[Mapping[str, Any]] = None,
+        seed: int = 0,
+    ) -> NativeVecEnv: ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def observation_bounds(self) -> Tuple[_F32, _F32]: ...
+    @property
+    def dt(self) -> float: ...
+    def reset(self, obs: _F32, seed: Optional[int] = None) -> None: ...
+    def step(
+        self,
+        actions: _F32,
+        obs: _F32,
+        rewards: _F64,
+        terminated: npt.NDArray[np.bool_],
+        truncated: npt.NDArray[np.bool_],
+    ) -> None: ...
 
 _Reference = Union[Mapping[str, Any], Sequence[float], str, None]
 

@@ -1,68 +1,256 @@
-"""A Gymnasium-style hover task on quadsim's plant (no gymnasium needed).
+"""Gymnasium environments on quadsim's Rust environments (``quad_sim::env``).
 
-``HoverEnv`` has the Gymnasium interface (``reset(seed=None) -> (obs, info)``,
-``step(action) -> (obs, reward, terminated, truncated, info)``): the action is
-the four rotor speed commands (rad/s), held for ``dt``; the observation is the
-measured state ``x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r``. The reward
-is minus the distance to the target (m) minus a small tilt penalty.
+``QuadEnv`` is a :class:`gymnasium.Env`, ``QuadVectorEnv`` a
+:class:`gymnasium.vector.VectorEnv` that steps every sub-environment in one
+call to Rust (the GIL released, on every core). ``import quadsim`` registers
+``quadsim/Hover-v0``, ``quadsim/Track-v0`` and ``quadsim/Recover-v0`` (when
+gymnasium is installed), each with this module's vector env as its
+``vector_entry_point``::
+
+    import gymnasium as gym
+    import quadsim
+    env = gym.make("quadsim/Hover-v0", action_mode="attitude")
+    envs = gym.make_vec("quadsim/Hover-v0", num_envs=4096)
+
+Every keyword argument (action modes, observation layout, reward weights,
+randomization laws) is documented in docs/rl.md. The dynamics, the low-level
+loops, the reward, the termination and the autoreset are Rust's; this
+module declares the spaces and draws frames.
 """
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
+import gymnasium
 import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
 
-from ._quadsim import Plant
+from ._quadsim import NativeEnv, NativeVecEnv
+from ._registry import ENV_IDS, register
+
+__all__ = ["ENV_IDS", "HoverEnv", "QuadEnv", "QuadVectorEnv", "RecoverEnv", "TrackEnv", "make_vec", "register"]
+
+TASKS = ("hover", "track", "recover")
+ACTION_MODES = ("rotor", "rates", "attitude")
 
 
-class HoverEnv:
-    """Hold the vehicle at ``target`` from a hover start at ``start``."""
+_SEED_LIMIT = 2**63
+
+
+def _spaces(native: Union[NativeEnv, NativeVecEnv]) -> Tuple[spaces.Box, spaces.Box]:
+    low, high = native.observation_bounds
+    observation = spaces.Box(low=low, high=high, dtype=np.float32)
+    action = spaces.Box(low=-1.0, high=1.0, shape=(4,), dtype=np.float32)
+    return observation, action
+
+
+class QuadEnv(gymnasium.Env):
+    """One quadrotor environment: ``task`` is ``"hover"``, ``"track"`` or
+    ``"recover"``, ``action_mode`` ``"rotor"``, ``"rates"`` or
+    ``"attitude"``; the other keyword arguments are those of docs/rl.md
+    (``dt``, ``max_episode_steps``, ``reward={...}``, ``randomize={...}``,
+    ``vehicle={...}``, ``noise={...}``, ...)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(
         self,
-        target: Sequence[float] = (0.0, 0.0, 2.0),
-        start: Sequence[float] = (0.0, 0.0, 2.0),
-        dt: float = 0.005,
-        max_steps: int = 2000,
-        vehicle: Optional[Dict[str, Any]] = None,
-        noise: Optional[Dict[str, Any]] = None,
+        task: str = "hover",
+        action_mode: str = "rotor",
+        render_mode: Optional[str] = None,
+        **kwargs: Any,
     ) -> None:
-        self.target = np.asarray(target, dtype=float)
-        self.start = [float(v) for v in start]
-        self.dt = dt
-        self.max_steps = max_steps
-        self.vehicle = vehicle
-        self.noise = noise
-        self._plant = self._make(0)
-        self._steps = 0
-        p = self._plant.params
-        self.action_low = np.full(4, p["rotor_speed_min"])
-        self.action_high = np.full(4, p["rotor_speed_max"])
-        self.hover_action = np.full(4, np.sqrt(p["mass"] * p["gravity"] / (4 * p["thrust_coefficient"])))
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode = {render_mode!r}: allowed: None, 'rgb_array'")
+        self.task = task
+        self.action_mode = action_mode
+        self.render_mode = render_mode
+        self._native = NativeEnv(task, action_mode, kwargs, 0)
+        self.observation_space, self.action_space = _spaces(self._native)
+        self._seeded = False
+        self._figure: Any = None
 
-    def _make(self, seed: int) -> Plant:
-        state = {"position": self.start, "rotors": "hover"}
-        return Plant(params=self.vehicle, state=state, noise=self.noise, seed=seed)
+    @property
+    def hover_action(self) -> np.ndarray:
+        """The action that hovers the nominal vehicle, level (float32, 4)."""
+        return self._native.hover_action
 
-    def reset(self, seed: Optional[int] = None) -> Tuple[np.ndarray, Dict[str, Any]]:
-        """Back to the start; a ``seed`` reseeds the sensor noise."""
+    @property
+    def dt(self) -> float:
+        """The env step, s."""
+        return self._native.dt
+
+    @property
+    def native(self) -> NativeEnv:
+        """The Rust environment (pose, params, wind of this episode)."""
+        return self._native
+
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        """A new episode. A ``seed`` restarts the environment's stream (the
+        same seed gives the same episodes); ``None`` continues it. The
+        first reset without a seed draws one from ``np_random``."""
+        super().reset(seed=seed)
+        if seed is None and not self._seeded:
+            seed = int(self.np_random.integers(_SEED_LIMIT))
         if seed is not None:
-            self._plant = self._make(seed)
-        else:
-            self._plant.reset()
-        self._steps = 0
-        return self._plant.measure(), {"state": self._plant.state}
+            self._seeded = True
+        return self._native.reset(seed), {}
 
-    def step(self, action: Sequence[float]) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
-        """Applies the rotor speed commands ``action`` (rad/s) for ``dt``."""
-        command = np.clip(np.asarray(action, dtype=float), self.action_low, self.action_high)
-        self._plant.step(command, self.dt)
-        self._steps += 1
-        state = self._plant.state
-        distance = float(np.linalg.norm(state[:3] - self.target))
-        tilt = float(np.arccos(np.clip(np.cos(state[6]) * np.cos(state[7]), -1.0, 1.0)))
-        reward = -distance - 0.1 * tilt
-        terminated = bool(distance > 10.0 or tilt > np.radians(80) or self._plant.on_ground)
-        truncated = self._steps >= self.max_steps
-        return self._plant.measure(), reward, terminated, truncated, {"state": state, "distance": distance}
+    def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
+        """Holds ``action`` (4 values in [-1, 1], float32) for ``dt`` s."""
+        return self._native.step(action)
+
+    def render(self) -> Optional[np.ndarray]:
+        """An RGB frame (H, W, 3) of the vehicle and its target: top view
+        (x, y) and side view (x, z)."""
+        if self.render_mode != "rgb_array":
+            return None
+        return _frame(self)
+
+    def close(self) -> None:
+        if self._figure is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._figure[0])
+            self._figure = None
+
+
+def _frame(env: QuadEnv) -> np.ndarray:
+    from matplotlib.figure import Figure
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if env._figure is None:
+        fig = Figure(figsize=(6.4, 3.2), dpi=80)
+        FigureCanvasAgg(fig)
+        env._figure = (fig, fig.subplots(1, 2))
+    fig, (top, side) = env._figure
+    position, rotation, target = env._native.pose()
+    arm = 0.23
+    # Rotor positions in the body frame (ARCHITECTURE.md): 1 rear, 2 right,
+    # 3 front, 4 left.
+    rotors = np.array([[-arm, 0, 0], [0, -arm, 0], [arm, 0, 0], [0, arm, 0]]) @ rotation.T + position
+    for ax, (i, j), name in ((top, (0, 1), "top (x, y)"), (side, (0, 2), "side (x, z)")):
+        ax.clear()
+        ax.set_title(name, fontsize=9)
+        for a, b, colour in ((0, 2, "tab:blue"), (1, 3, "tab:gray")):
+            ax.plot([rotors[a, i], rotors[b, i]], [rotors[a, j], rotors[b, j]], color=colour, lw=2)
+        ax.plot(rotors[2, i], rotors[2, j], "o", color="tab:red", ms=4)  # the front rotor
+        ax.plot(target[i], target[j], "x", color="tab:green", ms=8, mew=2)
+        centre = (position[i] + target[i]) / 2, (position[j] + target[j]) / 2
+        half = max(1.0, abs(position[i] - target[i]), abs(position[j] - target[j])) + 0.5
+        ax.set_xlim(centre[0] - half, centre[0] + half)
+        ax.set_ylim(centre[1] - half, centre[1] + half)
+        ax.set_aspect("equal")
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy()
+
+
+class HoverEnv(QuadEnv):
+    """The hover task (``quadsim/Hover-v0``)."""
+
+    def __init__(self, action_mode: str = "rotor", render_mode: Optional[str] = None, **kwargs: Any) -> None:
+        super().__init__("hover", action_mode, render_mode, **kwargs)
+
+
+class TrackEnv(QuadEnv):
+    """The trajectory-tracking task (``quadsim/Track-v0``)."""
+
+    def __init__(self, action_mode: str = "rotor", render_mode: Optional[str] = None, **kwargs: Any) -> None:
+        super().__init__("track", action_mode, render_mode, **kwargs)
+
+
+class RecoverEnv(QuadEnv):
+    """The recovery task (``quadsim/Recover-v0``)."""
+
+    def __init__(self, action_mode: str = "rotor", render_mode: Optional[str] = None, **kwargs: Any) -> None:
+        super().__init__("recover", action_mode, render_mode, **kwargs)
+
+
+class QuadVectorEnv(VectorEnv):
+    """``num_envs`` environments of one task stepped in one call to Rust,
+    with Gymnasium's ``AutoresetMode.NEXT_STEP``: sub-environment ``i`` is
+    the :class:`QuadEnv` seeded with ``seed + i``. With ``copy=True`` (the
+    default, as ``SyncVectorEnv``) the returned arrays are copies; with
+    ``copy=False`` they are the preallocated buffers, overwritten by the
+    next call."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        task: str = "hover",
+        action_mode: str = "rotor",
+        copy: bool = True,
+        render_mode: Optional[str] = None,
+        **kwargs: Any,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError("the vector env does not render; make single envs with render_mode='rgb_array'")
+        self.num_envs = int(num_envs)
+        self.task = task
+        self.action_mode = action_mode
+        self.copy = copy
+        self.render_mode = None
+        self._native = NativeVecEnv(self.num_envs, task, action_mode, kwargs, 0)
+        self.single_observation_space, self.single_action_space = _spaces(self._native)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        n = self.num_envs
+        self._obs = np.zeros((n, self.single_observation_space.shape[0]), dtype=np.float32)
+        self._rewards = np.zeros(n, dtype=np.float64)
+        self._terminated = np.zeros(n, dtype=np.bool_)
+        self._truncated = np.zeros(n, dtype=np.bool_)
+        self._seeded = False
+
+    @property
+    def dt(self) -> float:
+        """The env step, s."""
+        return self._native.dt
+
+    def reset(
+        self,
+        *,
+        seed: Optional[Union[int, Sequence[int]]] = None,
+        options: Optional[Dict[str, Any]] = None,
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        """Resets every sub-environment; an int ``seed`` seeds
+        sub-environment ``i`` with ``seed + i``."""
+        if seed is not None and not isinstance(seed, (int, np.integer)):
+            raise ValueError(
+                "seed: the quadsim vector env takes one int (sub-environment i gets seed + i) or None"
+            )
+        super().reset(seed=seed)
+        if seed is None and not self._seeded:
+            seed = int(self.np_random.integers(_SEED_LIMIT))
+        if seed is not None:
+            self._seeded = True
+        self._native.reset(self._obs, None if seed is None else int(seed))
+        return (self._obs.copy() if self.copy else self._obs), {}
+
+    def step(self, actions: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
+        """One step of every sub-environment (actions (num_envs, 4) in
+        [-1, 1], float32)."""
+        a = np.ascontiguousarray(actions, dtype=np.float32)
+        if a.shape != (self.num_envs, 4):
+            raise ValueError(f"actions: expected shape ({self.num_envs}, 4), got {a.shape}")
+        self._native.step(a, self._obs, self._rewards, self._terminated, self._truncated)
+        if self.copy:
+            return (
+                self._obs.copy(),
+                self._rewards.copy(),
+                self._terminated.copy(),
+                self._truncated.copy(),
+                {},
+            )
+        return self._obs, self._rewards, self._terminated, self._truncated, {}
+
+
+def make_vec(num_envs: int = 1, task: str = "hover", **kwargs: Any) -> QuadVectorEnv:
+    """The vector entry point of the registered ids."""
+    return QuadVectorEnv(num_envs=num_envs, task=task, **kwargs)

@@ -45,7 +45,7 @@ impl Law {
     }
 
     /// A draw from `stream` (not for grids, whose values are enumerated).
-    pub(super) fn draw(&self, stream: &mut sample::Stream) -> f64 {
+    pub(crate) fn draw(&self, stream: &mut sample::Stream) -> f64 {
         match *self {
             Law::Uniform { low, high } => (low + stream.unit() * (high - low)).clamp(low, high),
             Law::Normal { mean, std } => mean + std * stream.normal(),

@@ -1,0 +1,463 @@
+//! `quadsim._quadsim.NativeEnv` and `NativeVecEnv`: quad-sim's
+//! reinforcement-learning environments (`quad_sim::env`), converted. The
+//! Gymnasium classes of `quadsim.gym` wrap these.
+
+use std::sync::Arc;
+
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArray2,
+};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use quad_sim::env::{
+    ActionMode, Env, EnvConfig, EnvError, OBS_DIM, Randomization, Task, Trajectory, VecEnv,
+    observation_bounds,
+};
+use quad_sim::sweep::Law;
+
+use crate::convert;
+use crate::errors;
+
+/// The keyword arguments an environment takes besides `task` and
+/// `action_mode` (docs/rl.md documents each).
+const KEYS: &[&str] = &[
+    "dt",
+    "substeps",
+    "max_episode_steps",
+    "target",
+    "init_position",
+    "init_velocity",
+    "init_tilt",
+    "init_yaw",
+    "init_body_rate",
+    "max_distance",
+    "max_body_rate",
+    "max_tilt",
+    "trajectory",
+    "trajectory_radius",
+    "trajectory_period",
+    "reward",
+    "vehicle",
+    "noise",
+    "randomize",
+];
+
+const REWARD_KEYS: &[&str] = &[
+    "alive",
+    "position",
+    "velocity",
+    "tilt",
+    "body_rate",
+    "action_change",
+    "crash",
+];
+
+const RANDOMIZE_KEYS: &[&str] = &[
+    "mass",
+    "inertia",
+    "thrust_coefficient",
+    "torque_coefficient",
+    "drag_coefficient",
+    "motor_time_constant",
+    "wind_speed",
+    "sensor_noise",
+];
+
+fn env_error(e: &EnvError) -> PyErr {
+    errors::scenario(e.to_string())
+}
+
+fn float(v: &Bound<'_, PyAny>, key: &str) -> PyResult<f64> {
+    v.extract::<f64>()
+        .map_err(|_| errors::scenario(format!("{key} = {v}: expected a number")))
+}
+
+fn count(v: &Bound<'_, PyAny>, key: &str) -> PyResult<usize> {
+    v.extract::<usize>()
+        .map_err(|_| errors::scenario(format!("{key} = {v}: expected a non-negative integer")))
+}
+
+fn unknown(key: &str, allowed: &[&str]) -> PyErr {
+    errors::scenario(format!(
+        "unknown keyword argument `{key}`; allowed: {}",
+        allowed.join(", ")
+    ))
+}
+
+/// `("uniform", low, high)`, `("normal", mean, std)` or
+/// `("log_uniform", low, high)`.
+fn law(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Law> {
+    let (kind, a, b): (String, f64, f64) = v.extract().map_err(|_| {
+        errors::scenario(format!(
+            "{key} = {v}: expected a law (\"uniform\", low, high), (\"normal\", mean, std) \
+             or (\"log_uniform\", low, high)"
+        ))
+    })?;
+    Ok(match kind.as_str() {
+        "uniform" => Law::Uniform { low: a, high: b },
+        "normal" => Law::Normal { mean: a, std: b },
+        "log_uniform" => Law::LogUniform { low: a, high: b },
+        _ => {
+            return Err(errors::scenario(format!(
+                "{key}: unknown law \"{kind}\"; allowed: uniform, normal, log_uniform"
+            )));
+        }
+    })
+}
+
+fn dict<'a, 'py>(v: &'a Bound<'py, PyAny>, key: &str) -> PyResult<&'a Bound<'py, PyDict>> {
+    v.cast::<PyDict>()
+        .map_err(|_| errors::scenario(format!("{key}: expected a dict")))
+}
+
+/// The configuration of `task` and `action_mode` with the keyword
+/// arguments of `kwargs` applied.
+pub(crate) fn config(
+    task: &str,
+    action_mode: &str,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<EnvConfig> {
+    let task = Task::from_name(task).ok_or_else(|| {
+        errors::scenario(format!(
+            "task = {task:?}: unknown task; allowed: hover, track, recover"
+        ))
+    })?;
+    let mode = ActionMode::from_name(action_mode).ok_or_else(|| {
+        errors::scenario(format!(
+            "action_mode = {action_mode:?}: unknown mode; allowed: rotor, rates, attitude"
+        ))
+    })?;
+    let mut c = EnvConfig::new(task, mode);
+    let Some(kwargs) = kwargs else {
+        return Ok(c);
+    };
+    let (mut vehicle, mut noise) = (None, None);
+    let (mut radius, mut period, mut shape) = (None, None, "circle".to_string());
+    for (k, v) in kwargs.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        let key = key.as_str();
+        match key {
+            "dt" => c.dt = float(&v, key)?,
+            "substeps" => c.substeps = count(&v, key)?,
+            "max_episode_steps" => c.max_episode_steps = count(&v, key)?,
+            "target" => c.target = convert::floats::<3>(&v, key)?,
+            "init_position" => c.spread.position = float(&v, key)?,
+            "init_velocity" => c.spread.velocity = float(&v, key)?,
+            "init_tilt" => c.spread.tilt = float(&v, key)?,
+            "init_yaw" => c.spread.yaw = float(&v, key)?,
+            "init_body_rate" => c.spread.body_rate = float(&v, key)?,
+            "max_distance" => c.max_distance = float(&v, key)?,
+            "max_body_rate" => c.max_body_rate = float(&v, key)?,
+            "max_tilt" => c.max_tilt = float(&v, key)?,
+            "trajectory" => {
+                shape = v.extract().map_err(|_| {
+                    errors::scenario(format!(
+                        "trajectory = {v}: expected \"circle\" or \"lemniscate\""
+                    ))
+                })?
+            }
+            "trajectory_radius" => radius = Some(float(&v, key)?),
+            "trajectory_period" => period = Some(float(&v, key)?),
+            "reward" => {
+                for (wk, wv) in dict(&v, key)?.iter() {
+                    let name: String = wk.extract()?;
+                    let full = format!("reward.{name}");
+                    let x = float(&wv, &full)?;
+                    let w = &mut c.reward;
+                    match name.as_str() {
+                        "alive" => w.alive = x,
+                        "position" => w.position = x,
+                        "velocity" => w.velocity = x,
+                        "tilt" => w.tilt = x,
+                        "body_rate" => w.body_rate = x,
+                        "action_change" => w.action_change = x,
+                        "crash" => w.crash = x,
+                        _ => return Err(unknown(&full, REWARD_KEYS)),
+                    }
+                }
+            }
+            "vehicle" => vehicle = Some(v.clone()),
+            "noise" => noise = Some(v.clone()),
+            "randomize" => c.randomization = randomization(dict(&v, key)?)?,
+            _ => return Err(unknown(key, KEYS)),
+        }
+    }
+    let (radius, period) = (radius.unwrap_or(1.0), period.unwrap_or(8.0));
+    c.trajectory = match shape.as_str() {
+        "circle" => Trajectory::Circle { radius, period },
+        "lemniscate" => Trajectory::Lemniscate { radius, period },
+        other => {
+            return Err(errors::scenario(format!(
+                "trajectory = {other:?}: unknown trajectory; allowed: circle, lemniscate"
+            )));
+        }
+    };
+    if vehicle.is_some() || noise.is_some() {
+        // The scenario's `[vehicle]` and `[noise]` tables, validated as a
+        // scenario's (errors name `vehicle.mass`, `noise.position.sigma`).
+        let plan = convert::partial_plan(
+            "<env>",
+            &[("vehicle", vehicle.as_ref()), ("noise", noise.as_ref())],
+        )?;
+        c.vehicle = plan.setup.plant;
+        c.noise = plan.setup.sensors;
+    }
+    c.validate().map_err(|e| env_error(&e))?;
+    Ok(c)
+}
+
+fn randomization(d: &Bound<'_, PyDict>) -> PyResult<Randomization> {
+    let mut r = Randomization::default();
+    for (k, v) in d.iter() {
+        let name: String = k.extract()?;
+        let full = format!("randomize.{name}");
+        let l = Some(law(&v, &full)?);
+        match name.as_str() {
+            "mass" => r.mass = l,
+            "inertia" => r.inertia = l,
+            "thrust_coefficient" => r.thrust_coefficient = l,
+            "torque_coefficient" => r.torque_coefficient = l,
+            "drag_coefficient" => r.drag_coefficient = l,
+            "motor_time_constant" => r.motor_time_constant = l,
+            "wind_speed" => r.wind_speed = l,
+            "sensor_noise" => r.sensor_noise = l,
+            _ => return Err(unknown(&full, RANDOMIZE_KEYS)),
+        }
+    }
+    Ok(r)
+}
+
+/// An action argument: 4 numbers, taken as float32 (the action space's
+/// dtype), so that a single env and a vector env see the same values.
+fn action(value: &Bound<'_, PyAny>) -> PyResult<[f64; 4]> {
+    if let Ok(a) = value.cast::<PyArray1<f32>>() {
+        let a = a.readonly();
+        if let Ok(s) = a.as_slice() {
+            if s.len() == 4 {
+                return Ok([s[0] as f64, s[1] as f64, s[2] as f64, s[3] as f64]);
+            }
+        }
+    }
+    let a = convert::floats::<4>(value, "action")?;
+    Ok(a.map(|x| x as f32 as f64))
+}
+
+fn bounds<'py>(
+    py: Python<'py>,
+    c: &EnvConfig,
+) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+    let (low, high) = observation_bounds(c.max_distance);
+    (
+        PyArray1::from_slice(py, &low),
+        PyArray1::from_slice(py, &high),
+    )
+}
+
+/// One environment of quad-sim (`quadsim.gym.QuadEnv` wraps it):
+/// `NativeEnv(task, action_mode, kwargs, seed)`.
+#[pyclass(module = "quadsim")]
+pub struct NativeEnv {
+    env: Env,
+    obs: [f32; OBS_DIM],
+}
+
+#[pymethods]
+impl NativeEnv {
+    #[new]
+    #[pyo3(signature = (task = "hover", action_mode = "rotor", kwargs = None, seed = 0))]
+    fn new(
+        task: &str,
+        action_mode: &str,
+        kwargs: Option<&Bound<'_, PyDict>>,
+        seed: u64,
+    ) -> PyResult<Self> {
+        let c = config(task, action_mode, kwargs)?;
+        let env = Env::new(Arc::new(c), seed).map_err(|e| env_error(&e))?;
+        Ok(Self {
+            env,
+            obs: [0.0; OBS_DIM],
+        })
+    }
+
+    /// A new episode; `seed` restarts the env's stream (None continues
+    /// it). Returns the first observation (float32, 22).
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyArray1<f32>> {
+        self.env.reset(seed, &mut self.obs);
+        PyArray1::from_slice(py, &self.obs)
+    }
+
+    /// One step: `(obs, reward, terminated, truncated, info)`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let a = self::action(action)?;
+        let s = self.env.step(&a, &mut self.obs);
+        let obs = PyArray1::from_slice(py, &self.obs);
+        (obs, s.reward, s.terminated, s.truncated, PyDict::new(py)).into_pyobject(py)
+    }
+
+    /// The action that hovers the nominal vehicle (float32, 4).
+    #[getter]
+    fn hover_action<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_vec(py, self.env.hover_action().map(|x| x as f32).to_vec())
+    }
+
+    /// The observation box `(low, high)` (float32, 22 each).
+    #[getter]
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+        bounds(py, self.env.config())
+    }
+
+    /// The env step, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.env.config().dt
+    }
+
+    /// Env steps since the reset.
+    #[getter]
+    fn steps(&self) -> usize {
+        self.env.steps()
+    }
+
+    /// The true pose: `(position (3,) m, rotation body to world (3, 3),
+    /// reference position (3,) m)`, float64.
+    fn pose<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
+        let s = self.env.state();
+        let r = s.attitude.to_rotation_matrix();
+        let m = r.matrix();
+        let rows: Vec<Vec<f64>> = (0..3)
+            .map(|i| (0..3).map(|j| m[(i, j)]).collect())
+            .collect();
+        let (p_ref, _) = self.env.reference();
+        Ok((
+            PyArray1::from_slice(py, s.position.as_slice()),
+            PyArray2::from_vec2(py, &rows)?,
+            PyArray1::from_slice(py, p_ref.as_slice()),
+        ))
+    }
+
+    /// This episode's vehicle (after randomization), as `Plant.params`.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        crate::plant::params_dict(py, self.env.params())
+    }
+
+    /// This episode's constant wind, world frame, m/s.
+    #[getter]
+    fn wind<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.env.wind().as_slice())
+    }
+}
+
+/// `num_envs` environments stepped at once (`quadsim.gym.QuadVectorEnv`
+/// wraps it): `NativeVecEnv(num_envs, task, action_mode, kwargs, seed)`.
+#[pyclass(module = "quadsim")]
+pub struct NativeVecEnv {
+    envs: VecEnv,
+}
+
+fn slice_mut<'a, T: numpy::Element>(
+    a: &'a mut PyReadwriteArray1<'_, T>,
+    what: &str,
+) -> PyResult<&'a mut [T]> {
+    a.as_slice_mut()
+        .map_err(|_| errors::scenario(format!("{what}: expected a contiguous array")))
+}
+
+#[pymethods]
+impl NativeVecEnv {
+    #[new]
+    #[pyo3(signature = (num_envs, task = "hover", action_mode = "rotor", kwargs = None, seed = 0))]
+    fn new(
+        num_envs: usize,
+        task: &str,
+        action_mode: &str,
+        kwargs: Option<&Bound<'_, PyDict>>,
+        seed: u64,
+    ) -> PyResult<Self> {
+        let c = config(task, action_mode, kwargs)?;
+        let envs = VecEnv::new(c, num_envs, seed).map_err(|e| env_error(&e))?;
+        Ok(Self { envs })
+    }
+
+    /// The number of sub-environments.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// The observation box of one sub-environment `(low, high)`.
+    #[getter]
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>) {
+        bounds(py, self.envs.envs()[0].config())
+    }
+
+    /// The env step, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.envs.envs()[0].config().dt
+    }
+
+    /// Resets every sub-environment into `obs` (float32, (num_envs, 22));
+    /// `seed` reseeds sub-environment `i` with `seed + i`.
+    #[pyo3(signature = (obs, seed = None))]
+    fn reset(
+        &mut self,
+        py: Python<'_>,
+        mut obs: PyReadwriteArray2<'_, f32>,
+        seed: Option<u64>,
+    ) -> PyResult<()> {
+        let o = obs
+            .as_slice_mut()
+            .map_err(|_| errors::scenario("obs: expected a contiguous array"))?;
+        let envs = &mut self.envs;
+        py.detach(|| envs.reset(seed, o)).map_err(|e| env_error(&e))
+    }
+
+    /// One step of every sub-environment with `actions` (float32,
+    /// (num_envs, 4)), written into `obs`, `rewards` (float64), `terminated`
+    /// and `truncated` (bool); the GIL is released and the sub-environments
+    /// run on every core.
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        actions: PyReadonlyArray2<'_, f32>,
+        mut obs: PyReadwriteArray2<'_, f32>,
+        mut rewards: PyReadwriteArray1<'_, f64>,
+        mut terminated: PyReadwriteArray1<'_, bool>,
+        mut truncated: PyReadwriteArray1<'_, bool>,
+    ) -> PyResult<()> {
+        let a = actions
+            .as_slice()
+            .map_err(|_| errors::scenario("actions: expected a contiguous array"))?;
+        let o = obs
+            .as_slice_mut()
+            .map_err(|_| errors::scenario("obs: expected a contiguous array"))?;
+        let r = slice_mut(&mut rewards, "rewards")?;
+        let te = slice_mut(&mut terminated, "terminated")?;
+        let tr = slice_mut(&mut truncated, "truncated")?;
+        let envs = &mut self.envs;
+        py.detach(|| envs.step(a, o, r, te, tr))
+            .map_err(|e| env_error(&e))
+    }
+}

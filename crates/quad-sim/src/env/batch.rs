@@ -1,0 +1,136 @@
+//! Many environments stepped at once on every core, with Gymnasium 1.x's
+//! default autoreset (next step).
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+
+use super::ACTION_DIM;
+use super::config::{EnvConfig, EnvError};
+use super::observation::OBS_DIM;
+use super::single::Env;
+
+/// Sub-environments per rayon task: enough work to amortise the task.
+const MIN_ENVS_PER_TASK: usize = 64;
+
+/// `n` environments of one configuration. Sub-environment `i` is seeded
+/// with `seed + i` (wrapping), as Gymnasium's vector envs seed theirs, so
+/// it is the same env as a single [`Env`] seeded so.
+pub struct VecEnv {
+    envs: Vec<Env>,
+    /// The env ended an episode on the last step and resets on the next.
+    pending: Vec<bool>,
+}
+
+/// A buffer of the wrong length.
+fn check_len(what: &str, got: usize, want: usize) -> Result<(), EnvError> {
+    if got == want {
+        Ok(())
+    } else {
+        Err(EnvError::new(
+            what,
+            format!("length {got}"),
+            format!("must have length {want}"),
+        ))
+    }
+}
+
+impl VecEnv {
+    /// `num_envs` (≥ 1) environments of `config`, sub-environment `i`
+    /// seeded with `seed + i`.
+    pub fn new(config: EnvConfig, num_envs: usize, seed: u64) -> Result<Self, EnvError> {
+        if num_envs == 0 {
+            return Err(EnvError::new("num_envs", 0, "must be at least 1"));
+        }
+        config.validate()?;
+        let config = Arc::new(config);
+        let envs = (0..num_envs)
+            .map(|i| Env::new(Arc::clone(&config), seed.wrapping_add(i as u64)))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            pending: vec![false; num_envs],
+            envs,
+        })
+    }
+
+    /// The number of sub-environments.
+    pub fn len(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// Never: a `VecEnv` has at least one sub-environment.
+    pub fn is_empty(&self) -> bool {
+        self.envs.is_empty()
+    }
+
+    /// The sub-environments.
+    pub fn envs(&self) -> &[Env] {
+        &self.envs
+    }
+
+    /// Resets every sub-environment, writing the observations into `obs`
+    /// (`len × OBS_DIM`, row-major). `Some(seed)` reseeds sub-environment `i`
+    /// with `seed + i`; `None` continues each one's stream.
+    pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<(), EnvError> {
+        check_len("observations", obs.len(), self.len() * OBS_DIM)?;
+        self.envs
+            .par_iter_mut()
+            .zip(self.pending.par_iter_mut())
+            .zip(obs.par_chunks_mut(OBS_DIM))
+            .enumerate()
+            .with_min_len(MIN_ENVS_PER_TASK)
+            .for_each(|(i, ((env, pending), o))| {
+                env.reset(seed.map(|s| s.wrapping_add(i as u64)), o);
+                *pending = false;
+            });
+        Ok(())
+    }
+
+    /// One step of every sub-environment with `actions` (`len × 4`,
+    /// row-major), writing observations (`len × OBS_DIM`), rewards and the
+    /// terminated and truncated flags (`len` each). A sub-environment whose
+    /// episode ended on the previous step ignores its action and resets
+    /// instead (observation of the new episode, reward 0, both flags
+    /// false): Gymnasium's `AutoresetMode.NEXT_STEP`.
+    pub fn step(
+        &mut self,
+        actions: &[f32],
+        obs: &mut [f32],
+        rewards: &mut [f64],
+        terminated: &mut [bool],
+        truncated: &mut [bool],
+    ) -> Result<(), EnvError> {
+        let n = self.len();
+        check_len("actions", actions.len(), n * ACTION_DIM)?;
+        check_len("observations", obs.len(), n * OBS_DIM)?;
+        check_len("rewards", rewards.len(), n)?;
+        check_len("terminations", terminated.len(), n)?;
+        check_len("truncations", truncated.len(), n)?;
+        self.envs
+            .par_iter_mut()
+            .zip(self.pending.par_iter_mut())
+            .zip(actions.par_chunks(ACTION_DIM))
+            .zip(obs.par_chunks_mut(OBS_DIM))
+            .zip(rewards.par_iter_mut())
+            .zip(terminated.par_iter_mut())
+            .zip(truncated.par_iter_mut())
+            .with_min_len(MIN_ENVS_PER_TASK)
+            .for_each(|((((((env, pending), a), o), r), term), trunc)| {
+                if *pending {
+                    env.reset(None, o);
+                    *pending = false;
+                    *r = 0.0;
+                    *term = false;
+                    *trunc = false;
+                } else {
+                    let a = [a[0] as f64, a[1] as f64, a[2] as f64, a[3] as f64];
+                    let s = env.step(&a, o);
+                    *r = s.reward;
+                    *term = s.terminated;
+                    *trunc = s.truncated;
+                    *pending = s.terminated || s.truncated;
+                }
+            });
+        Ok(())
+    }
+}

@@ -1,0 +1,160 @@
+#!/usr/bin/env python3
+"""Speed of quadsim's Gymnasium environments, printed figure by figure.
+
+    .venv/bin/python scripts/bench_gym.py [--seconds 3] [--num-envs 4096]
+        [--crazyflow PATH/TO/crazyflow-venv/bin/python]
+
+1. single env ``step()`` from Python (``QuadEnv`` itself, and through
+   ``gymnasium.make``'s default wrappers), rotor-speed actions;
+2. the vector env (``gymnasium.make_vec``), rotor-speed actions, observations
+   in numpy, returned as copies (``copy=True``, the default) and as the
+   preallocated buffers (``copy=False``), and with attitude actions (the
+   SMC at 1 kHz inside);
+3. with ``--crazyflow``, Crazyflow's ``ReachPosEnv``-style vector env
+   stepped in that interpreter (JAX on CPU) with the same number of worlds,
+   and the ratio.
+
+Each figure is the best of three timed runs of about ``--seconds`` s. The
+host may be shared: compare figures of one run, not across runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def best_rate(fn, steps_per_call: int, seconds: float) -> float:
+    """Steps per second, the best of three runs of about `seconds` s each."""
+    fn()  # warm up
+    t0 = time.perf_counter()
+    calls = 0
+    while time.perf_counter() - t0 < seconds / 10:
+        fn()
+        calls += 1
+    per_run = max(1, int(calls * 10 / 3))
+    best = 0.0
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for _ in range(per_run):
+            fn()
+        best = max(best, per_run * steps_per_call / (time.perf_counter() - t0))
+    return best
+
+
+def single(seconds: float, wrapped: bool) -> float:
+    import gymnasium as gym
+
+    import quadsim  # noqa: F401
+    from quadsim.gym import QuadEnv
+
+    env = gym.make("quadsim/Hover-v0") if wrapped else QuadEnv("hover")
+    env.reset(seed=0)
+    action = env.unwrapped.hover_action
+    step = env.step
+    reset = env.reset
+    chunk = 1000
+
+    def run() -> None:
+        for _ in range(chunk):
+            _, _, term, trunc, _ = step(action)
+            if term or trunc:
+                reset()
+
+    return best_rate(run, chunk, seconds)
+
+
+def vector(seconds: float, num_envs: int, copy: bool, mode: str = "rotor") -> float:
+    import gymnasium as gym
+
+    import quadsim  # noqa: F401
+
+    envs = gym.make_vec("quadsim/Hover-v0", num_envs=num_envs, action_mode=mode, copy=copy)
+    envs.reset(seed=0)
+    hover = envs.unwrapped._native  # noqa: F841  (the Rust object is what runs)
+    from quadsim.gym import QuadEnv
+
+    actions = np.tile(QuadEnv("hover", mode).hover_action, (num_envs, 1))
+    step = envs.step
+    return best_rate(lambda: step(actions), num_envs, seconds)
+
+
+CRAZYFLOW = r"""
+import json, sys, time
+import jax, jax.numpy as jnp
+import numpy as np
+n, seconds = int(sys.argv[1]), float(sys.argv[2])
+out = {"jax": jax.__version__, "device": str(jax.devices()[0])}
+try:
+    from crazyflow.envs import ReachPosEnv as Env
+    out["env"] = "crazyflow.envs.ReachPosEnv"
+except ImportError:
+    from crazyflow.gymnasium_envs import CrazyflowEnvReachGoal as Env
+    out["env"] = "crazyflow.gymnasium_envs.CrazyflowEnvReachGoal"
+import inspect
+kwargs = {}
+params = inspect.signature(Env.__init__).parameters
+for k, v in (("num_envs", n), ("device", "cpu")):
+    if k in params:
+        kwargs[k] = v
+env = Env(**kwargs)
+env.reset(seed=0)
+a = np.zeros(env.action_space.shape, dtype=np.float32)
+def run():
+    r = env.step(a)
+    jax.block_until_ready(r[0]) if hasattr(r[0], "block_until_ready") else None
+run(); run()
+best = 0.0
+for _ in range(3):
+    t0 = time.perf_counter(); k = 0
+    while time.perf_counter() - t0 < seconds / 3:
+        run(); k += 1
+    best = max(best, k * n / (time.perf_counter() - t0))
+out["env_steps_per_s"] = best
+print(json.dumps(out))
+"""
+
+
+def crazyflow(python: str, num_envs: int, seconds: float) -> dict:
+    env = dict(os.environ, JAX_PLATFORMS="cpu")
+    proc = subprocess.run(
+        [python, "-c", CRAZYFLOW, str(num_envs), str(seconds)], capture_output=True, text=True, env=env
+    )
+    if proc.returncode != 0:
+        raise SystemExit(f"crazyflow benchmark failed:\n{proc.stderr[-3000:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seconds", type=float, default=3.0, help="timing per figure, s")
+    ap.add_argument("--num-envs", type=int, default=4096)
+    ap.add_argument("--crazyflow", metavar="PYTHON", help="an interpreter with crazyflow installed")
+    args = ap.parse_args()
+    print(f"host: {os.cpu_count()} logical cores, load average {os.getloadavg()[0]:.1f} (shared hosts vary)")
+    s = single(args.seconds, wrapped=False)
+    print(f"single env step (QuadEnv.step), rotor speeds:          {s:12,.0f} steps/s")
+    w = single(args.seconds, wrapped=True)
+    print(f"single env step (gymnasium.make, default wrappers):    {w:12,.0f} steps/s")
+    n = args.num_envs
+    v = vector(args.seconds, n, copy=True)
+    print(f"vector env, {n} envs, rotor speeds, copy=True:       {v:12,.0f} env-steps/s")
+    vb = vector(args.seconds, n, copy=False)
+    print(f"vector env, {n} envs, rotor speeds, copy=False:      {vb:12,.0f} env-steps/s")
+    va = vector(args.seconds, n, copy=False, mode="attitude")
+    print(f"vector env, {n} envs, attitude (SMC at 1 kHz), copy=False: {va:12,.0f} env-steps/s")
+    if args.crazyflow:
+        cf = crazyflow(args.crazyflow, n, args.seconds)
+        rate = cf["env_steps_per_s"]
+        print(f"crazyflow {cf['env']} ({cf['device']}, jax {cf['jax']}), {n} worlds: {rate:12,.0f} env-steps/s")
+        print(f"ratio quadsim vector env (copy=True) / crazyflow:      {v / rate:12.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,175 @@
+"""The Gymnasium environments: Gymnasium's own checker for every registered
+id and action mode, the vector env against Gymnasium's vector contract and
+against single envs (bit for bit, autoreset included), and physics."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+
+import quadsim  # noqa: E402  (registers the ids)
+from quadsim.gym import ENV_IDS, QuadEnv, QuadVectorEnv  # noqa: E402
+
+MODES = ("rotor", "rates", "attitude")
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("env_id", sorted(ENV_IDS))
+def test_gymnasium_check_env_passes_for_every_id_and_action_mode(env_id, mode):
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make(env_id, action_mode=mode, render_mode="rgb_array")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped)
+    # The checker warns about anything it dislikes (infinite bounds,
+    # unnormalised actions, wrong dtypes): none here.
+    messages = [str(w.message) for w in caught if "quadsim" not in str(w.filename)]
+    assert not [m for m in messages if "box" in m.lower() or "dtype" in m.lower() or "precision" in m.lower()], messages
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    env.close()
+
+
+def test_make_vec_returns_the_rust_vector_env_with_gymnasiums_contract():
+    from gymnasium.vector import AutoresetMode
+
+    envs = gym.make_vec("quadsim/Hover-v0", num_envs=16)
+    assert isinstance(envs.unwrapped, QuadVectorEnv)
+    assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert envs.observation_space.shape == (16, 22) and envs.action_space.shape == (16, 4)
+    assert envs.single_observation_space == QuadEnv().observation_space
+    obs, info = envs.reset(seed=3)
+    assert obs in envs.observation_space and isinstance(info, dict)
+    envs.action_space.seed(0)
+    for _ in range(5):
+        obs, rew, term, trunc, info = envs.step(envs.action_space.sample())
+        assert obs in envs.observation_space
+        assert rew.shape == (16,) and rew.dtype == np.float64
+        assert term.dtype == np.bool_ and trunc.dtype == np.bool_
+    # Copies by default: the next step does not overwrite what was returned.
+    before = obs.copy()
+    envs.step(envs.action_space.sample())
+    np.testing.assert_array_equal(obs, before)
+    envs.close()
+
+
+def test_bad_arguments_are_refused_by_name():
+    with pytest.raises(quadsim.ScenarioError, match="action_mode"):
+        QuadEnv(action_mode="thrust")
+    with pytest.raises(quadsim.ScenarioError, match="max_episode_step"):
+        QuadEnv(max_episode_step=10)
+    with pytest.raises(quadsim.ScenarioError, match="randomize.mass"):
+        QuadEnv(randomize={"mass": ("normal", 1.0, 0.5)})
+    with pytest.raises(quadsim.ScenarioError, match="vehicle.mass"):
+        QuadEnv(vehicle={"mass": -1.0})
+    with pytest.raises(quadsim.ScenarioError, match="num_envs"):
+        QuadVectorEnv(num_envs=0)
+
+
+RANDOMIZED = dict(
+    max_episode_steps=60,
+    randomize={
+        "mass": ("uniform", 0.8, 1.2),
+        "inertia": ("uniform", 0.8, 1.2),
+        "thrust_coefficient": ("normal", 1.0, 0.03),
+        "torque_coefficient": ("uniform", 0.9, 1.1),
+        "drag_coefficient": ("log_uniform", 0.5, 2.0),
+        "motor_time_constant": ("uniform", 0.0, 0.03),
+        "wind_speed": ("uniform", 0.0, 3.0),
+        "sensor_noise": ("uniform", 0.5, 1.5),
+    },
+    noise={"position": {"sigma": 0.01}, "velocity": {"sigma": 0.02}},
+)
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("task", ["hover", "track", "recover"])
+def test_the_vector_env_equals_single_envs_bit_for_bit_with_autoreset(task, mode):
+    n, steps, seed = 6, 300, 11
+    vec = QuadVectorEnv(num_envs=n, task=task, action_mode=mode, **RANDOMIZED)
+    # Gymnasium's own SyncVectorEnv over single envs: the reference
+    # semantics of next-step autoreset and of seed + i.
+    sync = gym.vector.SyncVectorEnv([lambda: QuadEnv(task, mode, **RANDOMIZED) for _ in range(n)])
+    o1, _ = vec.reset(seed=seed)
+    o2, _ = sync.reset(seed=seed)
+    np.testing.assert_array_equal(o1, o2)
+    rng = np.random.default_rng(0)
+    ends = 0
+    for _ in range(steps):
+        a = rng.uniform(-1, 1, size=(n, 4)).astype(np.float32)
+        r1 = vec.step(a)
+        r2 = sync.step(a)
+        for x, y in zip(r1[:4], r2[:4]):
+            np.testing.assert_array_equal(x, y)
+        ends += int(r1[2].sum() + r1[3].sum())
+    assert ends >= n, "episodes ended and were reset"
+    # Unseeded resets continue each stream the same way.
+    np.testing.assert_array_equal(vec.reset()[0], sync.reset()[0])
+
+
+def test_seeding_the_same_gives_the_same_and_another_seed_another():
+    env = QuadEnv("recover", randomize=RANDOMIZED["randomize"])
+    a, _ = env.reset(seed=5)
+    p_a = env.native.params["mass"]
+    b, _ = env.reset(seed=5)
+    c, _ = env.reset(seed=6)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+    assert env.native.params["mass"] != p_a
+
+
+def test_free_fall_with_stopped_rotors_matches_the_closed_form():
+    # Drag off: z = z0 - g t^2 / 2 until the ground (RK4 is exact here).
+    env = QuadEnv(
+        vehicle={"drag_area": 0.0}, target=[0.0, 0.0, 5.0], max_distance=50.0,
+        init_position=0.0, init_velocity=0.0, init_tilt=0.0, init_yaw=0.0, init_body_rate=0.0,
+    )
+    env.reset(seed=0)
+    g, dt = env.native.params["gravity"], env.dt
+    for k in range(1, 200):
+        obs, reward, terminated, truncated, _ = env.step(np.full(4, -1.0, dtype=np.float32))
+        t = k * dt
+        if terminated:
+            assert 5.0 - 0.5 * g * t * t <= 0.0
+            assert env.native.pose()[0][2] == 0.0
+            break
+        assert env.native.pose()[0][2] == pytest.approx(5.0 - 0.5 * g * t * t, abs=1e-9)
+        assert obs[5] == pytest.approx(-g * t, abs=1e-4)
+    else:
+        pytest.fail("never reached the ground")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_hover_action_holds_altitude(mode):
+    # Out of ground effect (disabled): thrust = weight at level attitude.
+    # The float32 action is off by at most half an ulp, a relative thrust
+    # error of about 1e-7: |z - z0| <= (1e-7 g) t^2 / 2 = 1.3e-5 m at 5 s.
+    env = QuadEnv(
+        action_mode=mode, vehicle={"ground_effect": False},
+        init_position=0.0, init_velocity=0.0, init_tilt=0.0, init_yaw=0.0, init_body_rate=0.0,
+    )
+    env.reset(seed=0)
+    hover = env.hover_action
+    for _ in range(500):
+        obs, reward, terminated, truncated, _ = env.step(hover)
+        assert not terminated
+    assert truncated
+    t = 500 * env.dt
+    bound = 0.5 * 2e-7 * 9.8 * t * t
+    assert np.all(np.abs(obs[:3]) <= bound), obs[:3]
+    assert reward == pytest.approx(1.0, abs=1e-3)
+
+
+def test_the_vehicle_diverging_never_gives_nan():
+    env = QuadEnv("recover", init_body_rate=0.0)
+    env.reset(seed=1)
+    for _ in range(100):
+        obs, reward, terminated, truncated, _ = env.step(np.array([np.nan, 1e30, -1e30, np.inf], dtype=np.float32))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+        if terminated or truncated:
+            break
