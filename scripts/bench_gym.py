@@ -10,9 +10,10 @@
    in numpy, returned as copies (``copy=True``, the default) and as the
    preallocated buffers (``copy=False``), and with attitude actions (the
    SMC at 1 kHz inside);
-3. with ``--crazyflow``, Crazyflow's ``ReachPosEnv``-style vector env
-   stepped in that interpreter (JAX on CPU) with the same number of worlds,
-   and the ratio.
+3. with ``--crazyflow``, Crazyflow's ``ReachPosEnv`` (its JAX vector env,
+   attitude actions, its fitted ``so_rpy`` dynamics) stepped in that
+   interpreter on the CPU with the same number of worlds, observations and
+   rewards copied to numpy, and the ratios.
 
 Each figure is the best of three timed runs of about ``--seconds`` s. The
 host may be shared: compare figures of one run, not across runs.
@@ -77,7 +78,6 @@ def vector(seconds: float, num_envs: int, copy: bool, mode: str = "rotor") -> fl
 
     envs = gym.make_vec("quadsim/Hover-v0", num_envs=num_envs, action_mode=mode, copy=copy)
     envs.reset(seed=0)
-    hover = envs.unwrapped._native  # noqa: F841  (the Rust object is what runs)
     from quadsim.gym import QuadEnv
 
     actions = np.tile(QuadEnv("hover", mode).hover_action, (num_envs, 1))
@@ -87,33 +87,24 @@ def vector(seconds: float, num_envs: int, copy: bool, mode: str = "rotor") -> fl
 
 CRAZYFLOW = r"""
 import json, sys, time
-import jax, jax.numpy as jnp
+import jax
 import numpy as np
+from crazyflow.envs import ReachPosEnv
 n, seconds = int(sys.argv[1]), float(sys.argv[2])
-out = {"jax": jax.__version__, "device": str(jax.devices()[0])}
-try:
-    from crazyflow.envs import ReachPosEnv as Env
-    out["env"] = "crazyflow.envs.ReachPosEnv"
-except ImportError:
-    from crazyflow.gymnasium_envs import CrazyflowEnvReachGoal as Env
-    out["env"] = "crazyflow.gymnasium_envs.CrazyflowEnvReachGoal"
-import inspect
-kwargs = {}
-params = inspect.signature(Env.__init__).parameters
-for k, v in (("num_envs", n), ("device", "cpu")):
-    if k in params:
-        kwargs[k] = v
-env = Env(**kwargs)
+env = ReachPosEnv(num_envs=n, device="cpu")
+out = {"jax": jax.__version__, "device": str(jax.devices()[0]), "env": "crazyflow.envs.ReachPosEnv",
+       "freq": env.freq, "substeps": env.n_substeps}
 env.reset(seed=0)
 a = np.zeros(env.action_space.shape, dtype=np.float32)
 def run():
-    r = env.step(a)
-    jax.block_until_ready(r[0]) if hasattr(r[0], "block_until_ready") else None
+    obs, reward, terminated, truncated, info = env.step(a)
+    # Observations and rewards into numpy, as quadsim's (a device-to-host copy).
+    [np.asarray(v) for v in obs.values()] + [np.asarray(reward), np.asarray(terminated), np.asarray(truncated)]
 run(); run()
 best = 0.0
 for _ in range(3):
     t0 = time.perf_counter(); k = 0
-    while time.perf_counter() - t0 < seconds / 3:
+    while time.perf_counter() - t0 < seconds / 3 or k < 3:
         run(); k += 1
     best = max(best, k * n / (time.perf_counter() - t0))
 out["env_steps_per_s"] = best
@@ -152,8 +143,12 @@ def main() -> None:
     if args.crazyflow:
         cf = crazyflow(args.crazyflow, n, args.seconds)
         rate = cf["env_steps_per_s"]
-        print(f"crazyflow {cf['env']} ({cf['device']}, jax {cf['jax']}), {n} worlds: {rate:12,.0f} env-steps/s")
-        print(f"ratio quadsim vector env (copy=True) / crazyflow:      {v / rate:12.2f}")
+        print(
+            f"crazyflow {cf['env']} (attitude actions, {cf['freq']} Hz, {cf['substeps']} sim step(s), "
+            f"{cf['device']}, jax {cf['jax']}), {n} worlds: {rate:12,.0f} env-steps/s"
+        )
+        print(f"ratio quadsim rotor speeds (copy=True) / crazyflow:    {v / rate:12.2f}")
+        print(f"ratio quadsim attitude via SMC, 10 RK4 steps / crazyflow: {va / rate:12.2f}")
 
 
 if __name__ == "__main__":

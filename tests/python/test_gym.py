@@ -27,9 +27,9 @@ def test_gymnasium_check_env_passes_for_every_id_and_action_mode(env_id, mode):
         warnings.simplefilter("always")
         check_env(env.unwrapped)
     # The checker warns about anything it dislikes (infinite bounds,
-    # unnormalised actions, wrong dtypes): none here.
-    messages = [str(w.message) for w in caught if "quadsim" not in str(w.filename)]
-    assert not [m for m in messages if "box" in m.lower() or "dtype" in m.lower() or "precision" in m.lower()], messages
+    # unnormalised actions, observations outside their box): none here.
+    assert not [str(w.message) for w in caught], [str(w.message) for w in caught]
+    env.reset(seed=0)
     frame = env.render()
     assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
     env.close()
@@ -83,7 +83,7 @@ RANDOMIZED = dict(
         "wind_speed": ("uniform", 0.0, 3.0),
         "sensor_noise": ("uniform", 0.5, 1.5),
     },
-    noise={"position": {"sigma": 0.01}, "velocity": {"sigma": 0.02}},
+    noise={"position": {"sigma": [0.01] * 3}, "velocity": {"sigma": [0.02] * 3}},
 )
 
 
