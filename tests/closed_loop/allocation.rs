@@ -76,3 +76,45 @@ fn flying_a_scenario_allocates_nothing_after_setup() {
         assert!(recorder.0.len() > 1000, "{name}: {} rows", recorder.0.len());
     }
 }
+
+#[test]
+fn stepping_and_resetting_an_rl_env_allocates_nothing() {
+    use quad_sim::env::{ActionMode, Env, EnvConfig, OBS_DIM, Task};
+    use quad_sim::sweep::Law;
+    use std::sync::Arc;
+
+    for task in [Task::Hover, Task::Track, Task::Recover] {
+        for mode in [
+            ActionMode::RotorSpeeds,
+            ActionMode::ThrustRates,
+            ActionMode::AttitudeThrust,
+        ] {
+            let mut c = EnvConfig::new(task, mode);
+            c.max_episode_steps = 50;
+            c.randomization.mass = Some(Law::Uniform {
+                low: 0.8,
+                high: 1.2,
+            });
+            c.randomization.wind_speed = Some(Law::Normal {
+                mean: 2.0,
+                std: 0.5,
+            });
+            c.noise.velocity = quad_model::sensors::Noise::isotropic(0.05);
+            let mut env = Env::new(Arc::new(c), 4).unwrap();
+            let mut obs = [0.0f32; OBS_DIM];
+            let before = allocations();
+            let mut ends = 0;
+            for k in 0..300 {
+                let a = (k as f64 * 0.1).sin();
+                let s = env.step(&[a, -a, 0.5 * a, 0.1], &mut obs);
+                if s.terminated || s.truncated {
+                    env.reset(None, &mut obs);
+                    ends += 1;
+                }
+            }
+            let during = allocations() - before;
+            assert_eq!(during, 0, "{task:?} {mode:?}: {during} allocations");
+            assert!(ends > 0, "{task:?} {mode:?}: resets were exercised");
+        }
+    }
+}

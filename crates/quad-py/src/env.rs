@@ -256,6 +256,13 @@ fn bounds<'py>(
     )
 }
 
+/// Position, rotation matrix and reference position.
+type Pose<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
 /// One environment of quad-sim (`quadsim.gym.QuadEnv` wraps it):
 /// `NativeEnv(task, action_mode, kwargs, seed)`.
 #[pyclass(module = "quadsim")]
@@ -331,14 +338,7 @@ impl NativeEnv {
 
     /// The true pose: `(position (3,) m, rotation body to world (3, 3),
     /// reference position (3,) m)`, float64.
-    fn pose<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray2<f64>>,
-        Bound<'py, PyArray1<f64>>,
-    )> {
+    fn pose<'py>(&self, py: Python<'py>) -> PyResult<Pose<'py>> {
         let s = self.env.state();
         let r = s.attitude.to_rotation_matrix();
         let m = r.matrix();

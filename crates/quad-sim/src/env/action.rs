@@ -62,7 +62,7 @@ impl ActionMode {
 /// The low level of an action mode: nothing, the rate loop, or the SMC.
 enum Low {
     Rotor,
-    Rates(BodyRateController<f64>),
+    Rates(Box<BodyRateController<f64>>),
     Attitude(DynController),
 }
 
@@ -107,7 +107,9 @@ impl Actuator {
                     model,
                     ..quad_pid::Config::tuned()
                 };
-                Low::Rates(BodyRateController::new(&pid).map_err(|e| bad(&e))?)
+                Low::Rates(Box::new(
+                    BodyRateController::new(&pid).map_err(|e| bad(&e))?,
+                ))
             }
             ActionMode::AttitudeThrust => {
                 let smc = quad_smc::Config {

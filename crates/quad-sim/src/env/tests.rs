@@ -181,13 +181,11 @@ fn bad_settings_are_refused_by_keyword() {
     assert_eq!(VecEnv::new(c, 0, 0).err().unwrap().key, "num_envs");
 }
 
+/// One vector step: observations, rewards, terminated, truncated.
+type Batch = (Vec<f32>, Vec<f64>, Vec<bool>, Vec<bool>);
+
 /// N single envs with Gymnasium's next-step autoreset by hand.
-fn singles(
-    c: &EnvConfig,
-    n: usize,
-    seed: u64,
-    actions: &[Vec<f32>],
-) -> Vec<(Vec<f32>, Vec<f64>, Vec<bool>, Vec<bool>)> {
+fn singles(c: &EnvConfig, n: usize, seed: u64, actions: &[Vec<f32>]) -> Vec<Batch> {
     let c = Arc::new(c.clone());
     let mut envs: Vec<Env> = (0..n)
         .map(|i| Env::new(Arc::clone(&c), seed + i as u64).unwrap())
