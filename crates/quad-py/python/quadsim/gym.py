@@ -54,7 +54,7 @@ class QuadEnv(gymnasium.Env):
     (``dt``, ``max_episode_steps``, ``reward={...}``, ``randomize={...}``,
     ``vehicle={...}``, ``noise={...}``, ...)."""
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
     def __init__(
         self,
@@ -70,6 +70,8 @@ class QuadEnv(gymnasium.Env):
         self.render_mode = render_mode
         self._native = NativeEnv(task, action_mode, kwargs, 0)
         self.observation_space, self.action_space = _spaces(self._native)
+        # One frame per env step.
+        self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self._native.dt))}
         self._seeded = False
         self._figure: Any = None
 
