@@ -26,6 +26,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -114,9 +115,13 @@ print(json.dumps(out))
 
 def crazyflow(python: str, num_envs: int, seconds: float) -> dict:
     env = dict(os.environ, JAX_PLATFORMS="cpu")
-    proc = subprocess.run(
-        [python, "-c", CRAZYFLOW, str(num_envs), str(seconds)], capture_output=True, text=True, env=env
-    )
+    # NOTE: in a scratch folder: crazyflow's MuJoCo writes MUJOCO_LOG.TXT
+    # into the working directory.
+    with tempfile.TemporaryDirectory() as scratch:
+        proc = subprocess.run(
+            [python, "-c", CRAZYFLOW, str(num_envs), str(seconds)],
+            capture_output=True, text=True, env=env, cwd=scratch,
+        )
     if proc.returncode != 0:
         raise SystemExit(f"crazyflow benchmark failed:\n{proc.stderr[-3000:]}")
     return json.loads(proc.stdout.strip().splitlines()[-1])
