@@ -12,6 +12,7 @@ pub mod controller;
 pub mod disturbance;
 pub mod evaluation;
 pub mod flight;
+pub mod json_schema;
 pub mod log;
 pub mod metrics;
 pub mod output;

@@ -1,4 +1,5 @@
-"""``python -m quadsim plot LOG [--out DIR]``: PNGs of a run.csv or run.mcap."""
+"""``python -m quadsim plot LOG [--out DIR] [--format png|pdf|svg] [--dpi N]``:
+the figures of a run.csv or run.mcap (PNG at 300 dpi, or vector PDF/SVG)."""
 
 from __future__ import annotations
 
@@ -12,10 +13,11 @@ from typing import List, Optional
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m quadsim", description="quadsim helpers")
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("plot", help="write the figures of a run (run.csv or run.mcap) as PNGs")
+    p = sub.add_parser("plot", help="write the figures of a run (run.csv or run.mcap): PNG, PDF or SVG")
     p.add_argument("log", help="a run.csv or run.mcap written by `quad run` or Result.to_csv/to_mcap")
     p.add_argument("--out", help="output folder (default: the log's folder)")
-    p.add_argument("--dpi", type=int, default=100)
+    p.add_argument("--format", choices=["png", "pdf", "svg"], default="png", help="file format: png (raster, default), pdf or svg (vector)")
+    p.add_argument("--dpi", type=int, default=300, help="resolution of PNG files, dots per inch (default 300)")
     args = parser.parse_args(argv)
 
     import matplotlib
@@ -33,7 +35,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     with warnings.catch_warnings(record=True) as skipped:
         warnings.simplefilter("always")
         try:
-            paths = plot.save_all(log, out, dpi=args.dpi)
+            paths = plot.save_all(log, out, dpi=args.dpi, format=args.format)
         except ValueError as e:
             paths = []
             error = str(e)

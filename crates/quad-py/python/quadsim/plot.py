@@ -3,12 +3,18 @@ sweep: :func:`robustness_map` and :func:`metric_histograms`.
 
 Every run plot takes a ``quadsim.Result`` or a log read back with
 :func:`load` (anything with ``obj["channel"]`` and ``obj.t``), draws on the
-given ``ax``/``axes`` or on a new figure, and returns the Figure. References
-are dashed; every axis has its unit (angles in rad, with degrees on the right).
+given ``ax``/``axes`` or on a new figure, and returns the Figure. The
+figures share one house style (:data:`STYLE`: 8 pt text on a 7 in page
+width, constrained layout, titles naming the run). References are dashed
+and drawn behind the traces; every axis has its unit (angles in rad, with
+degrees on the right). Signals longer than :data:`DENSE` samples (a 55 s
+mission at 1 kHz) are drawn as min/max envelopes with their bin means, so
+chattering commands and sliding variables stay legible.
 The sweep plots take a ``quadsim.SweepResult`` (anything with
 ``obj["column"]`` and ``obj.passed``).
 
-``python -m quadsim plot run.csv --out DIR`` writes every figure as a PNG.
+``python -m quadsim plot run.csv --out DIR [--format png|pdf|svg]`` writes
+every figure (PNG at 300 dpi by default, or vector PDF/SVG).
 """
 
 from __future__ import annotations
@@ -23,6 +29,9 @@ from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 __all__ = [
+    "DPI",
+    "FORMATS",
+    "STYLE",
     "Log",
     "attitude_altitude",
     "compare",
@@ -95,10 +104,68 @@ def _plt() -> Any:
     return plt
 
 
+#: The house style (matplotlib rcParams), applied while a figure is drawn:
+#: 8 pt text and 1 pt lines on a 7 in (double-column) page width, no offset
+#: or exponent labels for ordinary magnitudes, TrueType fonts in PDF and text
+#: as text in SVG (so a journal's typesetter can edit them).
+STYLE: Dict[str, Any] = {
+    "font.size": 8.0,
+    "axes.titlesize": 9.0,
+    "axes.labelsize": 8.0,
+    "figure.titlesize": 10.0,
+    "legend.fontsize": 7.0,
+    "xtick.labelsize": 7.0,
+    "ytick.labelsize": 7.0,
+    "lines.linewidth": 1.0,
+    "axes.linewidth": 0.6,
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "grid.linewidth": 0.4,
+    "grid.alpha": 0.5,
+    "axes.grid": True,
+    "axes.formatter.useoffset": False,
+    "axes.formatter.limits": (-4, 5),
+    "legend.framealpha": 0.85,
+    "legend.borderaxespad": 0.3,
+    "savefig.dpi": 300,
+    "pdf.fonttype": 42,
+    "ps.fonttype": 42,
+    "svg.fonttype": "none",
+}
+
+#: Default raster resolution of :func:`save_all`, dots per inch.
+DPI = 300
+#: Page width of the figures, in (a journal's double column).
+WIDTH = 7.0
+#: Above this many samples a trace is drawn as an envelope (see :func:`_trace`).
+DENSE = 2000
+#: Number of time bins of an envelope: about one per 0.4 mm of a 7 in
+#: panel, so the mean line is smooth and the band shows the spread.
+BINS = 400
+
+# Colours: measured traces, commands, the reference (drawn behind).
+_TRACE = "C0"
+_COMMAND = "C1"
+_REFERENCE = "0.3"
+
+
+def _styled(draw: Any) -> Any:
+    """Runs a plotting function under :data:`STYLE`."""
+
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        with _plt().rc_context(STYLE):
+            return draw(*args, **kwargs)
+
+    wrapper.__name__ = draw.__name__
+    wrapper.__qualname__ = draw.__qualname__
+    wrapper.__doc__ = draw.__doc__
+    return wrapper
+
+
 def _axes(axes: Any, n: int, nrows: int, ncols: int, figsize: Sequence[float]) -> Any:
     plt = _plt()
     if axes is None:
-        fig, axes = plt.subplots(nrows, ncols, figsize=figsize, sharex=True, squeeze=False)
+        fig, axes = plt.subplots(nrows, ncols, figsize=figsize, sharex=True, squeeze=False, layout="constrained")
         return fig, list(np.ravel(axes))
     flat = list(np.ravel(axes))
     if len(flat) != n:
@@ -106,113 +173,210 @@ def _axes(axes: Any, n: int, nrows: int, ncols: int, figsize: Sequence[float]) -
     return flat[0].figure, flat
 
 
+def _name(result: Any) -> str:
+    return str(getattr(result, "name", "") or "run")
+
+
+def _title(fig: Any, result: Any, what: str) -> None:
+    fig.suptitle(f"{_name(result)}: {what}")
+
+
 def _degrees(ax: Any) -> None:
     sec = ax.secondary_yaxis("right", functions=(np.degrees, np.radians))
-    sec.set_ylabel("deg")
+    sec.set_ylabel("[deg]")
+
+
+def _bins(t: np.ndarray, y: np.ndarray, bins: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per time bin of ``len(t) // bins`` samples (the last bin takes the
+    rest): the bin's mid time, the minimum, the mean and the maximum of the
+    finite ``y``."""
+    n = len(t)
+    k = max(1, n // bins)
+    edges = np.arange(0, n, k)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # an all-NaN bin stays NaN
+        lo = np.fmin.reduceat(y, edges)
+        hi = np.fmax.reduceat(y, edges)
+        finite = np.isfinite(y)
+        count = np.add.reduceat(finite.astype(float), edges)
+        total = np.add.reduceat(np.where(finite, y, 0.0), edges)
+        mean = np.where(count > 0, total / np.maximum(count, 1.0), np.nan)
+    ends = np.r_[edges[1:], n] - 1
+    mid = 0.5 * (t[edges] + t[ends])
+    return mid, lo, mean, hi
+
+
+def _trace(ax: Any, t: np.ndarray, y: np.ndarray, label: Optional[str], color: str, zorder: float = 2.0, **kw: Any) -> None:
+    """A measured or commanded signal. Up to :data:`DENSE` samples it is
+    one line; above, it is drawn as its min/max envelope per time bin (a
+    light band: the full range a chattering signal sweeps) and the bin
+    means (a line: its trend), so a 55 s run at 1 kHz stays legible."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if len(t) <= DENSE:
+        ax.plot(t, y, label=label, color=color, zorder=zorder, **kw)
+        return
+    mid, lo, mean, hi = _bins(t, y, BINS)
+    band_alpha = 0.25 * kw.get("alpha", 1.0)
+    ax.fill_between(mid, lo, hi, color=color, alpha=band_alpha, linewidth=0, zorder=zorder - 0.1)
+    ax.plot(mid, mean, label=label, color=color, zorder=zorder, **kw)
+
+
+def _reference(ax: Any, t: np.ndarray, y: np.ndarray, label: str = "reference", color: str = _REFERENCE) -> None:
+    """A reference, dashed and behind the traces. A dense one is thinned to
+    each time bin's minimum and maximum in time order, which draws the same
+    line (steps stay steps)."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if len(t) > DENSE:
+        n = len(t)
+        k = max(1, n // BINS)
+        keep = {0, n - 1}
+        for start in range(0, n, k):
+            seg = y[start : start + k]
+            if np.isfinite(seg).any():
+                keep.add(start + int(np.nanargmin(seg)))
+                keep.add(start + int(np.nanargmax(seg)))
+        # The samples either side of a jump, so a step is drawn vertical.
+        jumps = np.flatnonzero(np.abs(np.diff(y)) > 0)
+        if len(jumps) <= 4 * BINS:
+            keep.update(jumps.tolist())
+            keep.update((jumps + 1).tolist())
+        idx = np.array(sorted(keep))
+        t, y = t[idx], y[idx]
+    ax.plot(t, y, linestyle=(0, (4, 2)), linewidth=0.9, color=color, label=label, zorder=1.5)
+
+
+def _finish(ax: Any, ylabel: str, span: float = 0.0) -> None:
+    """Labels an axis; a trace flatter than ``span`` (in its unit) is shown
+    on at least that span, centred, so noise of 1e-6 rad does not fill a
+    panel."""
+    ax.set_ylabel(ylabel)
+    if span > 0:
+        lo, hi = ax.get_ylim()
+        if hi - lo < span:
+            c = 0.5 * (lo + hi)
+            ax.set_ylim(c - 0.5 * span, c + 0.5 * span)
+    ax.legend(loc="best")
 
 
 def _track(ax: Any, run: Any, name: str, label: str, unit: str, angle: bool = False) -> None:
-    ax.plot(run.t, run[name], label=label, color="C0")
+    _trace(ax, run.t, run[name], label, _TRACE)
     ref = f"{name}_ref"
     if ref in run:
-        ax.plot(run.t, run[ref], "--", label=f"{label} reference", color="C1")
-    ax.set_ylabel(f"{label} [{unit}]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
+        _reference(ax, run.t, run[ref])
+    _finish(ax, f"{label} [{unit}]", span=0.02 if angle else 0.05)
     if angle:
         _degrees(ax)
 
 
+@_styled
 def attitude_altitude(result: Any, axes: Any = None) -> Any:
     """Roll, pitch, yaw and altitude with their references (Figs. 3, 4)."""
-    fig, ax = _axes(axes, 4, 4, 1, (8, 9))
+    fig, ax = _axes(axes, 4, 4, 1, (WIDTH, 7.0))
     _track(ax[0], result, "roll", "roll φ", "rad", angle=True)
     _track(ax[1], result, "pitch", "pitch θ", "rad", angle=True)
     _track(ax[2], result, "yaw", "yaw ψ", "rad", angle=True)
     _track(ax[3], result, "z", "altitude z", "m")
     ax[3].set_xlabel("time [s]")
-    fig.suptitle("Attitude and altitude")
+    _title(fig, result, "attitude and altitude")
     return fig
 
 
+@_styled
 def position(result: Any, axes: Any = None) -> Any:
     """x and y with their references (Figs. 5, 6)."""
-    fig, ax = _axes(axes, 2, 2, 1, (8, 6))
+    fig, ax = _axes(axes, 2, 2, 1, (WIDTH, 4.0))
     _track(ax[0], result, "x", "x", "m")
     _track(ax[1], result, "y", "y", "m")
     ax[1].set_xlabel("time [s]")
-    fig.suptitle("Position")
+    _title(fig, result, "position")
     return fig
 
 
+def _thin(n: int, most: int = 2 * BINS) -> slice:
+    return slice(None, None, max(1, n // most))
+
+
+@_styled
 def path3d(result: Any, ax: Any = None) -> Any:
     """The flown path and the reference path in 3-D."""
     plt = _plt()
     if ax is None:
-        fig = plt.figure(figsize=(7, 6))
-        ax = fig.add_subplot(projection="3d")
+        fig = plt.figure(figsize=(5.0, 4.5), layout="constrained")
+        ax = fig.add_subplot(projection="3d", computed_zorder=False)
     fig = ax.figure
-    ax.plot(result["x"], result["y"], result["z"], label="path", color="C0")
-    ax.plot(result["x_ref"], result["y_ref"], result["z_ref"], "--", label="reference", color="C1")
-    ax.scatter([result["x"][0]], [result["y"][0]], [result["z"][0]], color="C2", label="start")
+    s = _thin(len(result["x"]))
+    ax.plot(result["x_ref"][s], result["y_ref"][s], result["z_ref"][s], linestyle=(0, (4, 2)), label="reference", color=_REFERENCE, zorder=1)
+    ax.plot(result["x"][s], result["y"][s], result["z"][s], label="path", color=_TRACE, zorder=2)
+    ax.scatter([result["x"][0]], [result["y"][0]], [result["z"][0]], color="C2", label="start", zorder=3)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
-    ax.legend(loc="best", fontsize="small")
-    ax.set_title("Path")
+    ax.legend(loc="upper left")
+    ax.set_title(f"{_name(result)}: path")
     return fig
 
 
+@_styled
 def inputs(result: Any, axes: Any = None) -> Any:
     """The inputs u1 (thrust) and u2..u4 (torques)."""
-    fig, ax = _axes(axes, 4, 4, 1, (8, 9))
+    fig, ax = _axes(axes, 4, 4, 1, (WIDTH, 7.0))
     labels = [("u1", "u1 thrust", "N"), ("u2", "u2 roll torque", "N·m"), ("u3", "u3 pitch torque", "N·m"), ("u4", "u4 yaw torque", "N·m")]
     for a, (name, label, unit) in zip(ax, labels):
-        a.plot(result.t, result[name], label=label, color="C0")
-        a.set_ylabel(f"{name} [{unit}]")
-        a.grid(True, alpha=0.3)
-        a.legend(loc="best", fontsize="small")
+        _trace(a, result.t, result[name], label, _TRACE)
+        _finish(a, f"{name} [{unit}]")
     ax[3].set_xlabel("time [s]")
-    fig.suptitle("Control inputs")
+    _title(fig, result, "control inputs")
     return fig
 
 
-def rotor_speeds(result: Any, ax: Any = None) -> Any:
-    """Rotor speeds w1..w4 and their commands (dashed)."""
+@_styled
+def rotor_speeds(result: Any, axes: Any = None, ax: Any = None) -> Any:
+    """Rotor speeds ω1..ω4, one panel each, with their commands behind them
+    (``ax=``: all four in one axes)."""
     plt = _plt()
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 4))
-    fig = ax.figure
-    for i in range(1, 5):
-        ax.plot(result.t, result[f"w{i}"], label=f"ω{i}", color=f"C{i - 1}")
-        ax.plot(result.t, result[f"w{i}_cmd"], "--", label=f"ω{i} command", color=f"C{i - 1}", alpha=0.6)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("rotor speed [rad/s]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small", ncol=2)
-    ax.set_title("Rotor speeds")
+    if ax is not None:
+        for i in range(1, 5):
+            _trace(ax, result.t, result[f"w{i}_cmd"], None, f"C{i - 1}", zorder=1.5, alpha=0.5)
+            _trace(ax, result.t, result[f"w{i}"], f"ω{i}", f"C{i - 1}")
+        ax.set_xlabel("time [s]")
+        _finish(ax, "rotor speed [rad/s]")
+        ax.set_title(f"{_name(result)}: rotor speeds")
+        return ax.figure
+    if axes is None:
+        fig, grid = plt.subplots(2, 2, figsize=(WIDTH, 4.5), sharex=True, sharey=True, layout="constrained")
+        axes = list(np.ravel(grid))
+    fig, ax4 = _axes(axes, 4, 2, 2, ())
+    for i, a in enumerate(ax4, start=1):
+        _trace(a, result.t, result[f"w{i}_cmd"], "command", _COMMAND, zorder=1.5)
+        _trace(a, result.t, result[f"w{i}"], "rotor speed", _TRACE)
+        _finish(a, f"ω{i} [rad/s]")
+    for a in ax4[2:]:
+        a.set_xlabel("time [s]")
+    _title(fig, result, "rotor speeds and commands")
     return fig
 
 
+@_styled
 def sliding(result: Any, axes: Any = None) -> Any:
     """The six sliding variables."""
-    fig, ax = _axes(axes, 6, 3, 2, (10, 8))
+    fig, ax = _axes(axes, 6, 3, 2, (WIDTH, 6.0))
     names = [("s_roll", "rad/s"), ("s_pitch", "rad/s"), ("s_yaw", "rad/s"), ("s_z", "m/s"), ("s_x", "m/s"), ("s_y", "m/s")]
     for a, (name, unit) in zip(ax, names):
-        a.plot(result.t, result[name], label=name, color="C0")
-        a.axhline(0.0, color="k", lw=0.5)
-        a.set_ylabel(f"{name} [{unit}]")
-        a.grid(True, alpha=0.3)
-        a.legend(loc="best", fontsize="small")
+        a.axhline(0.0, color="k", lw=0.5, zorder=1)
+        _trace(a, result.t, result[name], name, _TRACE)
+        _finish(a, f"{name} [{unit}]")
     for a in ax[-2:]:
         a.set_xlabel("time [s]")
-    fig.suptitle("Sliding variables")
+    _title(fig, result, "sliding variables")
     return fig
 
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
 
 
+@_styled
 def compare(
     results: Sequence[Any],
     labels: Optional[Sequence[str]] = None,
@@ -220,22 +384,20 @@ def compare(
     axes: Any = None,
 ) -> Any:
     """Overlays several runs (e.g. undisturbed and disturbed), channel by
-    channel; the first run's reference is dashed."""
+    channel; the first run's reference is dashed, behind them."""
     channels = list(channels)
     labels = list(labels) if labels is not None else [getattr(r, "name", f"run {i}") for i, r in enumerate(results)]
     if len(labels) != len(results):
         raise ValueError("compare: as many labels as results are needed")
-    fig, ax = _axes(axes, len(channels), len(channels), 1, (8, 2.2 * len(channels)))
+    fig, ax = _axes(axes, len(channels), len(channels), 1, (WIDTH, 1.6 * len(channels) + 0.6))
     for a, name in zip(ax, channels):
         for i, (run, label) in enumerate(zip(results, labels)):
-            a.plot(run.t, run[name], label=label, color=f"C{i}")
+            _trace(a, run.t, run[name], label, f"C{i}")
         ref = f"{name}_ref"
         if ref in results[0]:
-            a.plot(results[0].t, results[0][ref], "--", color="k", alpha=0.7, label="reference")
+            _reference(a, results[0].t, results[0][ref])
         unit = _UNITS.get(name, "")
-        a.set_ylabel(f"{name} [{unit}]" if unit else name)
-        a.grid(True, alpha=0.3)
-        a.legend(loc="best", fontsize="small")
+        _finish(a, f"{name} [{unit}]" if unit else name)
         if unit == "rad":
             _degrees(a)
     ax[-1].set_xlabel("time [s]")
@@ -251,16 +413,22 @@ FIGURES = {
     "sliding": sliding,
 }
 
+#: The file formats :func:`save_all` writes: raster PNG, vector PDF and SVG.
+FORMATS = ("png", "pdf", "svg")
 
-def save_all(result: Any, out_dir: PathLike, dpi: int = 100) -> List[str]:
-    """Writes every figure of ``result`` as ``out_dir/<figure>.png``; returns
-    the paths.
+
+def save_all(result: Any, out_dir: PathLike, dpi: int = DPI, format: str = "png") -> List[str]:
+    """Writes every figure of ``result`` as ``out_dir/<figure>.<format>``
+    (``"png"`` at ``dpi``, or vector ``"pdf"`` or ``"svg"``); returns the
+    paths.
 
     A figure whose channels the log lacks (a run written with a subset of
     ``output.channels``, or the ``sliding`` figure of a PID or SE(3) run,
     which logs its own telemetry instead of the SMC's sliding variables) is
     skipped with a warning naming the missing channel; ``ValueError`` if no
     figure can be drawn."""
+    if format not in FORMATS:
+        raise ValueError(f"format must be one of {', '.join(FORMATS)}, got {format!r}")
     plt = _plt()
     os.makedirs(out_dir, exist_ok=True)
     paths = []
@@ -271,8 +439,9 @@ def save_all(result: Any, out_dir: PathLike, dpi: int = 100) -> List[str]:
             plt.close("all")
             warnings.warn(f"figure `{name}` skipped: the log has no channel {e}", stacklevel=2)
             continue
-        path = os.path.join(os.fspath(out_dir), f"{name}.png")
-        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        path = os.path.join(os.fspath(out_dir), f"{name}.{format}")
+        with plt.rc_context(STYLE):
+            fig.savefig(path, dpi=dpi, format=format)
         plt.close(fig)
         paths.append(path)
     if not paths:
@@ -376,6 +545,7 @@ def _cells(values: np.ndarray, grid: Optional[Sequence[float]], bins: Any) -> Tu
     return edges, index
 
 
+@_styled
 def robustness_map(
     result: Any,
     x: str,
@@ -433,7 +603,7 @@ def robustness_map(
         np.maximum.at(z, (xi[ok], yi[ok]), v[ok])
         z[count == 0] = np.nan
     if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 5.5))
+        fig, ax = plt.subplots(figsize=(6.0, 4.8), layout="constrained")
     fig = ax.figure
     vmin: Optional[float] = None
     vmax: Optional[float] = None
@@ -469,6 +639,7 @@ def robustness_map(
     return fig
 
 
+@_styled
 def metric_histograms(
     result: Any,
     metrics: Optional[Sequence[str]] = None,

@@ -17,6 +17,7 @@ mod smc;
 use quad_control::{Channel, FlightController};
 use quad_model::Params;
 use serde::de::Deserializer;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 pub use model::ModelSpec;
@@ -71,8 +72,9 @@ impl ControllerKind {
 }
 
 /// `[controller]`: the controller's kind and settings, as written.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
+#[schemars(transform = crate::json_schema::smc_kind_is_optional)]
 #[non_exhaustive]
 pub enum ControllerSpec {
     /// `kind = "smc"`.

@@ -6,32 +6,42 @@
 use quad_control::{ModelError, ModelParams};
 use quad_model::Params;
 use serde::{Deserialize, Serialize};
+use schemars::JsonSchema;
 
 use crate::scenario::Context;
 use crate::scenario::ScenarioError;
 
 /// `[controller.model]`: the controller's model parameters; each absent
 /// field takes the plant's value.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
     /// Mass, kg.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub mass: Option<f64>,
     /// Gravity, m/s².
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub gravity: Option<f64>,
     /// Arm length, m.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub arm_length: Option<f64>,
     /// `[Ixx, Iyy, Izz]`, kg·m².
+    #[schemars(extend("items" = {"type": "number", "format": "double", "exclusiveMinimum": 0}))]
     pub inertia: Option<[f64; 3]>,
     /// Rotor inertia, kg·m².
+    #[schemars(range(min = 0))]
     pub rotor_inertia: Option<f64>,
     /// Thrust coefficient b, N·s².
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub thrust_coefficient: Option<f64>,
     /// Rotor reaction-torque coefficient d, N·m·s².
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub torque_coefficient: Option<f64>,
     /// Lowest rotor speed command, rad/s.
+    #[schemars(range(min = 0))]
     pub rotor_speed_min: Option<f64>,
     /// Highest rotor speed command, rad/s.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub rotor_speed_max: Option<f64>,
 }
 

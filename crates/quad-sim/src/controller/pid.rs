@@ -6,28 +6,36 @@
 use quad_model::Params;
 use quad_pid::{Config, Pid};
 use serde::{Deserialize, Serialize};
+use schemars::JsonSchema;
 
 use super::model::ModelSpec;
 use super::set;
 use crate::scenario::{Context, ScenarioError};
 
 /// `[controller]` with `kind = "pid"`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PidSpec {
     /// Largest angle of the thrust vector from vertical, rad, in (0, π/2).
+    #[schemars(extend("exclusiveMinimum" = 0, "exclusiveMaximum" = std::f64::consts::FRAC_PI_2))]
     pub tilt_max: Option<f64>,
     /// Largest horizontal velocity set-point, m/s (PX4 `MPC_XY_VEL_MAX`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub max_horizontal_speed: Option<f64>,
     /// Largest vertical velocity set-point, m/s (PX4 `MPC_Z_VEL_MAX_UP`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub max_vertical_speed: Option<f64>,
     /// Largest roll and pitch rate set-point, rad/s (PX4 `MC_ROLLRATE_MAX`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub max_roll_pitch_rate: Option<f64>,
     /// Largest yaw rate set-point, rad/s (PX4 `MC_YAWRATE_MAX`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub max_yaw_rate: Option<f64>,
     /// In-flight thrust floor, fraction of the hover thrust, in [0, 1).
+    #[schemars(range(min = 0), extend("exclusiveMaximum" = 1))]
     pub min_thrust_ratio: Option<f64>,
     /// Time constant of the first-order filter of the D terms, s, ≥ 0.
+    #[schemars(range(min = 0, max = 1e4))]
     pub derivative_time_constant: Option<f64>,
     /// Use the reference's velocity, acceleration and yaw rate (true).
     pub feedforward: Option<bool>,
@@ -41,12 +49,14 @@ pub struct PidSpec {
 
 /// `[controller.gains]` of `kind = "pid"`; absent keys keep the default
 /// tuning.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PidGainsSpec {
     /// Horizontal position P, 1/s (PX4 `MPC_XY_P`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub position_xy: Option<f64>,
     /// Vertical position P, 1/s (PX4 `MPC_Z_P`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub position_z: Option<f64>,
     /// Horizontal velocity PID (PX4 `MPC_XY_VEL_*_ACC`).
     #[serde(default)]
@@ -55,10 +65,13 @@ pub struct PidGainsSpec {
     #[serde(default)]
     pub velocity_z: PidAxisSpec,
     /// Roll attitude P, 1/s (PX4 `MC_ROLL_P`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub roll: Option<f64>,
     /// Pitch attitude P, 1/s (PX4 `MC_PITCH_P`).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub pitch: Option<f64>,
     /// Yaw attitude P, 1/s (PX4 `MC_YAW_P`).
+    #[schemars(range(min = 0, max = 1e4))]
     pub yaw: Option<f64>,
     /// Roll-rate PID (PX4 `MC_ROLLRATE_*`).
     #[serde(default)]
@@ -75,16 +88,20 @@ pub struct PidGainsSpec {
 /// keys keep the default tuning. Velocity loops: p 1/s, i 1/s², d 1,
 /// integral_limit m/s². Rate loops: p 1/s, i 1/s², d 1, integral_limit
 /// rad/s² (angular acceleration per rate error, times the model's inertia).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PidAxisSpec {
     /// Proportional gain.
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub p: Option<f64>,
     /// Integral gain.
+    #[schemars(range(min = 0, max = 1e4))]
     pub i: Option<f64>,
     /// Derivative gain (on the measurement).
+    #[schemars(range(min = 0, max = 1e4))]
     pub d: Option<f64>,
     /// Bound of the integral term.
+    #[schemars(range(min = 0, max = 1e4))]
     pub integral_limit: Option<f64>,
 }
 

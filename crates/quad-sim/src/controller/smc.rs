@@ -5,13 +5,14 @@
 use quad_model::Params;
 use quad_smc::{Config, ReferenceDerivative, Switching};
 use serde::{Deserialize, Serialize};
+use schemars::JsonSchema;
 
 use super::model::ModelSpec;
 use crate::scenario::Context;
 use crate::scenario::ScenarioError;
 
 /// A named configuration of the sliding-mode controller.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SmcPreset {
     /// Table 2 gains, sign switching, no feed-forward (quad-smc `Config::paper`).
@@ -24,7 +25,7 @@ pub enum SmcPreset {
 
 /// `[controller]` with `kind = "smc"` (the default): the paper's
 /// sliding-mode controller.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SmcSpec {
     /// `"tuned"` (default) or `"paper"`.
@@ -33,10 +34,12 @@ pub struct SmcSpec {
     /// Use the reference's derivatives (true) or the paper's `ẋ_d = 0` (false).
     pub feedforward: Option<bool>,
     /// Largest tilt the position loop may command, rad, in (0, π/2).
+    #[schemars(extend("exclusiveMinimum" = 0, "exclusiveMaximum" = std::f64::consts::FRAC_PI_2))]
     pub tilt_max: Option<f64>,
     /// Time constant of the filtered derivative of φ_d, θ_d, s; 0 = raw
     /// difference; absent = preset. Use `attitude_reference_derivative =
     /// "zero"` for the paper's choice.
+    #[schemars(range(min = 0))]
     pub attitude_reference_time_constant: Option<f64>,
     /// `"zero"` (the paper) or `"filtered"`.
     pub attitude_reference_derivative: Option<ReferenceDerivativeKind>,
@@ -53,7 +56,7 @@ pub struct SmcSpec {
 }
 
 /// Source of the attitude-reference derivative in position mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ReferenceDerivativeKind {
     /// Zero (the paper).
@@ -63,7 +66,7 @@ pub enum ReferenceDerivativeKind {
 }
 
 /// `[controller.gains]`: per-loop overrides of the preset's gains.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GainsSpec {
     /// Roll loop (Table 2: k1, k2).
@@ -87,19 +90,22 @@ pub struct GainsSpec {
 }
 
 /// Gains of one loop; absent fields keep the preset's.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AxisGainsSpec {
     /// Sliding-surface slope λ, 1/s (Table 2's odd k).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub slope: Option<f64>,
     /// Linear reaching gain κ, 1/s (Table 2's even k).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub linear: Option<f64>,
     /// Switching gain η, in the unit of ṡ (rad/s² or m/s²).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub switching: Option<f64>,
 }
 
 /// `[controller.switching]`: switching function per loop group.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SwitchingSpecs {
     /// Roll, pitch and yaw.
@@ -111,7 +117,7 @@ pub struct SwitchingSpecs {
 }
 
 /// The kinds of switching function.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SwitchingKind {
     /// sign(s), the paper.
@@ -125,16 +131,19 @@ pub enum SwitchingKind {
 }
 
 /// One switching function: `{ kind = "sat", boundary_layer = 0.2 }`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SwitchingSpec {
     /// `"sign"`, `"sat"`, `"tanh"` or `"super_twisting"`.
     pub kind: SwitchingKind,
     /// Boundary layer φ (sat, tanh), in the unit of s (rad/s or m/s), > 0.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub boundary_layer: Option<f64>,
     /// Super-twisting α, (unit of s)^½/s, > 0.
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub alpha: Option<f64>,
     /// Super-twisting β, unit of s per s², > 0.
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1e4))]
     pub beta: Option<f64>,
 }
 

@@ -4,9 +4,10 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use schemars::JsonSchema;
 
 /// A sweep file: one `[sweep]` table.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepFile {
     /// The `[sweep]` table.
@@ -14,20 +15,25 @@ pub struct SweepFile {
 }
 
 /// `[sweep]`.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
     /// Name of the sweep (default output folder `out/<name>/`).
     pub name: String,
     /// The base scenario, relative to the sweep file.
     pub scenario: String,
-    /// Random samples (per grid point when grid parameters are present).
+    /// Random samples, a count (per grid point when grid parameters are
+    /// present; with grid parameters only, absent or their number of points).
+    #[schemars(range(min = 1))]
     pub runs: Option<usize>,
-    /// Master seed; every run's `sim.seed` derives from it and the run index.
+    /// Master seed, 0 to 2^63 − 1 (a TOML integer); every run's `sim.seed` derives from it and
+    /// the run index. Default 0.
     #[serde(default)]
+    #[schemars(range(max = i64::MAX))]
     pub seed: u64,
     /// Fixed overrides applied to every run, `"dotted.key" = value`.
     #[serde(default)]
+    #[schemars(with = "BTreeMap<String, serde_json::Value>")]
     pub overrides: BTreeMap<String, toml::Value>,
     /// The varied parameters.
     #[serde(default)]
@@ -39,7 +45,7 @@ pub struct SweepSpec {
 }
 
 /// How a parameter is drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DistributionKind {
     /// Uniform in `[low, high]`.
@@ -54,39 +60,46 @@ pub enum DistributionKind {
 }
 
 /// `[[sweep.parameter]]`.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParameterSpec {
     /// Dotted scenario key, e.g. `vehicle.mass` or `wind.mean[0]`.
     pub key: String,
     /// How the value is drawn.
     pub distribution: DistributionKind,
-    /// Lower bound (uniform, log_uniform, grid with count).
+    /// Lower bound (uniform, log_uniform, grid with count), in the key's
+    /// unit.
     pub low: Option<f64>,
-    /// Upper bound (uniform, log_uniform, grid with count).
+    /// Upper bound (uniform, log_uniform, grid with count), in the key's
+    /// unit; at least `low`.
     pub high: Option<f64>,
-    /// Mean (normal).
+    /// Mean (normal), in the key's unit.
     pub mean: Option<f64>,
-    /// Standard deviation (normal).
+    /// Standard deviation (normal), in the key's unit, ≥ 0.
+    #[schemars(range(min = 0))]
     pub std: Option<f64>,
-    /// Explicit grid values (grid).
+    /// Explicit grid values (grid), in the key's unit.
+    #[schemars(length(min = 1))]
     pub values: Option<Vec<f64>>,
     /// Number of grid values from `low` to `high` (grid).
+    #[schemars(range(min = 1, max = super::MAX_GRID_VALUES))]
     pub count: Option<usize>,
 }
 
 /// `[sweep.boundary]`: bisection on one parameter between a passing and a
 /// failing value.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BoundarySpec {
     /// Dotted scenario key.
     pub key: String,
-    /// The value expected to pass (e.g. no disturbance).
+    /// The value expected to pass (e.g. no disturbance), in the key's unit.
     pub from: f64,
-    /// The value expected to fail.
+    /// The value expected to fail, in the key's unit; differs from `from`.
     pub to: f64,
-    /// Width of the final bracket [default: |to - from| / 1000].
+    /// Width of the final bracket, in the key's unit (> 0); default
+    /// |to - from| / 1000.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub tolerance: Option<f64>,
     /// Alternative `KEY=VALUE` overrides (e.g. controller options); the
     /// search runs once per option. Empty: once, with the base scenario.

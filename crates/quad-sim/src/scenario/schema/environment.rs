@@ -3,9 +3,10 @@
 //! (sensor noise and bias).
 
 use serde::{Deserialize, Serialize};
+use schemars::JsonSchema;
 
 /// `[wind]`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WindSpec {
     /// Mean wind `[x, y, z]`, m/s, world frame.
@@ -19,12 +20,13 @@ pub struct WindSpec {
 }
 
 /// One `[[wind.gust]]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GustSpec {
     /// Start time, s.
     pub start: f64,
     /// Duration, s (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
     /// Peak velocity `[x, y, z]`, m/s, world frame.
     pub peak: [f64; 3],
@@ -32,24 +34,28 @@ pub struct GustSpec {
 
 /// `[wind.dryden]`: either explicit `sigma` and `length_scale`, or the
 /// MIL-F-8785C low-altitude model from `wind_speed_20ft` and `altitude`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DrydenSpec {
     /// Standard deviation per world axis `[σx, σy, σz]`, m/s.
+    #[schemars(inner(range(min = 0)))]
     pub sigma: Option<[f64; 3]>,
     /// Length scale per world axis `[Lx, Ly, Lz]`, m.
+    #[schemars(extend("items" = {"type": "number", "format": "double", "exclusiveMinimum": 0}))]
     pub length_scale: Option<[f64; 3]>,
     /// Wind speed at 20 ft (6.1 m), m/s (MIL-F-8785C form).
+    #[schemars(range(min = 0))]
     pub wind_speed_20ft: Option<f64>,
     /// Altitude for the MIL-F-8785C scales, m.
     pub altitude: Option<f64>,
     /// Airspeed V that turns length scales into time scales, m/s (> 0);
     /// default the mean wind speed, at least 1 m/s.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub airspeed: Option<f64>,
 }
 
 /// One `[[disturbance]]` window.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceSpec {
     /// Start time, s.
@@ -65,7 +71,7 @@ pub struct DisturbanceSpec {
 }
 
 /// `[estimator]`: what stands between the sensors and the controller.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EstimatorSpec {
     /// `"none"` (default: the controller reads the sensors) or
@@ -74,14 +80,16 @@ pub struct EstimatorSpec {
     pub kind: EstimatorKind,
     /// Crossover of the position filter, 1/s (> 0): below it the position
     /// sensor, above it the integrated velocity sensor. Default 2.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub position_gain: Option<f64>,
     /// Time constant of the velocity low-pass, s (≥ 0; 0: raw velocity).
     /// Default 0.005 (one outer period at 200 Hz).
+    #[schemars(range(min = 0))]
     pub velocity_time_constant: Option<f64>,
 }
 
 /// The estimator's kind.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum EstimatorKind {
     /// The controller reads the sensors.
@@ -92,7 +100,7 @@ pub enum EstimatorKind {
 }
 
 /// `[noise]`: per sensor channel.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseSpec {
     /// Position, m.
@@ -110,11 +118,12 @@ pub struct NoiseSpec {
 }
 
 /// Noise of one channel.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ChannelNoise {
     /// Standard deviation per axis, in the channel's unit (≥ 0).
     #[serde(default)]
+    #[schemars(inner(range(min = 0)))]
     pub sigma: [f64; 3],
     /// Constant bias per axis, in the channel's unit.
     #[serde(default)]

@@ -3,10 +3,11 @@
 //! on every field.
 
 use serde::de::{self, Deserializer, Visitor};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One `[[mission]]` segment.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum SegmentSpec {
     /// Motors off.
@@ -113,88 +114,108 @@ impl SegmentSpec {
 }
 
 /// `type = "idle"`: motors off for `duration`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct IdleSpec {
     /// How long, s (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
 }
 
 /// `type = "hover"`: hold the current reference for `duration`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HoverSpec {
     /// How long, s (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
 }
 
 /// `type = "takeoff"`: autonomous take-off to `altitude` (the paper's
 /// section 3-2-2), done once within `tolerance` for `settle_time`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TakeoffSpec {
     /// Target altitude, m.
     pub altitude: f64,
     /// Largest climb rate, m/s (> 0); default 0.5.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub climb_rate: Option<f64>,
     /// Largest acceleration of the profile, m/s² (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub acceleration: Option<f64>,
     /// Most the reference may lead the vehicle, m (> 0); default 0.3.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_lead: Option<f64>,
     /// Altitude tolerance that ends the take-off, m (> 0); default 0.05.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub tolerance: Option<f64>,
     /// Time within tolerance that ends the take-off, s (≥ 0); default 0.5.
+    #[schemars(range(min = 0))]
     pub settle_time: Option<f64>,
 }
 
 /// `type = "land"`: autonomous landing, touchdown detection, motors off.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LandSpec {
     /// Largest descent rate, m/s (> 0); default 0.5.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub descent_rate: Option<f64>,
     /// Descent rate near the ground, m/s (> 0, at most `descent_rate`);
     /// default 0.2.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub final_descent_rate: Option<f64>,
     /// Height below which the final descent rate applies, m (≥ 0); default
     /// 0.5.
+    #[schemars(range(min = 0))]
     pub final_height: Option<f64>,
     /// Largest acceleration of the profile, m/s² (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub acceleration: Option<f64>,
     /// Most the reference may lag the vehicle, m (> 0); default 0.3.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_lead: Option<f64>,
     /// Touchdown: altitude at most this, m (≥ 0); default 0.05.
+    #[schemars(range(min = 0))]
     pub touchdown_height: Option<f64>,
     /// Touchdown: vertical speed at most this, m/s (> 0); default 0.1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub touchdown_speed: Option<f64>,
     /// Touchdown: both conditions for this long, s (≥ 0); default 0.5.
+    #[schemars(range(min = 0))]
     pub touchdown_time: Option<f64>,
 }
 
 /// `type = "waypoints"`: fly through `points` in turn, at rest at each
 /// (minimum-jerk moves).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WaypointsSpec {
     /// `[[x, y, z], ...]`, m, world frame (at least one).
+    #[schemars(length(min = 1))]
     pub points: Vec<[f64; 3]>,
     /// Yaw at the points, rad: one angle for all, one per point, or `"keep"`
     /// (default: the previous segment's).
     pub yaw: Option<YawSpec>,
     /// Peak speed, m/s (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed: Option<f64>,
     /// Peak acceleration, m/s² (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub acceleration: Option<f64>,
     /// Peak yaw rate, rad/s (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub yaw_rate: Option<f64>,
     /// Hold time at each point, s (≥ 0); default 0.
+    #[schemars(range(min = 0))]
     pub dwell: Option<f64>,
 }
 
 /// `type = "trajectory"`: a closed-form path (circle, helix or
 /// figure-eight), approached by a minimum-jerk move and entered with a
 /// speed ramp.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectorySpec {
     /// The path's shape.
@@ -204,6 +225,7 @@ pub struct TrajectorySpec {
     /// Altitude, m (the helix's start).
     pub altitude: f64,
     /// Radius (circle, helix) or half width (lemniscate), m (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub radius: f64,
     /// Period of one lap, s (non-zero; negative turns clockwise).
     pub period: f64,
@@ -212,23 +234,28 @@ pub struct TrajectorySpec {
     /// Climb rate of a helix, m/s (required for, and only for, `"helix"`).
     pub climb_rate: Option<f64>,
     /// How long the path is flown, s (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
     /// Speed-up and slow-down time at each end, s (≥ 0); default
     /// min(duration / 4, 2).
+    #[schemars(range(min = 0))]
     pub ramp_time: Option<f64>,
     /// Yaw: one angle (rad), `"velocity"` (nose along the path) or
     /// `"keep"` (default).
     pub yaw: Option<YawSpec>,
     /// Peak speed of the approach, m/s (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub speed: Option<f64>,
     /// Peak acceleration of the approach, m/s² (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub acceleration: Option<f64>,
     /// Peak yaw rate of the approach, rad/s (> 0); default 1.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub yaw_rate: Option<f64>,
 }
 
 /// The shapes of a trajectory.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Shape {
     /// Horizontal circle.
@@ -241,7 +268,7 @@ pub enum Shape {
 
 /// `type = "attitude_step"`: inner-loop set-points for `duration` (the
 /// paper's Figs. 3 and 4).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AttitudeStepSpec {
     /// `[roll, pitch, yaw]`, rad (Z-Y-X).
@@ -249,12 +276,13 @@ pub struct AttitudeStepSpec {
     /// Altitude, m.
     pub z: f64,
     /// How long, s (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
 }
 
 /// `type = "position_step"`: an outer-loop set-point for `duration` (the
 /// paper's Figs. 5 and 6).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PositionStepSpec {
     /// `[x, y, z]`, m, world frame.
@@ -262,13 +290,14 @@ pub struct PositionStepSpec {
     /// Yaw, rad; default 0.
     pub yaw: Option<f64>,
     /// How long, s (> 0).
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
 }
 
 /// A yaw: one angle, a list of angles (one per waypoint), or a policy
 /// (`"velocity"`: a trajectory's nose along its velocity; `"keep"`: the
 /// previous segment's yaw).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(untagged)]
 pub enum YawSpec {
     /// One yaw, rad.
@@ -280,7 +309,7 @@ pub enum YawSpec {
 }
 
 /// Named yaw policies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum YawPolicyKind {
     /// Nose along the horizontal velocity.

@@ -15,6 +15,7 @@ mod mission;
 mod vehicle;
 
 use serde::de::IgnoredAny;
+use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 
 pub use self::environment::*;
@@ -30,7 +31,7 @@ fn by_kind<'de, D: Deserializer<'de>, T: Default>(d: D) -> Result<T, D::Error> {
 }
 
 /// A whole scenario file.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Name of the run: the output folder `out/<name>/` and the summary.
@@ -83,21 +84,26 @@ pub struct Scenario {
 }
 
 /// `[sim]`: timing and seed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Sim {
     /// Length of the run, s (> 0). Default 10.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub duration: f64,
     /// Plant (RK4) step, s (> 0). Default 0.001 (1 kHz).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = crate::scenario::MAX_PLANT_DT))]
     pub plant_dt: f64,
     /// Attitude (inner) loop rate, Hz; must divide the plant rate 1/plant_dt.
     /// Default 1000.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub inner_rate: f64,
     /// Position and altitude (outer) loop and guidance rate, Hz; must divide
     /// the inner rate. Default 200.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub outer_rate: f64,
     /// Master seed of wind turbulence and sensor noise, 0 to 2^63 − 1 (a
     /// TOML integer). Default 0.
+    #[schemars(range(max = i64::MAX))]
     pub seed: u64,
     /// Stop the run once the mission has landed. Default false.
     pub stop_when_landed: bool,
@@ -117,7 +123,7 @@ impl Default for Sim {
 }
 
 /// `[initial]`: initial state.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Initial {
     /// Position `[x, y, z]`, m, world frame (z ≥ 0). Default on the ground at
@@ -146,7 +152,7 @@ impl Default for Initial {
 }
 
 /// Initial rotor speeds.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum InitialRotors {
     /// All at zero.
@@ -157,7 +163,7 @@ pub enum InitialRotors {
 }
 
 /// `[output]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSpec {
     /// Write `run.csv`. Default true.
@@ -167,15 +173,18 @@ pub struct OutputSpec {
     /// Write `summary.json`. Default true.
     pub summary: bool,
     /// Log every n-th plant step (≥ 1). Default 1.
+    #[schemars(range(min = 1))]
     pub decimation: u32,
     /// Rate of the per-row MCAP topics (`/tf`, `/reference/pose`,
     /// `/quadsim/state`), Hz (> 0). Default 100: smooth in Foxglove, a tenth
     /// of the file of a 1 kHz log. The CSV keeps every logged row.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub mcap_rate: f64,
     /// CSV columns to write (default all); `t` is always first.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub channels: Option<Vec<String>>,
     /// Start of the window the metrics are computed over, s. Default 0.
+    #[schemars(range(min = 0))]
     pub metrics_from: f64,
 }
 
@@ -208,35 +217,44 @@ impl Default for OutputSpec {
 
 /// `[pass]`: criteria checked after the run from `after` on; any one
 /// failing makes the exit code 1.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PassSpec {
     /// Time from which the criteria apply, s. Default 0.
     #[serde(default)]
+    #[schemars(range(min = 0))]
     pub after: f64,
     /// Largest distance to the position reference, m.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_position_error: Option<f64>,
     /// Largest altitude error, m.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_altitude_error: Option<f64>,
     /// Largest roll, pitch or yaw error, rad.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_attitude_error: Option<f64>,
     /// Largest tilt, rad.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_tilt: Option<f64>,
     /// The mission must end landed.
     pub landed: Option<bool>,
 }
 
 /// `[limits]`: divergence detection.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LimitsSpec {
     /// Largest tilt before the run is stopped as a flip, rad. Default 80°.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_tilt: Option<f64>,
     /// Largest distance to the reference, m. Default 50.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_position_error: Option<f64>,
     /// Largest speed, m/s. Default 50.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_speed: Option<f64>,
     /// Largest body rate, rad/s. Default 50.
+    #[schemars(extend("exclusiveMinimum" = 0))]
     pub max_body_rate: Option<f64>,
 }
 
