@@ -78,7 +78,8 @@ def texts(fig: Any) -> List[Text]:
             found.append(legend.get_title())
     for legend in fig.legends:
         found.extend(legend.get_texts())
-    return [t for t in found if t.get_visible() and t.get_text().strip()]
+    unique = {id(t): t for t in found}  # the suptitle is also in fig.texts
+    return [t for t in unique.values() if t.get_visible() and t.get_text().strip()]
 
 
 def overlaps(fig: Any) -> List[Tuple[str, str]]:
@@ -168,8 +169,10 @@ def test_references_are_drawn_behind_the_traces(run):
 
 
 @pytest.mark.parametrize("fmt", plot.FORMATS)
-def test_save_all_writes_each_format(run, tmp_path, fmt):
-    paths = plot.save_all(run, tmp_path, format=fmt)
+def test_save_all_writes_each_format(tmp_path, fmt):
+    run = quadsim.run(RUNS["fig3"])
+    paths = plot.save_all(run, tmp_path, dpi=72, format=fmt)
     assert paths and all(p.endswith(f".{fmt}") for p in paths)
-    head = open(paths[0], "rb").read(8)
-    assert head.startswith({"png": b"\x89PNG", "pdf": b"%PDF", "svg": b"<?xml"}[fmt])
+    for path in paths:
+        head = open(path, "rb").read(8)
+        assert head.startswith({"png": b"\x89PNG", "pdf": b"%PDF", "svg": b"<?xml"}[fmt]), path

@@ -336,6 +336,8 @@ def rotor_speeds(result: Any, axes: Any = None, ax: Any = None) -> Any:
     """Rotor speeds ω1..ω4, one panel each, with their commands behind them
     (``ax=``: all four in one axes)."""
     plt = _plt()
+    if ax is None and axes is not None and len(np.ravel(axes)) == 1:
+        ax = np.ravel(axes)[0]  # one axes given positionally, as before
     if ax is not None:
         for i in range(1, 5):
             _trace(ax, result.t, result[f"w{i}_cmd"], None, f"C{i - 1}", zorder=1.5, alpha=0.5)

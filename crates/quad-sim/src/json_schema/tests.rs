@@ -44,18 +44,22 @@ fn the_schemas_are_draft_07_and_refuse_unknown_keys() {
     }
 }
 
+/// `node` with its `$ref` (or `allOf` of one `$ref`) followed.
+fn resolve<'a>(schema: &'a Value, node: &'a Value) -> &'a Value {
+    if let Some(r) = node.get("$ref").and_then(Value::as_str) {
+        return resolve(schema, schema.pointer(r.trim_start_matches('#')).unwrap());
+    }
+    match node.get("allOf").and_then(Value::as_array) {
+        Some(all) if all.len() == 1 => resolve(schema, &all[0]),
+        _ => node,
+    }
+}
+
 /// The variant of a tagged `oneOf` whose `tag` is `value`.
 fn variant<'a>(schema: &'a Value, at: &str, tag: &str, value: &str) -> &'a Value {
-    let node = &schema["properties"][at];
-    let node = match node.get("$ref").and_then(Value::as_str) {
-        Some(r) => schema.pointer(r.trim_start_matches('#')).unwrap(),
-        None => node,
-    };
+    let node = resolve(schema, &schema["properties"][at]);
     let node = match node.get("items") {
-        Some(items) => match items.get("$ref").and_then(Value::as_str) {
-            Some(r) => schema.pointer(r.trim_start_matches('#')).unwrap(),
-            None => items,
-        },
+        Some(items) => resolve(schema, items),
         None => node,
     };
     node["oneOf"]
