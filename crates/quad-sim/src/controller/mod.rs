@@ -16,8 +16,8 @@ mod smc;
 
 use quad_control::{Channel, FlightController};
 use quad_model::Params;
-use serde::de::Deserializer;
 use schemars::JsonSchema;
+use serde::de::Deserializer;
 use serde::{Deserialize, Serialize};
 
 pub use model::ModelSpec;

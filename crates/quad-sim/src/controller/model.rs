@@ -5,8 +5,8 @@
 
 use quad_control::{ModelError, ModelParams};
 use quad_model::Params;
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::Context;
 use crate::scenario::ScenarioError;

@@ -5,8 +5,8 @@
 
 use quad_model::Params;
 use quad_pid::{Config, Pid};
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::model::ModelSpec;
 use super::set;

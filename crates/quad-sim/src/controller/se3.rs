@@ -6,8 +6,8 @@
 
 use quad_model::Params;
 use quad_se3::Config;
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::model::ModelSpec;
 use super::set;

@@ -4,8 +4,8 @@
 
 use quad_model::Params;
 use quad_smc::{Config, ReferenceDerivative, Switching};
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::model::ModelSpec;
 use crate::scenario::Context;

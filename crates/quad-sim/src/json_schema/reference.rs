@@ -180,7 +180,8 @@ impl<'a> Writer<'a> {
                 return ("array of tables".into(), vec![sub]);
             }
             if let Some(Value::Array(variants)) = items.get("oneOf")
-                && let Some(subs) = self.tagged(variants, &format!("[[{path}]]"), &format!("{path}[i]"))
+                && let Some(subs) =
+                    self.tagged(variants, &format!("[[{path}]]"), &format!("{path}[i]"))
             {
                 return ("array of tables, by type".into(), subs);
             }
@@ -264,7 +265,10 @@ fn allowed(node: &Value) -> Option<String> {
     if let Some(n) = node.get("minItems")
         && node.get("maxItems") != Some(n)
     {
-        parts.push(format!("at least {n} item{}", if n == 1 { "" } else { "s" }));
+        parts.push(format!(
+            "at least {n} item{}",
+            if n == 1 { "" } else { "s" }
+        ));
     }
     (!parts.is_empty()).then(|| parts.join(", "))
 }
@@ -308,7 +312,11 @@ fn toml_literal(v: &Value) -> String {
         Value::String(s) => format!("{s:?}"),
         Value::Array(items) => format!(
             "[{}]",
-            items.iter().map(toml_literal).collect::<Vec<_>>().join(", ")
+            items
+                .iter()
+                .map(toml_literal)
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         Value::Number(n) => {
             if n.is_f64() {

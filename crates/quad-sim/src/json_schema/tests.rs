@@ -24,7 +24,10 @@ fn assert_committed(path: &Path, generated: &str) {
 
 #[test]
 fn the_committed_schemas_are_the_generated_ones() {
-    assert_committed(&root().join("schemas").join(SCENARIO_FILE), &to_text(&scenario()));
+    assert_committed(
+        &root().join("schemas").join(SCENARIO_FILE),
+        &to_text(&scenario()),
+    );
     assert_committed(&root().join("schemas").join(SWEEP_FILE), &to_text(&sweep()));
 }
 

@@ -3,8 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// A sweep file: one `[sweep]` table.
 #[derive(Clone, Debug, Deserialize, JsonSchema)]

@@ -2,8 +2,8 @@
 //! `[[disturbance]]` (forces and torques in time windows) and `[noise]`
 //! (sensor noise and bias).
 
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// `[wind]`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -2,8 +2,8 @@
 //! by the segment's `type`. Each kind accepts its own keys only; units are
 //! on every field.
 
-use serde::de::{self, Deserializer, Visitor};
 use schemars::JsonSchema;
+use serde::de::{self, Deserializer, Visitor};
 use serde::{Deserialize, Serialize};
 
 /// One `[[mission]]` segment.

@@ -14,8 +14,8 @@ mod environment;
 mod mission;
 mod vehicle;
 
-use serde::de::IgnoredAny;
 use schemars::JsonSchema;
+use serde::de::IgnoredAny;
 use serde::{Deserialize, Deserializer, Serialize};
 
 pub use self::environment::*;

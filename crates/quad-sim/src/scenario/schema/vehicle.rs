@@ -1,8 +1,8 @@
 //! `[vehicle]`: the plant's parameters, a preset and overrides (names and
 //! units of quad-model's `Params`).
 
-use serde::{Deserialize, Serialize};
 use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// A named parameter set.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
