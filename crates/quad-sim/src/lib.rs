@@ -13,6 +13,7 @@ pub mod disturbance;
 pub mod env;
 pub mod evaluation;
 pub mod flight;
+pub mod json_schema;
 pub mod log;
 pub mod metrics;
 pub mod output;
