@@ -16,6 +16,9 @@ Exit codes:
   2  bad input or usage: unreadable or invalid scenario, bad --set, bad
      arguments, an output folder or file that cannot be written, or
      standard output (a closed pipe is not an error: quiet, own code)
+  3  a processor-in-the-loop run (--pil) failed: QEMU or the board image
+     missing, QEMU exited, no frame within --pil-timeout, a corrupt, lost
+     or late frame, or a fault the board reported (no files written)
   130  a sweep stopped by SIGINT or SIGTERM (its runs kept: --resume)";
 
 const MAIN_EXAMPLES: &str = "\
@@ -33,7 +36,9 @@ Examples:
   quad run scenarios/full-mission.toml
   quad run scenarios/starter.toml --out /tmp/run1 --format csv,summary
   quad run scenarios/starter.toml --set sim.seed=7 --set vehicle.mass=0.8 --quiet
-  quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'";
+  quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'
+  quad run scenarios/full-mission.toml --pil      the guidance and controller on the
+                                                  emulated STM32F405 (docs/embedded.md)";
 
 /// `quad run`'s after-help: examples, the output files (from
 /// [`Format::ALL`]), exit codes.
@@ -155,6 +160,25 @@ pub struct RunArgs {
     /// stderr
     #[arg(long, hide = true)]
     pub timings: bool,
+    /// Processor in the loop: fly the guidance and the controller (f32) on the
+    /// emulated STM32F405 board (QEMU netduinoplus2, the firmware/pil image),
+    /// the plant here, in lockstep over its serial link; summary.json gets a
+    /// `pil` section with the instructions of the board's updates
+    #[arg(long, conflicts_with = "pil_host")]
+    pub pil: bool,
+    /// The --pil flight software in this process instead (f32, untimed): the
+    /// reference a --pil run is compared with
+    #[arg(long)]
+    pub pil_host: bool,
+    /// The board image for --pil (relative to the current folder)
+    #[arg(long, value_name = "ELF", default_value = quad_sim::pil::DEFAULT_IMAGE)]
+    pub pil_image: PathBuf,
+    /// The QEMU executable for --pil
+    #[arg(long, value_name = "PATH", default_value = "qemu-system-arm")]
+    pub qemu: PathBuf,
+    /// Longest wait for one frame from the board with --pil, s (wall clock)
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    pub pil_timeout: f64,
 }
 
 /// Arguments of `quad check`.

@@ -8,7 +8,8 @@ use quad_sim::metrics::MetricsError;
 use quad_sim::output::OutputError;
 use quad_sim::{ScenarioError, SetupError};
 
-/// A command could not do its job. Every variant exits with code 2.
+/// A command could not do its job. Every variant exits with code 2 but a
+/// failed processor-in-the-loop link (3, [`CliError::exit_code`]).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The scenario could not be read, parsed or validated (its message
@@ -61,6 +62,12 @@ pub enum CliError {
     /// the command quietly).
     #[error("cannot write to standard output: {0}")]
     Stdout(#[source] io::Error),
+    /// A processor-in-the-loop run failed.
+    #[error("processor in the loop: {0}")]
+    Pil(#[from] quad_sim::pil::PilError),
+    /// `--pil-timeout` is not a positive number of seconds.
+    #[error("--pil-timeout {0}: must be a positive number of seconds")]
+    PilTimeout(f64),
     /// `quad init` was given a name that cannot name a scenario.
     #[error("`{name}` cannot name a scenario: {reason}")]
     InitName {
@@ -69,6 +76,19 @@ pub enum CliError {
         /// Why not.
         reason: &'static str,
     },
+}
+
+impl CliError {
+    /// The process exit code: 3 for a failed processor-in-the-loop link, 2
+    /// for everything else (a scenario the board cannot fly is bad input).
+    pub fn exit_code(&self) -> u8 {
+        use quad_sim::pil::PilError;
+        match self {
+            Self::Pil(PilError::Unsupported(_) | PilError::Config(_) | PilError::Setup(_)) => 2,
+            Self::Pil(_) => 3,
+            _ => 2,
+        }
+    }
 }
 
 impl From<ScenarioError> for CliError {

@@ -44,7 +44,10 @@ fn main() -> ExitCode {
         Ok(Verdict::Interrupted) => ExitCode::from(130),
         Err(err) => {
             eprintln!("error: {err}");
-            ExitCode::from(EXIT_BAD_INPUT)
+            let code = err
+                .downcast_ref::<error::CliError>()
+                .map_or(EXIT_BAD_INPUT, error::CliError::exit_code);
+            ExitCode::from(code)
         }
     }
 }

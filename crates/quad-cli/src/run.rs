@@ -4,8 +4,9 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use quad_sim::flight;
 use quad_sim::output::{self, Format};
+use quad_sim::pil::{self, PilReport, QemuOptions, Target};
+use quad_sim::flight;
 
 use crate::Verdict;
 use crate::check::{self, Loaded};
@@ -37,10 +38,21 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
 
     timings.lap("load and validate");
     let mut progress = Progress::new(args.quiet, plan.setup.timing.duration);
-    let flight = flight::fly(&plan, |f| progress.update(f)).map_err(|source| CliError::Setup {
-        origin: args.scenario.display().to_string(),
-        source,
-    })?;
+    let pil = pil_target(args)?;
+    let (flight, pil_report) = match &pil {
+        None => {
+            let flight =
+                flight::fly(&plan, |f| progress.update(f)).map_err(|source| CliError::Setup {
+                    origin: args.scenario.display().to_string(),
+                    source,
+                })?;
+            (flight, None)
+        }
+        Some(target) => {
+            let (flight, report) = pil::fly(&plan, target, |f| progress.update(f))?;
+            (flight, Some(report))
+        }
+    };
     progress.finish();
     timings.lap("simulate, with metrics and pass criteria");
     let evaluation = &flight.evaluation;
@@ -75,6 +87,9 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         }
     } else {
         crate::stdout::print(&report.render())?;
+        if let Some(pil) = &pil_report {
+            crate::stdout::print(&pil_lines(pil))?;
+        }
     }
     timings.lap("report");
     timings.print();
@@ -83,6 +98,49 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     } else {
         Verdict::Failed
     })
+}
+
+/// Where `--pil` or `--pil-host` fly the flight software, if they do.
+fn pil_target(args: &RunArgs) -> Result<Option<Target>, CliError> {
+    if args.pil_host {
+        return Ok(Some(Target::Host));
+    }
+    if !args.pil {
+        return Ok(None);
+    }
+    if !(args.pil_timeout.is_finite() && args.pil_timeout > 0.0) {
+        return Err(CliError::PilTimeout(args.pil_timeout));
+    }
+    Ok(Some(Target::Qemu(QemuOptions {
+        qemu: args.qemu.clone(),
+        image: args.pil_image.clone(),
+        timeout: Duration::from_secs_f64(args.pil_timeout),
+    })))
+}
+
+/// The report's processor-in-the-loop lines: the board and its timing.
+fn pil_lines(pil: &PilReport) -> String {
+    let mut s = format!(
+        "\nProcessor in the loop: {}, {} ticks ({} with the outer loop)\n",
+        pil.board.board, pil.ticks, pil.outer_ticks
+    );
+    if let Some(t) = &pil.timing {
+        for (name, u) in [
+            ("guidance + outer", &t.outer),
+            ("inner", &t.inner),
+            ("whole tick", &t.tick),
+        ] {
+            s += &format!(
+                "  {name:<17} {:>6} instructions mean, {:>6} worst (tick {}), {:.1} / {:.1} us at 168 MHz\n",
+                u.instructions_mean, u.instructions_max, u.worst_tick, u.time_mean_us, u.time_max_us
+            );
+        }
+        s += &format!(
+            "  missed deadlines  {} of {} ticks (inner period {} instructions at 168 MHz)\n",
+            t.missed_deadlines, pil.ticks, t.deadline_instructions
+        );
+    }
+    s
 }
 
 /// Wall time per phase, printed on stderr with the hidden `--timings`.

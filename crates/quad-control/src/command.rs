@@ -5,6 +5,7 @@ use crate::Status;
 
 /// One inner update's result, the same for every controller.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Command<T> {
     /// Rotor speed commands ω1..ω4, rad/s, within the controller's model
     /// limits (rotors numbered as in ARCHITECTURE.md).

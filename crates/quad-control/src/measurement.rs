@@ -6,6 +6,7 @@ use crate::Real;
 /// state estimator would deliver it. Frames and angles are those of
 /// ARCHITECTURE.md: world frame z up, Z-Y-X Euler angles.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Measurement<T> {
     /// Position of the centre of gravity in the world frame `[x, y, z]`, m.
     pub position: [T; 3],

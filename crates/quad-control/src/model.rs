@@ -17,6 +17,7 @@ use crate::Real;
 /// and torque coefficients of Bouabdallah's OS4 (the vehicle Table 1 is
 /// "adopted from", see ERRATA.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ModelParams<T> {
     /// Total mass m, kg (0.65 kg, Table 1). Typical range 0.1..10 kg.
     pub mass: T,

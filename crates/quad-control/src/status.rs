@@ -7,6 +7,7 @@
 /// (a controller that keeps its attitude as a quaternion never sets
 /// `attitude_singular`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Status {
     /// The demanded collective thrust U1 was not delivered: below the
     /// controller's in-flight floor, outside [4bω_min², 4bω_max²], or lowered

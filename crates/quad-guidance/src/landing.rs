@@ -15,6 +15,7 @@ use quad_control::{Measurement, Real};
 
 /// Parameters of a landing segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Land<T> {
     /// Largest descent rate, m/s (> 0; default 0.5 m/s).
     pub descent_rate: T,

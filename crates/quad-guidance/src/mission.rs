@@ -21,6 +21,7 @@ pub const DEFAULT_CAPACITY: usize = 16;
 /// position *and* velocity are continuous across their boundaries; the steps
 /// jump on purpose.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Segment<T> {
     /// Motors off (`Setpoint::MotorsOff`) for `duration` s (> 0). Meant for
     /// the ground: it cuts the motors wherever the vehicle is.

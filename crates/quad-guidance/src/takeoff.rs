@@ -10,6 +10,7 @@ use quad_control::{Measurement, Real};
 
 /// Parameters of a take-off segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TakeOff<T> {
     /// Take-off altitude z, m (finite; typically 0.5 to 3).
     pub altitude: T,

@@ -13,6 +13,7 @@ use quad_control::Real;
 /// A horizontal circle at constant altitude:
 /// `p(t) = (cx + r cos θ, cy + r sin θ, z)`, `θ = θ₀ + ω t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Circle<T> {
     /// Centre `[x, y]` in the world frame, m.
     pub centre: [T; 2],
@@ -76,6 +77,7 @@ impl<T: Real> Circle<T> {
 
 /// A [`Circle`] with a constant climb: `z(t) = altitude + climb_rate · t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Helix<T> {
     /// The horizontal motion; `circle.altitude` is the altitude at `t = 0`, m.
     pub circle: Circle<T>,
@@ -94,6 +96,7 @@ pub struct Helix<T> {
 /// Its horizontal velocity never vanishes (`ẋ = 0` needs `cos θ = 0`, where
 /// `ẏ = aω cos 2θ = -aω`), so the facing-velocity yaw is always defined.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Lemniscate<T> {
     /// Centre `[x, y]` (the crossing point), m.
     pub centre: [T; 2],
@@ -152,6 +155,7 @@ pub struct PathSample<T> {
 
 /// How the yaw reference is chosen along a trajectory.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum YawPolicy<T> {
     /// Constant yaw ψ, rad.
     Fixed(T),
@@ -170,6 +174,7 @@ pub enum YawPolicy<T> {
 
 /// A closed-form trajectory.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Trajectory<T> {
     /// Horizontal circle.
     Circle(Circle<T>),

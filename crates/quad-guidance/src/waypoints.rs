@@ -9,6 +9,7 @@ use quad_control::Real;
 
 /// A point to fly to.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Waypoint<T> {
     /// Position `[x, y, z]` in the world frame, m.
     pub position: [T; 3],
@@ -39,6 +40,7 @@ impl<T: Real> Waypoint<T> {
 
 /// Limits a [`MinJerkMove`] respects along its path.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MotionLimits<T> {
     /// Peak speed along the path, m/s (> 0; default 1 m/s, a conservative
     /// indoor value, not from the paper).

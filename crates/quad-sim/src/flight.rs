@@ -19,6 +19,9 @@ pub struct Flight {
     pub log: Log,
     /// Metrics, pass criteria, verdict, termination.
     pub evaluation: Evaluation,
+    /// A processor-in-the-loop run's report (link, timing), written under
+    /// `pil` in summary.json; `None` for every other run.
+    pub pil: Option<serde_json::Value>,
 }
 
 /// Flies `plan`, keeping its log, calling `progress` with the fraction done
@@ -44,7 +47,31 @@ pub fn fly_until(
     progress: impl FnMut(f64),
     stop: &AtomicBool,
 ) -> Result<Option<Flight>, SetupError> {
-    let mut simulation = Simulation::new(plan.setup.clone())?;
+    fly_simulation(plan, Simulation::new(plan.setup.clone())?, progress, stop)
+}
+
+/// [`fly_until`] with `controller` instead of the plan's own: the one way
+/// a processor-in-the-loop run ([`crate::pil`]) flies.
+///
+/// # Errors
+///
+/// See [`fly`].
+pub fn fly_with(
+    plan: &Plan,
+    controller: crate::controller::DynController,
+    progress: impl FnMut(f64),
+    stop: &AtomicBool,
+) -> Result<Option<Flight>, SetupError> {
+    let simulation = Simulation::with_controller(plan.setup.clone(), controller)?;
+    fly_simulation(plan, simulation, progress, stop)
+}
+
+fn fly_simulation(
+    plan: &Plan,
+    mut simulation: Simulation,
+    progress: impl FnMut(f64),
+    stop: &AtomicBool,
+) -> Result<Option<Flight>, SetupError> {
     let rows = simulation.max_rows();
     let mut recorder = (
         Log::with_capacity(simulation.layout(), rows),
@@ -55,7 +82,11 @@ pub fn fly_until(
     };
     let (log, evaluator) = recorder;
     let evaluation = evaluator.finish(termination, || whole_log(&log));
-    Ok(Some(Flight { log, evaluation }))
+    Ok(Some(Flight {
+        log,
+        evaluation,
+        pil: None,
+    }))
 }
 
 /// The flight of `plan` that recorded `log` and ended with `termination`,
@@ -66,7 +97,11 @@ pub fn replay(plan: &Plan, log: Log, termination: Termination) -> Flight {
         evaluator.push(row);
     }
     let evaluation = evaluator.finish(termination, || whole_log(&log));
-    Flight { log, evaluation }
+    Flight {
+        log,
+        evaluation,
+        pil: None,
+    }
 }
 
 /// Flies `plan` and evaluates it without keeping the log (what a sweep

@@ -16,6 +16,7 @@ pub mod log;
 pub mod metrics;
 pub mod output;
 pub mod pass;
+pub mod pil;
 pub mod record;
 pub mod scenario;
 pub mod setup;

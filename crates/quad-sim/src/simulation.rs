@@ -78,8 +78,19 @@ impl Simulation {
     /// [`SetupError`] naming the part that refused its configuration (a
     /// validated scenario's setup builds).
     pub fn new(setup: Setup) -> Result<Self, SetupError> {
-        let plant = Plant::new(setup.plant, setup.initial)?;
         let controller = setup.controller.build().map_err(SetupError::Controller)?;
+        Self::with_controller(setup, controller)
+    }
+
+    /// [`Simulation::new`] with another controller than the setup's own (a
+    /// processor-in-the-loop board behind [`crate::pil`]); the setup's
+    /// controller configuration is not built.
+    ///
+    /// # Errors
+    ///
+    /// See [`Simulation::new`].
+    pub fn with_controller(setup: Setup, controller: DynController) -> Result<Self, SetupError> {
+        let plant = Plant::new(setup.plant, setup.initial)?;
         let layout = Layout::new(controller.telemetry_channels());
         let guidance = Guidance::new(setup.mission);
         let wind = Wind::new(&setup.wind, setup.seed)?;

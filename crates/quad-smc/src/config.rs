@@ -11,6 +11,7 @@ use quad_control::{ModelError, ModelParams, Real};
 /// The law for an error `e = x_d − x` is
 /// `s = ẋ − ẋ_d − λ e` (eq. (21)) and `ṡ = e − κ s − η sw(s)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AxisGains<T> {
     /// Surface slope λ, 1/s: on the surface the error decays as exp(−λ t)
     /// (2 % settling ≈ 3.9/λ). Paper: k1, k3, k5, k7, k9, k11.
@@ -51,6 +52,7 @@ impl<T: Real> AxisGains<T> {
 
 /// Gains of the six loops.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gains<T> {
     /// Roll φ (inner loop), k1/k2 in the paper.
     pub roll: AxisGains<T>,
@@ -108,6 +110,7 @@ impl<T: Real> Default for Gains<T> {
 
 /// The switching (discontinuous) part of a sliding-mode loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Switching<T> {
     /// `sign(s)`, the paper's choice (with sign(0) = 0). Chatters at a
     /// finite loop rate.
@@ -137,6 +140,7 @@ pub enum Switching<T> {
 
 /// Switching function per loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LoopSwitching<T> {
     /// Roll, pitch and yaw.
     pub attitude: Switching<T>,
@@ -178,6 +182,7 @@ impl<T: Real> LoopSwitching<T> {
 /// Where the attitude loop takes φ̇_d, θ̇_d from in position mode (the
 /// position loop gives φ_d, θ_d but not their derivatives).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ReferenceDerivative<T> {
     /// Zero, the paper's `ẋ_d = 0`. The reference accelerations are zero too.
     Zero,
@@ -191,6 +196,7 @@ pub enum ReferenceDerivative<T> {
 
 /// Everything [`crate::Controller::new`] needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Config<T> {
     /// The controller's model of the vehicle.
     pub model: ModelParams<T>,

@@ -97,10 +97,11 @@ impl Format {
                 mcap::write_with(path, &flight.log, &options)
             }
             Format::Summary => {
-                let record = flight
+                let mut record = flight
                     .evaluation
                     .summary(&plan.setup)
                     .expect("checked: the run has metrics");
+                record.pil.clone_from(&flight.pil);
                 summary::write(path, &record)
             }
         }

@@ -34,6 +34,11 @@ pub struct Summary {
     pub failures: Vec<String>,
     /// Version of quad-sim that made the run, e.g. `"0.1.0"`.
     pub quadsim_version: String,
+    /// A processor-in-the-loop run's report: the board, the link and the
+    /// timing of its updates (see [`crate::pil`]). Absent from other runs'
+    /// files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pil: Option<serde_json::Value>,
 }
 
 fn passed_default() -> bool {
@@ -65,6 +70,7 @@ impl Summary {
             passed,
             failures: Vec::new(),
             quadsim_version: env!("CARGO_PKG_VERSION").to_owned(),
+            pil: None,
         }
     }
 }

@@ -1,0 +1,223 @@
+//! Messages as frames on a byte stream.
+//!
+//! A frame is `COBS(postcard(message) ‖ CRC-32(postcard(message)))`
+//! followed by a `0` byte: COBS leaves no `0` inside a frame, so a receiver
+//! finds the frames' ends without knowing their lengths, and resynchronizes
+//! at the next `0` after garbage. The CRC is CRC-32/ISO-HDLC (the one of
+//! Ethernet and zlib), little-endian.
+
+use crc::{CRC_32_ISO_HDLC, Crc};
+use serde::{Deserialize, Serialize};
+
+use crate::wire::FrameFault;
+
+/// The checksum.
+pub const CRC: Crc<u32> = Crc::<u32>::new(&CRC_32_ISO_HDLC);
+
+/// Longest postcard payload of a message, bytes (a configuration frame is
+/// the longest, about 300 bytes).
+pub const MAX_PAYLOAD: usize = 1024;
+
+/// Longest frame on the wire, delimiter included, bytes.
+pub const MAX_FRAME: usize = cobs::max_encoding_length(MAX_PAYLOAD + 4) + 1;
+
+/// Writes `message` as a frame, delimiter included, into `out`, using
+/// `scratch` for the payload; returns the frame's length.
+///
+/// # Errors
+///
+/// [`FrameFault::TooLong`] when the message does not fit `scratch` (with
+/// its checksum) or the frame does not fit `out`.
+pub fn encode<T: Serialize>(
+    message: &T,
+    scratch: &mut [u8],
+    out: &mut [u8],
+) -> Result<usize, FrameFault> {
+    let n = postcard::to_slice(message, scratch)
+        .map_err(|_| FrameFault::TooLong)?
+        .len();
+    let crc = CRC.checksum(&scratch[..n]).to_le_bytes();
+    let body = scratch.get_mut(n..n + 4).ok_or(FrameFault::TooLong)?;
+    body.copy_from_slice(&crc);
+    let len = cobs::try_encode(&scratch[..n + 4], out).map_err(|_| FrameFault::TooLong)?;
+    *out.get_mut(len).ok_or(FrameFault::TooLong)? = 0;
+    Ok(len + 1)
+}
+
+/// Decodes one frame (without its delimiter), in place: COBS, the CRC,
+/// then the message.
+///
+/// # Errors
+///
+/// [`FrameFault::Cobs`], [`FrameFault::Short`], [`FrameFault::Crc`] or
+/// [`FrameFault::Decode`]: the frame is not used.
+pub fn decode<'a, T: Deserialize<'a>>(frame: &'a mut [u8]) -> Result<T, FrameFault> {
+    let n = cobs::decode_in_place(frame).map_err(|_| FrameFault::Cobs)?;
+    if n < 4 {
+        return Err(FrameFault::Short);
+    }
+    let (payload, crc) = frame[..n].split_at(n - 4);
+    let expected = u32::from_le_bytes([crc[0], crc[1], crc[2], crc[3]]);
+    if CRC.checksum(payload) != expected {
+        return Err(FrameFault::Crc);
+    }
+    let (message, rest) =
+        postcard::take_from_bytes(payload).map_err(|_| FrameFault::Decode)?;
+    if !rest.is_empty() {
+        return Err(FrameFault::Decode);
+    }
+    Ok(message)
+}
+
+/// Splits a byte stream into frames: [`push`](Deframer::push) bytes until
+/// it reports a complete frame, then read it with
+/// [`frame`](Deframer::frame) (its bytes before the delimiter).
+#[derive(Debug)]
+pub struct Deframer<const N: usize> {
+    buffer: [u8; N],
+    len: usize,
+    overflow: bool,
+}
+
+impl<const N: usize> Default for Deframer<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize> Deframer<N> {
+    /// An empty receiver.
+    pub const fn new() -> Self {
+        Self {
+            buffer: [0; N],
+            len: 0,
+            overflow: false,
+        }
+    }
+
+    /// Takes one byte; at a delimiter returns the length of the frame
+    /// before it, or [`FrameFault::TooLong`] if it did not fit the buffer
+    /// (its bytes are dropped). Empty frames (two delimiters in a row) are
+    /// skipped.
+    pub fn push(&mut self, byte: u8) -> Option<Result<usize, FrameFault>> {
+        if byte == 0 {
+            let len = core::mem::take(&mut self.len);
+            if core::mem::take(&mut self.overflow) {
+                return Some(Err(FrameFault::TooLong));
+            }
+            if len == 0 {
+                return None;
+            }
+            return Some(Ok(len));
+        }
+        match self.buffer.get_mut(self.len) {
+            Some(slot) => {
+                *slot = byte;
+                self.len += 1;
+            }
+            None => self.overflow = true,
+        }
+        None
+    }
+
+    /// The first `len` bytes received: the frame whose length
+    /// [`push`](Deframer::push) returned, until the next `push`.
+    pub fn frame(&mut self, len: usize) -> &mut [u8] {
+        &mut self.buffer[..len.min(N)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wire::{Down, Sensor};
+    use quad_control::Measurement;
+
+    fn sensor(tick: u32) -> Down {
+        Down::Sensor(Sensor {
+            tick,
+            outer: tick % 5 == 0,
+            time: tick as f32 * 1e-3,
+            measurement: Measurement {
+                position: [1.0, -2.0, 0.0],
+                velocity: [0.5, 0.0, -0.25],
+                attitude: [0.01, -0.02, 3.0],
+                body_rate: [0.0, 1e-30, -7.0],
+            },
+        })
+    }
+
+    fn frame(message: &Down) -> ([u8; MAX_FRAME], usize) {
+        let mut scratch = [0; MAX_PAYLOAD];
+        let mut out = [0; MAX_FRAME];
+        let n = encode(message, &mut scratch, &mut out).unwrap();
+        (out, n)
+    }
+
+    #[test]
+    fn a_frame_has_one_zero_its_last_byte_and_decodes_to_the_message() {
+        let m = sensor(12_345);
+        let (out, n) = frame(&m);
+        assert_eq!(out[n - 1], 0);
+        assert!(!out[..n - 1].contains(&0));
+        let mut body = out;
+        assert_eq!(decode::<Down>(&mut body[..n - 1]).unwrap(), m);
+    }
+
+    #[test]
+    fn every_single_bit_flip_is_detected() {
+        let m = sensor(7);
+        let (out, n) = frame(&m);
+        for byte in 0..n - 1 {
+            for bit in 0..8 {
+                let mut body = out;
+                body[byte] ^= 1 << bit;
+                // A flip that makes a zero is a delimiter: the frame is cut
+                // there, and the cut frame fails too.
+                let end = body[..n - 1].iter().position(|&b| b == 0).unwrap_or(n - 1);
+                let r = decode::<Down>(&mut body[..end]);
+                assert!(r.is_err(), "flip of bit {bit} of byte {byte} went unseen");
+            }
+        }
+    }
+
+    #[test]
+    fn the_deframer_finds_frames_in_a_stream_and_resynchronizes_after_garbage() {
+        let (a, na) = frame(&sensor(1));
+        let (b, nb) = frame(&sensor(2));
+        let mut stream = std::vec::Vec::new();
+        stream.extend_from_slice(&[0x55, 0x13, 0]); // garbage, then a delimiter
+        stream.extend_from_slice(&a[..na]);
+        stream.push(0); // an empty frame is skipped
+        stream.extend_from_slice(&b[..nb]);
+        let mut d = Deframer::<MAX_FRAME>::new();
+        let mut got = std::vec::Vec::new();
+        for &byte in &stream {
+            if let Some(frame) = d.push(byte) {
+                got.push(frame.map(|n| decode::<Down>(d.frame(n))));
+            }
+        }
+        assert_eq!(got.len(), 3);
+        assert!(matches!(got[0], Ok(Err(_))), "the garbage is refused");
+        assert_eq!(got[1], Ok(Ok(sensor(1))));
+        assert_eq!(got[2], Ok(Ok(sensor(2))));
+    }
+
+    #[test]
+    fn an_overlong_frame_is_refused_and_the_next_one_read() {
+        let mut d = Deframer::<8>::new();
+        for _ in 0..20 {
+            assert!(d.push(1).is_none());
+        }
+        assert_eq!(d.push(0), Some(Err(FrameFault::TooLong)));
+        let (a, na) = frame(&Down::Start);
+        let mut d = Deframer::<64>::new();
+        let mut last = None;
+        for &byte in &a[..na] {
+            if let Some(n) = d.push(byte) {
+                last = Some(decode::<Down>(d.frame(n.unwrap())));
+            }
+        }
+        assert_eq!(last, Some(Ok(Down::Start)));
+    }
+}

@@ -1,0 +1,252 @@
+//! The board image under QEMU's `netduinoplus2` (STM32F405), its USART1
+//! on a Unix socket this process listens on.
+
+use std::fs::{self, File};
+use std::io::{ErrorKind, Read, Write};
+use std::os::unix::net::{UnixListener, UnixStream};
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use quad_pil::frame::{self, Deframer, MAX_FRAME, MAX_PAYLOAD};
+use quad_pil::wire::{Down, Hello, Up, VERSION};
+
+use super::link::Link;
+use super::{PilError, QemuOptions, describe};
+
+/// QEMU's arguments but the socket and the image: the STM32F405 board,
+/// no display or monitor, semihosting for the board's panic message, and
+/// `-icount shift=0` (one instruction, 1 ns of virtual time: SysTick at the
+/// model's 168 MHz counts 168 per 1000 instructions, the same every run);
+/// `sleep=off` skips idle time at once.
+pub const QEMU_ARGS: [&str; 10] = [
+    "-machine",
+    "netduinoplus2",
+    "-nographic",
+    "-monitor",
+    "none",
+    "-semihosting-config",
+    "enable=on,target=native",
+    "-icount",
+    "shift=0,sleep=off",
+    "-no-reboot",
+];
+
+/// A running emulator with the board image, and the link to it. Dropping
+/// it ends QEMU and removes its files.
+pub struct QemuLink {
+    child: Child,
+    stream: UnixStream,
+    deframer: Box<Deframer<MAX_FRAME>>,
+    buffer: Vec<u8>,
+    start: usize,
+    end: usize,
+    scratch: Vec<u8>,
+    frame: Vec<u8>,
+    timeout: Duration,
+    dir: PathBuf,
+    hello: Hello,
+}
+
+impl std::fmt::Debug for QemuLink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("QemuLink")
+            .field("pid", &self.child.id())
+            .field("dir", &self.dir)
+            .finish_non_exhaustive()
+    }
+}
+
+static SESSIONS: AtomicU64 = AtomicU64::new(0);
+
+impl QemuLink {
+    /// Starts QEMU with the image and waits for the board's hello.
+    ///
+    /// # Errors
+    ///
+    /// [`PilError::ImageMissing`], [`PilError::QemuMissing`],
+    /// [`PilError::Exited`], [`PilError::Timeout`], or a bad hello.
+    pub fn start(options: &QemuOptions) -> Result<Self, PilError> {
+        if !options.image.is_file() {
+            return Err(PilError::ImageMissing(options.image.clone()));
+        }
+        let dir = std::env::temp_dir().join(format!(
+            "quadsim-pil-{}-{}",
+            std::process::id(),
+            SESSIONS.fetch_add(1, Ordering::Relaxed)
+        ));
+        fs::create_dir_all(&dir)?;
+        let socket = dir.join("usart1.sock");
+        let listener = UnixListener::bind(&socket)?;
+        listener.set_nonblocking(true)?;
+        let log = File::create(dir.join("qemu.log"))?;
+        let child = Command::new(&options.qemu)
+            .args(QEMU_ARGS)
+            .arg("-serial")
+            .arg(format!("unix:{}", socket.display()))
+            .arg("-kernel")
+            .arg(&options.image)
+            .stdin(Stdio::null())
+            .stdout(log.try_clone()?)
+            .stderr(log)
+            .spawn();
+        let mut child = match child {
+            Ok(child) => child,
+            Err(source) => {
+                let _ = fs::remove_dir_all(&dir);
+                return Err(if source.kind() == ErrorKind::NotFound {
+                    PilError::QemuMissing {
+                        qemu: options.qemu.clone(),
+                        source,
+                    }
+                } else {
+                    PilError::Io(source)
+                });
+            }
+        };
+        let deadline = Instant::now() + options.timeout;
+        let stream = loop {
+            match listener.accept() {
+                Ok((stream, _)) => break Ok(stream),
+                Err(e) if e.kind() == ErrorKind::WouldBlock => {}
+                Err(e) => break Err(PilError::Io(e)),
+            }
+            if let Ok(Some(status)) = child.try_wait() {
+                break Err(exited(&dir, status.to_string(), "before connecting"));
+            }
+            if Instant::now() > deadline {
+                break Err(PilError::Timeout {
+                    timeout: options.timeout,
+                    when: "waiting for QEMU to connect to the link".into(),
+                });
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        };
+        let stream = match stream {
+            Ok(stream) => stream,
+            Err(e) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                let _ = fs::remove_dir_all(&dir);
+                return Err(e);
+            }
+        };
+        stream.set_nonblocking(false)?;
+        stream.set_read_timeout(Some(options.timeout))?;
+        let mut link = Self {
+            child,
+            stream,
+            deframer: Box::new(Deframer::new()),
+            buffer: vec![0; 4096],
+            start: 0,
+            end: 0,
+            scratch: vec![0; MAX_PAYLOAD],
+            frame: vec![0; MAX_FRAME],
+            timeout: options.timeout,
+            dir,
+            hello: Hello {
+                version: 0,
+                core_hz: 0,
+                calibration_instructions: 0,
+                calibration_counts: 0,
+            },
+        };
+        let when = "waiting for the board's hello";
+        match link.receive(|| when.to_owned())? {
+            Up::Hello(hello) if hello.version == VERSION => link.hello = hello,
+            other => {
+                return Err(PilError::Unexpected {
+                    when: when.into(),
+                    got: format!("{other:?} (this host speaks version {VERSION})"),
+                });
+            }
+        }
+        Ok(link)
+    }
+
+    /// The board's hello.
+    pub fn hello(&self) -> Hello {
+        self.hello
+    }
+
+    /// The next frame from the board, decoded.
+    fn receive(&mut self, when: impl Fn() -> String) -> Result<Up, PilError> {
+        loop {
+            while self.start < self.end {
+                let byte = self.buffer[self.start];
+                self.start += 1;
+                if let Some(len) = self.deframer.push(byte) {
+                    let bad = |fault| PilError::BadFrame {
+                        fault,
+                        when: when(),
+                    };
+                    let len = len.map_err(bad)?;
+                    return frame::decode(self.deframer.frame(len)).map_err(bad);
+                }
+            }
+            match self.stream.read(&mut self.buffer) {
+                Ok(0) => return Err(self.gone(&when())),
+                Ok(n) => {
+                    self.start = 0;
+                    self.end = n;
+                }
+                Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
+                    if let Ok(Some(_)) = self.child.try_wait() {
+                        return Err(self.gone(&when()));
+                    }
+                    return Err(PilError::Timeout {
+                        timeout: self.timeout,
+                        when: when(),
+                    });
+                }
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => return Err(PilError::Io(e)),
+            }
+        }
+    }
+
+    /// The error of a link that closed: QEMU's exit and what it printed.
+    fn gone(&mut self, when: &str) -> PilError {
+        // QEMU closes the socket as it exits; give it a moment.
+        for _ in 0..100 {
+            if let Ok(Some(status)) = self.child.try_wait() {
+                return exited(&self.dir, status.to_string(), when);
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        PilError::Unexpected {
+            when: when.to_owned(),
+            got: "the link closed".into(),
+        }
+    }
+}
+
+fn exited(dir: &std::path::Path, status: String, when: &str) -> PilError {
+    PilError::Exited {
+        status,
+        when: when.to_owned(),
+        output: fs::read_to_string(dir.join("qemu.log")).unwrap_or_default(),
+    }
+}
+
+impl Link for QemuLink {
+    fn exchange(&mut self, down: &Down) -> Result<Up, PilError> {
+        let n = frame::encode(down, &mut self.scratch, &mut self.frame).map_err(|fault| {
+            PilError::BadFrame {
+                fault,
+                when: "encoding a frame for the board".into(),
+            }
+        })?;
+        self.stream.write_all(&self.frame[..n])?;
+        self.receive(|| format!("answering {}", describe(down)))
+    }
+}
+
+impl Drop for QemuLink {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = fs::remove_dir_all(&self.dir);
+    }
+}

@@ -1,0 +1,266 @@
+//! The processor-in-the-loop board image for an STM32F405: quad-pil's
+//! flight software (quad-guidance and the quad-smc controller, f32) behind
+//! the TIM2 interrupt at the inner rate, fed by the host's simulator over
+//! USART1 (PA9 TX, PA10 RX) in lockstep.
+//!
+//! Boot: clocks (HSI 16 MHz; `hse-168mhz`: 8 MHz crystal and PLL), USART1,
+//! SysTick free-running at the core clock as the update counter, a
+//! calibration loop, [`Up::Hello`]. Then the configuration frames, answered
+//! in the main loop; [`Down::Start`] starts TIM2 at the inner rate. Each
+//! TIM2 interrupt takes the sensor frame of its tick (waiting for it: the
+//! host steps the plant between ticks), runs [`Session::handle`] (guidance
+//! and the outer update on every `outer_every`-th tick, the inner update on
+//! every tick), and sends the reply with the tick's timing. A fault (a bad
+//! frame, a tick out of sequence) is reported and stops the timer. There is
+//! no simulation here: the plant lives on the host. See docs/embedded.md.
+
+#![no_std]
+#![no_main]
+
+use core::cell::RefCell;
+
+use cortex_m::interrupt::Mutex;
+use cortex_m::peripheral::SYST;
+use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m_rt::entry;
+use embedded_hal_nb::serial::{Read, Write};
+use panic_semihosting as _;
+use quad_pil::frame::{self, Deframer, MAX_FRAME, MAX_PAYLOAD};
+use quad_pil::wire::{Down, Fault, FrameFault, Hello, Up, VERSION};
+use quad_pil::{Clock, Session};
+use stm32f4xx_hal::pac::{self, Interrupt, TIM2, USART1, interrupt};
+use stm32f4xx_hal::prelude::*;
+use stm32f4xx_hal::rcc::Config;
+use stm32f4xx_hal::serial::Serial;
+use stm32f4xx_hal::timer::{CounterHz, Event};
+
+/// USART1's baud rate: exact from the 16 MHz HSI (and from 84 MHz APB2).
+/// A lockstep run only waits longer on a slower link.
+const BAUD: u32 = 1_000_000;
+
+/// The calibration loop: `subs; bne` iterations (2 instructions each), the
+/// difference of two runs so that the call and the reads cancel.
+const CALIBRATION_SHORT: u32 = 10_000;
+const CALIBRATION_LONG: u32 = 510_000;
+
+/// The core clock: the reset oscillator, which needs no ready bit.
+#[cfg(not(feature = "hse-168mhz"))]
+fn clock_config() -> Config {
+    Config::hsi()
+}
+
+/// The core clock of a board with an 8 MHz crystal: 168 MHz from the PLL.
+/// Not usable under QEMU (its RCC never reports HSE or PLL ready).
+#[cfg(feature = "hse-168mhz")]
+fn clock_config() -> Config {
+    Config::hse(8.MHz()).sysclk(168.MHz())
+}
+
+/// SysTick, free-running at the core clock with the largest reload: the
+/// counter that times the updates.
+struct SysTick;
+
+impl SysTick {
+    fn start(mut syst: SYST) -> Self {
+        syst.set_clock_source(SystClkSource::Core);
+        syst.set_reload(0x00FF_FFFF);
+        syst.clear_current();
+        syst.enable_counter();
+        // NOTE: the counter keeps running; `SYST::get_current` reads it
+        // without the peripheral's handle.
+        core::mem::forget(syst);
+        Self
+    }
+}
+
+impl Clock for SysTick {
+    fn now(&mut self) -> u32 {
+        SYST::get_current()
+    }
+    fn since(&self, start: u32, end: u32) -> u32 {
+        // A down-counter of 24 bits.
+        start.wrapping_sub(end) & 0x00FF_FFFF
+    }
+}
+
+/// `n` iterations of `subs; bne`: exactly 2 n instructions.
+#[inline(never)]
+fn loop2(n: u32) {
+    // SAFETY: a register-only loop.
+    unsafe {
+        core::arch::asm!(
+            "2:",
+            "subs {0}, {0}, #1",
+            "bne 2b",
+            inout(reg) n => _,
+            options(nomem, nostack),
+        );
+    }
+}
+
+/// Counts of the counter over 2 (LONG - SHORT) instructions.
+fn calibrate(clock: &mut SysTick) -> (u32, u32) {
+    let mut time = |n| {
+        let start = clock.now();
+        loop2(n);
+        let end = clock.now();
+        clock.since(start, end)
+    };
+    let short = time(CALIBRATION_SHORT);
+    let long = time(CALIBRATION_LONG);
+    (2 * (CALIBRATION_LONG - CALIBRATION_SHORT), long.wrapping_sub(short))
+}
+
+/// USART1 and its frame buffers.
+struct Link {
+    serial: Serial<USART1>,
+    rx: Deframer<MAX_FRAME>,
+    scratch: [u8; MAX_PAYLOAD],
+    tx: [u8; MAX_FRAME],
+}
+
+impl Link {
+    /// Waits for the next frame and returns it, undecoded.
+    fn receive(&mut self) -> Result<&mut [u8], Fault> {
+        loop {
+            let byte = nb::block!(self.serial.read()).map_err(|_| Fault::Frame(FrameFault::Uart))?;
+            if let Some(len) = self.rx.push(byte) {
+                let len = len.map_err(Fault::Frame)?;
+                return Ok(self.rx.frame(len));
+            }
+        }
+    }
+
+    fn send(&mut self, up: &Up) {
+        // NOTE: every `Up` fits MAX_PAYLOAD (a reply is about 130 bytes), so
+        // encoding cannot fail.
+        let n = frame::encode(up, &mut self.scratch, &mut self.tx).unwrap_or(0);
+        for &byte in &self.tx[..n] {
+            // The USART's write never fails; it waits for TXE.
+            let _ = nb::block!(self.serial.write(byte));
+        }
+        let _ = nb::block!(self.serial.flush());
+    }
+}
+
+/// One message in, its answer out; the answer to a sensor frame carries
+/// the tick's total time.
+fn exchange(link: &mut Link, session: &mut Session, clock: &mut SysTick) -> Up {
+    let up = match link.receive() {
+        Ok(frame) => {
+            let start = clock.now();
+            match frame::decode::<Down>(frame) {
+                Ok(down) => {
+                    let mut up = session.handle(&down, clock);
+                    if let Up::Reply(reply) = &mut up {
+                        let end = clock.now();
+                        reply.timing.total = clock.since(start, end);
+                    }
+                    up
+                }
+                Err(fault) => Up::Fault(Fault::Frame(fault)),
+            }
+        }
+        Err(fault) => Up::Fault(fault),
+    };
+    if matches!(up, Up::Fault(_)) {
+        *session = Session::Over;
+    }
+    link.send(&up);
+    up
+}
+
+/// What the tick interrupt owns.
+struct Board {
+    link: Link,
+    session: Session,
+    clock: SysTick,
+    timer: CounterHz<TIM2>,
+}
+
+static BOARD: Mutex<RefCell<Option<Board>>> = Mutex::new(RefCell::new(None));
+
+#[interrupt]
+fn TIM2() {
+    cortex_m::interrupt::free(|cs| {
+        let mut board = BOARD.borrow(cs).borrow_mut();
+        let Some(b) = board.as_mut() else { return };
+        // Clears the update flag.
+        let _ = b.timer.wait();
+        exchange(&mut b.link, &mut b.session, &mut b.clock);
+        if !b.session.is_flying() {
+            // Finished or faulted: no more ticks.
+            b.timer.unlisten(Event::Update);
+            cortex_m::peripheral::NVIC::mask(Interrupt::TIM2);
+        }
+    });
+}
+
+#[entry]
+fn main() -> ! {
+    let (Some(dp), Some(cp)) = (pac::Peripherals::take(), cortex_m::Peripherals::take()) else {
+        panic!("peripherals taken twice");
+    };
+    let mut rcc = dp.RCC.freeze(clock_config());
+    let gpioa = dp.GPIOA.split(&mut rcc);
+    let Ok(serial) = dp
+        .USART1
+        .serial((gpioa.pa9, gpioa.pa10), BAUD.bps(), &mut rcc)
+    else {
+        panic!("USART1: baud rate not reachable from the clock");
+    };
+    let mut clock = SysTick::start(cp.SYST);
+    let (calibration_instructions, calibration_counts) = calibrate(&mut clock);
+    let mut link = Link {
+        serial,
+        rx: Deframer::new(),
+        scratch: [0; MAX_PAYLOAD],
+        tx: [0; MAX_FRAME],
+    };
+    link.send(&Up::Hello(Hello {
+        version: VERSION,
+        core_hz: rcc.clocks.sysclk().raw(),
+        calibration_instructions,
+        calibration_counts,
+    }));
+
+    // Configuration, in thread mode, until `Start`.
+    let mut session = Session::default();
+    let inner_dt = loop {
+        let up = exchange(&mut link, &mut session, &mut clock);
+        if let Some(dt) = session.inner_dt() {
+            break dt;
+        }
+        if matches!(up, Up::Fault(_)) {
+            idle();
+        }
+    };
+    // The tick timer at the inner rate. NOTE: under QEMU, TIM2 counts at
+    // its model's fixed 48 MHz, not at the 16 MHz the HAL set it up for, so
+    // it interrupts 3 times as often; in lockstep each interrupt waits for
+    // its sensor frame, so the rate does not change what is flown.
+    let tick_hz = ((1.0 / inner_dt) + 0.5) as u32;
+    let mut timer = dp.TIM2.counter_hz(&mut rcc);
+    if timer.start(tick_hz.max(1).Hz()).is_err() {
+        panic!("TIM2: inner rate {tick_hz} Hz not reachable");
+    }
+    timer.listen(Event::Update);
+    cortex_m::interrupt::free(|cs| {
+        BOARD.borrow(cs).replace(Some(Board {
+            link,
+            session,
+            clock,
+            timer,
+        }));
+    });
+    // SAFETY: BOARD is set; the handler is the only other user.
+    unsafe { cortex_m::peripheral::NVIC::unmask(Interrupt::TIM2) };
+    idle()
+}
+
+/// Sleeps between interrupts, for good.
+fn idle() -> ! {
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
