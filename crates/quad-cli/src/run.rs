@@ -4,9 +4,9 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use quad_sim::flight;
 use quad_sim::output::{self, Format};
 use quad_sim::pil::{self, PilReport, QemuOptions, Target};
-use quad_sim::flight;
 
 use crate::Verdict;
 use crate::check::{self, Loaded};
@@ -132,7 +132,11 @@ fn pil_lines(pil: &PilReport) -> String {
         ] {
             s += &format!(
                 "  {name:<17} {:>6} instructions mean, {:>6} worst (tick {}), {:.1} / {:.1} us at 168 MHz\n",
-                u.instructions_mean, u.instructions_max, u.worst_tick, u.time_mean_us, u.time_max_us
+                u.instructions_mean,
+                u.instructions_max,
+                u.worst_tick,
+                u.time_mean_us,
+                u.time_max_us
             );
         }
         s += &format!(

@@ -55,6 +55,31 @@ pub trait Real:
     fn fsqrt(self) -> Self {
         num_traits::Float::sqrt(self)
     }
+
+    /// Arcsine, rad. For `f32` this is libm's `asinf` on every target: the
+    /// function a microcontroller build calls, whereas a host build with
+    /// `std` would call the platform's (glibc's differs in the last bit), so
+    /// an `f32` controller gives the same bits on the host as on the MCU
+    /// (the processor-in-the-loop parity, docs/embedded.md). `f64`: the
+    /// platform's, as before.
+    #[inline(always)]
+    fn fasin(self) -> Self {
+        num_traits::Float::asin(self)
+    }
+
+    /// Hyperbolic tangent; for `f32` libm's `tanhf` everywhere, as
+    /// [`Real::fasin`].
+    #[inline(always)]
+    fn ftanh(self) -> Self {
+        num_traits::Float::tanh(self)
+    }
+
+    /// Four-quadrant arctangent of `self / x`, rad; for `f32` libm's
+    /// `atan2f` everywhere, as [`Real::fasin`].
+    #[inline(always)]
+    fn fatan2(self, x: Self) -> Self {
+        num_traits::Float::atan2(self, x)
+    }
 }
 
 /// Clamps `x` to `[-limit, limit]` (`limit ≥ 0`); NaN maps to `-limit`
@@ -77,6 +102,18 @@ impl Real for f32 {
     #[inline]
     fn sincos(self) -> (Self, Self) {
         sincos_f32(self)
+    }
+    #[inline(always)]
+    fn fasin(self) -> Self {
+        libm::asinf(self)
+    }
+    #[inline(always)]
+    fn ftanh(self) -> Self {
+        libm::tanhf(self)
+    }
+    #[inline(always)]
+    fn fatan2(self, x: Self) -> Self {
+        libm::atan2f(self, x)
     }
     #[cfg(not(target_arch = "arm"))]
     #[inline(always)]

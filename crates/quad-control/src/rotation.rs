@@ -32,9 +32,9 @@ pub fn matrix_from_euler<T: Real>(euler: [T; 3]) -> Matrix3<T> {
 /// (gimbal lock) roll and yaw are not unique; the result is finite.
 pub fn euler_from_matrix<T: Real>(r: &Matrix3<T>) -> [T; 3] {
     [
-        r[2][1].atan2(r[2][2]),
-        crate::clip(-r[2][0], T::one()).asin(),
-        r[1][0].atan2(r[0][0]),
+        r[2][1].fatan2(r[2][2]),
+        crate::clip(-r[2][0], T::one()).fasin(),
+        r[1][0].fatan2(r[0][0]),
     ]
 }
 

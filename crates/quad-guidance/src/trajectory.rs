@@ -299,7 +299,7 @@ fn heading<T: Real>(p: &PathSample<T>) -> (T, T, T) {
     let [vx, vy, _] = p.velocity;
     let [ax, ay, _] = p.acceleration;
     let [jx, jy, _] = p.jerk;
-    let psi = vy.atan2(vx);
+    let psi = vy.fatan2(vx);
     let n = vx * vx + vy * vy;
     if n.is_nan() || n <= T::epsilon() {
         return (psi, T::zero(), T::zero());

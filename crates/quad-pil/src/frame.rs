@@ -61,8 +61,7 @@ pub fn decode<'a, T: Deserialize<'a>>(frame: &'a mut [u8]) -> Result<T, FrameFau
     if CRC.checksum(payload) != expected {
         return Err(FrameFault::Crc);
     }
-    let (message, rest) =
-        postcard::take_from_bytes(payload).map_err(|_| FrameFault::Decode)?;
+    let (message, rest) = postcard::take_from_bytes(payload).map_err(|_| FrameFault::Decode)?;
     if !rest.is_empty() {
         return Err(FrameFault::Decode);
     }

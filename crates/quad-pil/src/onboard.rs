@@ -81,9 +81,9 @@ impl Loader {
             });
         }
         let controller = match &configure.controller {
-            ControllerSetup::Smc(config) => Controller::Smc(
-                quad_smc::Controller::new(*config).map_err(|_| Fault::Controller)?,
-            ),
+            ControllerSetup::Smc(config) => {
+                Controller::Smc(quad_smc::Controller::new(*config).map_err(|_| Fault::Controller)?)
+            }
         };
         Ok(Self {
             configure: configure.clone(),

@@ -93,7 +93,7 @@ impl<T: Real> SlidingAxis<T> {
         match self.switching {
             Switching::Sign => -eta * sign(s),
             Switching::Saturation { boundary_layer } => -eta * clip(s / boundary_layer, T::one()),
-            Switching::Tanh { boundary_layer } => -eta * (s / boundary_layer).tanh(),
+            Switching::Tanh { boundary_layer } => -eta * (s / boundary_layer).ftanh(),
             Switching::SuperTwisting { alpha, .. } => -alpha * s.abs().fsqrt() * sign(s) + self.w,
         }
     }

@@ -76,14 +76,14 @@ pub fn invert<T: Real>(u_x: T, u_y: T, yaw_sin_cos: (T, T), sin_tilt_max: T) -> 
         limited = true;
     }
     let a = clip(ux * s_psi - uy * c_psi, one);
-    let roll = a.asin();
+    let roll = a.fasin();
     // cos(asin a) = sqrt(1 − a²) (φ_d ∈ [−π/2, π/2]); |a| ≤ s_max < 1, so
     // cφ_d ≥ cos(tilt_max) > 0; floor it for rounding.
     let c_phi = (one - a * a).fmax(T::zero()).fsqrt().fmax(T::lit(1e-6));
     let b = clip((ux * c_psi + uy * s_psi) / c_phi, one);
     TiltDemand {
         roll,
-        pitch: b.asin(),
+        pitch: b.fasin(),
         limited,
     }
 }

@@ -17,11 +17,12 @@
 #![no_std]
 #![no_main]
 
-use core::cell::RefCell;
+use core::cell::{RefCell, UnsafeCell};
+use core::sync::atomic::{AtomicUsize, Ordering};
 
 use cortex_m::interrupt::Mutex;
-use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m::peripheral::{NVIC, SYST};
 use cortex_m_rt::entry;
 use embedded_hal_nb::serial::{Read, Write};
 use panic_semihosting as _;
@@ -31,7 +32,7 @@ use quad_pil::{Clock, Session};
 use stm32f4xx_hal::pac::{self, Interrupt, TIM2, USART1, interrupt};
 use stm32f4xx_hal::prelude::*;
 use stm32f4xx_hal::rcc::Config;
-use stm32f4xx_hal::serial::Serial;
+use stm32f4xx_hal::serial::{Rx, RxListen, Tx};
 use stm32f4xx_hal::timer::{CounterHz, Event};
 
 /// USART1's baud rate: exact from the 16 MHz HSI (and from 84 MHz APB2).
@@ -108,22 +109,111 @@ fn calibrate(clock: &mut SysTick) -> (u32, u32) {
     };
     let short = time(CALIBRATION_SHORT);
     let long = time(CALIBRATION_LONG);
-    (2 * (CALIBRATION_LONG - CALIBRATION_SHORT), long.wrapping_sub(short))
+    (
+        2 * (CALIBRATION_LONG - CALIBRATION_SHORT),
+        long.wrapping_sub(short),
+    )
 }
 
-/// USART1 and its frame buffers.
+/// Bytes received by the USART1 interrupt, waiting for the code that reads
+/// frames: a single-producer, single-consumer ring.
+struct RxQueue {
+    buffer: UnsafeCell<[u8; RX_QUEUE]>,
+    head: AtomicUsize,
+    tail: AtomicUsize,
+}
+
+/// Bytes the ring holds (a power of two): over two frames.
+const RX_QUEUE: usize = 1024;
+
+// SAFETY: one producer (the USART1 interrupt) writes only the slot at
+// `head` and then publishes it; one consumer reads only slots before
+// `head` and then releases them through `tail`.
+unsafe impl Sync for RxQueue {}
+
+static RX: RxQueue = RxQueue {
+    buffer: UnsafeCell::new([0; RX_QUEUE]),
+    head: AtomicUsize::new(0),
+    tail: AtomicUsize::new(0),
+};
+
+/// Set when the ring was full and a byte was dropped.
+static RX_OVERRUN: AtomicUsize = AtomicUsize::new(0);
+
+impl RxQueue {
+    /// Producer: appends `byte`, or reports it dropped.
+    fn push(&self, byte: u8) -> bool {
+        let head = self.head.load(Ordering::Relaxed);
+        let tail = self.tail.load(Ordering::Acquire);
+        if head.wrapping_sub(tail) >= RX_QUEUE {
+            return false;
+        }
+        // SAFETY: the slot at `head` is not visible to the consumer yet.
+        unsafe { (*self.buffer.get())[head % RX_QUEUE] = byte };
+        self.head.store(head.wrapping_add(1), Ordering::Release);
+        true
+    }
+
+    /// Consumer: the oldest byte, if any.
+    fn pop(&self) -> Option<u8> {
+        let tail = self.tail.load(Ordering::Relaxed);
+        let head = self.head.load(Ordering::Acquire);
+        if head == tail {
+            return None;
+        }
+        // SAFETY: the slot at `tail` was published by the producer.
+        let byte = unsafe { (*self.buffer.get())[tail % RX_QUEUE] };
+        self.tail.store(tail.wrapping_add(1), Ordering::Release);
+        Some(byte)
+    }
+}
+
+/// USART1's receiver, owned by its interrupt.
+static USART_RX: Mutex<RefCell<Option<Rx<USART1>>>> = Mutex::new(RefCell::new(None));
+
+/// Moves the received bytes into [`RX`]; a byte the UART flags (overrun,
+/// noise, framing, parity) or the full ring drops is counted.
+#[interrupt]
+fn USART1() {
+    cortex_m::interrupt::free(|cs| {
+        if let Some(rx) = USART_RX.borrow(cs).borrow_mut().as_mut() {
+            loop {
+                match rx.read() {
+                    Ok(byte) => {
+                        if !RX.push(byte) {
+                            RX_OVERRUN.fetch_add(1, Ordering::Relaxed);
+                        }
+                    }
+                    Err(nb::Error::WouldBlock) => break,
+                    Err(nb::Error::Other(_)) => {
+                        RX_OVERRUN.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+            }
+        }
+    });
+}
+
+/// USART1's transmitter and the frame buffers.
 struct Link {
-    serial: Serial<USART1>,
+    tx: Tx<USART1>,
     rx: Deframer<MAX_FRAME>,
     scratch: [u8; MAX_PAYLOAD],
-    tx: [u8; MAX_FRAME],
+    frame: [u8; MAX_FRAME],
 }
 
 impl Link {
-    /// Waits for the next frame and returns it, undecoded.
+    /// Waits for the next frame (sleeping until the USART1 interrupt brings
+    /// bytes) and returns it, undecoded.
     fn receive(&mut self) -> Result<&mut [u8], Fault> {
         loop {
-            let byte = nb::block!(self.serial.read()).map_err(|_| Fault::Frame(FrameFault::Uart))?;
+            let Some(byte) = RX.pop() else {
+                cortex_m::asm::wfi();
+                continue;
+            };
+            if RX_OVERRUN.swap(0, Ordering::Relaxed) != 0 {
+                return Err(Fault::Frame(FrameFault::Uart));
+            }
             if let Some(len) = self.rx.push(byte) {
                 let len = len.map_err(Fault::Frame)?;
                 return Ok(self.rx.frame(len));
@@ -132,14 +222,14 @@ impl Link {
     }
 
     fn send(&mut self, up: &Up) {
-        // NOTE: every `Up` fits MAX_PAYLOAD (a reply is about 130 bytes), so
+        // NOTE: every `Up` fits MAX_PAYLOAD (a reply is about 120 bytes), so
         // encoding cannot fail.
-        let n = frame::encode(up, &mut self.scratch, &mut self.tx).unwrap_or(0);
-        for &byte in &self.tx[..n] {
+        let n = frame::encode(up, &mut self.scratch, &mut self.frame).unwrap_or(0);
+        for &byte in &self.frame[..n] {
             // The USART's write never fails; it waits for TXE.
-            let _ = nb::block!(self.serial.write(byte));
+            let _ = nb::block!(self.tx.write(byte));
         }
-        let _ = nb::block!(self.serial.flush());
+        let _ = nb::block!(self.tx.flush());
     }
 }
 
@@ -182,23 +272,27 @@ static BOARD: Mutex<RefCell<Option<Board>>> = Mutex::new(RefCell::new(None));
 
 #[interrupt]
 fn TIM2() {
-    cortex_m::interrupt::free(|cs| {
-        let mut board = BOARD.borrow(cs).borrow_mut();
-        let Some(b) = board.as_mut() else { return };
-        // Clears the update flag.
-        let _ = b.timer.wait();
-        exchange(&mut b.link, &mut b.session, &mut b.clock);
-        if !b.session.is_flying() {
-            // Finished or faulted: no more ticks.
-            b.timer.unlisten(Event::Update);
-            cortex_m::peripheral::NVIC::mask(Interrupt::TIM2);
-        }
-    });
+    // NOTE: the board moves here on the first tick; the tick runs outside
+    // any critical section, so the USART1 interrupt (higher priority) keeps
+    // bringing bytes while it waits for its frame.
+    static mut OWNED: Option<Board> = None;
+    if OWNED.is_none() {
+        *OWNED = cortex_m::interrupt::free(|cs| BOARD.borrow(cs).replace(None));
+    }
+    let Some(b) = OWNED.as_mut() else { return };
+    // Clears the update flag.
+    let _ = b.timer.wait();
+    exchange(&mut b.link, &mut b.session, &mut b.clock);
+    if !b.session.is_flying() {
+        // Finished or faulted: no more ticks.
+        b.timer.unlisten(Event::Update);
+        NVIC::mask(Interrupt::TIM2);
+    }
 }
 
 #[entry]
 fn main() -> ! {
-    let (Some(dp), Some(cp)) = (pac::Peripherals::take(), cortex_m::Peripherals::take()) else {
+    let (Some(dp), Some(mut cp)) = (pac::Peripherals::take(), cortex_m::Peripherals::take()) else {
         panic!("peripherals taken twice");
     };
     let mut rcc = dp.RCC.freeze(clock_config());
@@ -209,13 +303,23 @@ fn main() -> ! {
     else {
         panic!("USART1: baud rate not reachable from the clock");
     };
+    let (tx, mut rx) = serial.split();
+    rx.listen();
+    cortex_m::interrupt::free(|cs| USART_RX.borrow(cs).replace(Some(rx)));
+    // SAFETY: priorities are set before the interrupts are unmasked; the
+    // receiver (0, the highest) preempts the tick (0x80), which waits for it.
+    unsafe {
+        cp.NVIC.set_priority(Interrupt::USART1, 0x00);
+        cp.NVIC.set_priority(Interrupt::TIM2, 0x80);
+        NVIC::unmask(Interrupt::USART1);
+    }
     let mut clock = SysTick::start(cp.SYST);
     let (calibration_instructions, calibration_counts) = calibrate(&mut clock);
     let mut link = Link {
-        serial,
+        tx,
         rx: Deframer::new(),
         scratch: [0; MAX_PAYLOAD],
-        tx: [0; MAX_FRAME],
+        frame: [0; MAX_FRAME],
     };
     link.send(&Up::Hello(Hello {
         version: VERSION,
@@ -254,7 +358,7 @@ fn main() -> ! {
         }));
     });
     // SAFETY: BOARD is set; the handler is the only other user.
-    unsafe { cortex_m::peripheral::NVIC::unmask(Interrupt::TIM2) };
+    unsafe { NVIC::unmask(Interrupt::TIM2) };
     idle()
 }
 

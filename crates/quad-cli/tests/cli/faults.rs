@@ -311,3 +311,68 @@ fn a_sweeps_two_files_are_one_set() {
         [".sweep-journal.jsonl", "sweep.json"]
     );
 }
+
+/// A processor-in-the-loop run without its board image or QEMU exits 3,
+/// naming what is missing and how to get it, and writes nothing; a
+/// controller the board cannot fly is bad input (2).
+#[test]
+fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--pil",
+            "--pil-image",
+            "missing.elf",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("no board image at `missing.elf`") && err.contains("cargo build --release"),
+        "{err}"
+    );
+    assert!(!dir.path().join("o").join("run.csv").exists());
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--pil",
+            "--pil-image",
+            "hover.toml",
+            "--qemu",
+            "/nonexistent/qemu",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("cannot start `/nonexistent/qemu`"),
+        "{}",
+        stderr(&out)
+    );
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--pil-host",
+            "--set",
+            "controller.kind=\"se3\"",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("controller.kind = \"se3\" cannot fly processor-in-the-loop"),
+        "{}",
+        stderr(&out)
+    );
+}

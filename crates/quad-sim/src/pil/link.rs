@@ -43,8 +43,12 @@ impl LocalLink {
         message: &T,
     ) -> Result<T, PilError> {
         let when = || "in the host's frame encoder".to_owned();
-        let n = frame::encode(message, &mut self.scratch, &mut self.frame)
-            .map_err(|fault| PilError::BadFrame { fault, when: when() })?;
+        let n = frame::encode(message, &mut self.scratch, &mut self.frame).map_err(|fault| {
+            PilError::BadFrame {
+                fault,
+                when: when(),
+            }
+        })?;
         frame::decode(&mut self.frame[..n - 1]).map_err(|fault| PilError::BadFrame {
             fault,
             when: when(),

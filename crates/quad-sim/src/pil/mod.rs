@@ -26,10 +26,10 @@ mod link;
 mod qemu;
 mod report;
 
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
-use std::path::PathBuf;
 
 use quad_control::{Channel, Command, FlightController, Measurement, ModelParams, Setpoint};
 use quad_pil::wire::{Down, Fault, Reply, Sensor, TELEMETRY_MAX, Up};
@@ -105,7 +105,9 @@ pub enum PilError {
         output: String,
     },
     /// No frame within the timeout.
-    #[error("no frame from the board within {timeout:?} {when}: the frame was lost or the board hangs")]
+    #[error(
+        "no frame from the board within {timeout:?} {when}: the frame was lost or the board hangs"
+    )]
     Timeout {
         /// The timeout.
         timeout: Duration,
@@ -192,7 +194,12 @@ impl PilController {
         let when = || format!("at tick {tick} (t = {time} s)");
         let reply: Reply = match up {
             Up::Reply(r) if r.tick == tick => r,
-            Up::Fault(fault) => return Err(PilError::Board { fault, when: when() }),
+            Up::Fault(fault) => {
+                return Err(PilError::Board {
+                    fault,
+                    when: when(),
+                });
+            }
             other => {
                 return Err(PilError::Unexpected {
                     when: when(),
@@ -362,11 +369,7 @@ fn fly_on(
         when: "during the run".into(),
         got: "a stop without an error".into(),
     })?;
-    let stats = shared
-        .stats
-        .lock()
-        .map(|s| s.clone())
-        .unwrap_or_default();
+    let stats = shared.stats.lock().map(|s| s.clone()).unwrap_or_default();
     let report = PilReport::new(board, &setup.timing, &stats);
     flight.pil = Some(serde_json::to_value(&report).map_err(|e| PilError::Config(e.to_string()))?);
     Ok((flight, report))
@@ -411,7 +414,10 @@ mod tests {
         let (pil, report) = host_run(&plan).unwrap();
         let reference = flight::fly(&plan, |_| {}).unwrap();
         assert_eq!(pil.log.len(), reference.log.len());
-        assert_eq!(report.ticks, plan.setup.timing.steps() / u64::from(plan.setup.timing.inner_every) + 1);
+        assert_eq!(
+            report.ticks,
+            plan.setup.timing.steps() / u64::from(plan.setup.timing.inner_every) + 1
+        );
         assert!(report.timing.is_none(), "the host's run is untimed");
         let x = crate::channels::X;
         let mut worst = 0.0f64;
@@ -422,7 +428,10 @@ mod tests {
         }
         // f32 rounding (about 1e-7 relative) through a stable closed loop.
         assert!(worst < 1e-3, "positions differ by {worst} m");
-        assert!(worst > 0.0, "an f32 controller rounds differently from the f64 one");
+        assert!(
+            worst > 0.0,
+            "an f32 controller rounds differently from the f64 one"
+        );
         assert!(pil.pil.is_some());
     }
 
@@ -448,14 +457,21 @@ mod tests {
         let ControllerConfig::Smc(config) = &plan.setup.controller else {
             unreachable!()
         };
-        let messages =
-            convert::session(config, &plan.setup.mission, &plan.setup.timing).unwrap();
+        let messages = convert::session(config, &plan.setup.mission, &plan.setup.timing).unwrap();
         let link = Box::new(Tamper {
             inner: LocalLink::new(),
             at: 500,
             how,
         });
-        fly_on(&plan, config, &messages, link, report::Board::host(), |_| {}).unwrap_err()
+        fly_on(
+            &plan,
+            config,
+            &messages,
+            link,
+            report::Board::host(),
+            |_| {},
+        )
+        .unwrap_err()
     }
 
     #[test]
@@ -505,7 +521,10 @@ mod tests {
             })
         );
         // The session is over: the next frame is refused too.
-        assert_eq!(link.exchange(&sensor(1)).unwrap(), Up::Fault(Fault::Unexpected));
+        assert_eq!(
+            link.exchange(&sensor(1)).unwrap(),
+            Up::Fault(Fault::Unexpected)
+        );
     }
 
     #[test]
