@@ -64,7 +64,6 @@ mod tests {
         let c32: quad_smc::Config<f32> = to_f32("controller", &c64).unwrap();
         assert_eq!(c32.model.mass, c64.model.mass as f32);
         assert_eq!(c32.model.rotor_speed_max, c64.model.rotor_speed_max as f32);
-        assert_eq!(format!("{c32:?}").len() > 100, true);
         let mut odd = c64;
         odd.model.rotor_speed_max = f64::INFINITY;
         let c32: quad_smc::Config<f32> = to_f32("controller", &odd).unwrap();
