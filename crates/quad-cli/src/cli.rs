@@ -36,9 +36,7 @@ Examples:
   quad run scenarios/full-mission.toml
   quad run scenarios/starter.toml --out /tmp/run1 --format csv,summary
   quad run scenarios/starter.toml --set sim.seed=7 --set vehicle.mass=0.8 --quiet
-  quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'
-  quad run scenarios/full-mission.toml --pil      the guidance and controller on the
-                                                  emulated STM32F405 (docs/embedded.md)";
+  quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'";
 
 /// `quad run`'s after-help: examples, the output files (from
 /// [`Format::ALL`]), exit codes.
