@@ -16,6 +16,9 @@ Exit codes:
   2  bad input or usage: unreadable or invalid scenario, bad --set, bad
      arguments, an output folder or file that cannot be written, or
      standard output (a closed pipe is not an error: quiet, own code)
+  3  a processor-in-the-loop run (--pil) failed: QEMU or the board image
+     missing, QEMU exited, no frame within --pil-timeout, a corrupt, lost
+     or late frame, or a fault the board reported (no files written)
   130  stopped by SIGINT or SIGTERM: a run or init at once (its unfinished
        files removed, the previous ones kept); a sweep between batches
        (its runs kept: --resume; a second signal stops it at once)";
@@ -157,6 +160,25 @@ pub struct RunArgs {
     /// stderr
     #[arg(long, hide = true)]
     pub timings: bool,
+    /// Processor in the loop: fly the guidance and the controller (f32) on the
+    /// emulated STM32F405 board (QEMU netduinoplus2, the firmware/pil image),
+    /// the plant here, in lockstep over its serial link; summary.json gets a
+    /// `pil` section with the instructions of the board's updates
+    #[arg(long, conflicts_with = "pil_host")]
+    pub pil: bool,
+    /// The --pil flight software in this process instead (f32, untimed): the
+    /// reference a --pil run is compared with
+    #[arg(long)]
+    pub pil_host: bool,
+    /// The board image for --pil (relative to the current folder)
+    #[arg(long, value_name = "ELF", default_value = quad_sim::pil::DEFAULT_IMAGE)]
+    pub pil_image: PathBuf,
+    /// The QEMU executable for --pil
+    #[arg(long, value_name = "PATH", default_value = "qemu-system-arm")]
+    pub qemu: PathBuf,
+    /// Longest wait for one frame from the board with --pil, s (wall clock)
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    pub pil_timeout: f64,
 }
 
 /// Arguments of `quad check`.
