@@ -13,6 +13,7 @@ pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// Removes what this process was writing, says so, exits 130.
 fn stop_now() -> ! {
+    quad_sim::pil::stop_emulators();
     let removed = quad_sim::output::remove_temporaries();
     eprintln!(
         "quad: interrupted{}; the output folder keeps its previous files",

@@ -385,6 +385,8 @@ fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones()
         after == before,
         "the folder holds the previous run's files, nothing else: {:?}",
         after.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+}
 
 /// A processor-in-the-loop run without its board image or QEMU exits 3,
 /// naming what is missing and how to get it, and writes nothing; a

@@ -40,7 +40,7 @@ use crate::flight::{self, Flight};
 use crate::simulation::SetupError;
 
 pub use link::{Link, LocalLink};
-pub use qemu::QemuLink;
+pub use qemu::{QemuLink, stop_emulators};
 pub use report::{Board, CLOCK_HZ, PilReport, TickStats, TimingReport, UpdateStats};
 
 /// Where the flight software runs.

@@ -7,6 +7,7 @@ use std::os::unix::net::{UnixListener, UnixStream};
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use quad_pil::frame::{self, Deframer, MAX_FRAME, MAX_PAYLOAD};
@@ -36,7 +37,7 @@ pub const QEMU_ARGS: [&str; 10] = [
 /// A running emulator with the board image, and the link to it. Dropping
 /// it ends QEMU and removes its files.
 pub struct QemuLink {
-    child: Child,
+    child: Arc<Mutex<Child>>,
     stream: UnixStream,
     deframer: Box<Deframer<MAX_FRAME>>,
     buffer: Vec<u8>,
@@ -52,7 +53,7 @@ pub struct QemuLink {
 impl std::fmt::Debug for QemuLink {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("QemuLink")
-            .field("pid", &self.child.id())
+            .field("pid", &self.child().id())
             .field("dir", &self.dir)
             .finish_non_exhaustive()
     }
@@ -134,6 +135,8 @@ impl QemuLink {
         };
         stream.set_nonblocking(false)?;
         stream.set_read_timeout(Some(options.timeout))?;
+        let child = Arc::new(Mutex::new(child));
+        running().push((Arc::clone(&child), dir.clone()));
         let mut link = Self {
             child,
             stream,
@@ -192,7 +195,8 @@ impl QemuLink {
                     self.end = n;
                 }
                 Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
-                    if let Ok(Some(_)) = self.child.try_wait() {
+                    let exited = matches!(self.child().try_wait(), Ok(Some(_)));
+                    if exited {
                         return Err(self.gone(&when()));
                     }
                     return Err(PilError::Timeout {
@@ -210,7 +214,7 @@ impl QemuLink {
     fn gone(&mut self, when: &str) -> PilError {
         // QEMU closes the socket as it exits; give it a moment.
         for _ in 0..100 {
-            if let Ok(Some(status)) = self.child.try_wait() {
+            if let Ok(Some(status)) = self.child().try_wait() {
                 return exited(&self.dir, status.to_string(), when);
             }
             std::thread::sleep(Duration::from_millis(10));
@@ -245,8 +249,41 @@ impl Link for QemuLink {
 
 impl Drop for QemuLink {
     fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        running().retain(|(c, _)| !Arc::ptr_eq(c, &self.child));
+        let mut child = self.child();
+        let _ = child.kill();
+        let _ = child.wait();
         let _ = fs::remove_dir_all(&self.dir);
     }
+}
+
+impl QemuLink {
+    fn child(&self) -> MutexGuard<'_, Child> {
+        self.child.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+}
+
+/// The emulators this process is running and their folders.
+type Running = Vec<(Arc<Mutex<Child>>, PathBuf)>;
+
+static RUNNING: Mutex<Running> = Mutex::new(Vec::new());
+
+fn running() -> MutexGuard<'static, Running> {
+    RUNNING.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Ends every QEMU this process started and removes its folder: for a
+/// front end's SIGINT/SIGTERM handler that exits right after (an exit runs
+/// no destructors, and a SIGTERM sent to quad alone would leave QEMU
+/// running). Returns how many were running.
+pub fn stop_emulators() -> usize {
+    let mut list = running();
+    let n = list.len();
+    for (child, dir) in list.drain(..) {
+        let mut child = child.lock().unwrap_or_else(PoisonError::into_inner);
+        let _ = child.kill();
+        let _ = child.wait();
+        let _ = fs::remove_dir_all(dir);
+    }
+    n
 }
