@@ -202,20 +202,9 @@ fn an_interrupted_sweep_keeps_its_runs_and_resume_finishes_it_with_identical_row
         .spawn()
         .unwrap();
     // Wait for the first batch (256 runs) to reach the journal, then stop.
-    let start = std::time::Instant::now();
-    while std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < 2 {
-        assert!(start.elapsed().as_secs() < 120, "no batch in the journal");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    let pid = child.id().to_string();
-    assert!(
-        std::process::Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    let out = child.wait_with_output().unwrap();
+    let out = interrupt_when(child, "a batch in the journal", || {
+        std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) >= 2
+    });
     let err = String::from_utf8_lossy(&out.stderr);
     if out.status.code() == Some(0) {
         // The sweep finished before the signal arrived: nothing to resume.
@@ -323,13 +312,7 @@ fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones()
     let first = run_in(dir.path(), &["run", &scenario, "--quiet", "--out", "o"]);
     assert_eq!(code(&first), 0, "{}", stderr(&first));
     let out = dir.path().join("o");
-    let before: Vec<(String, Vec<u8>)> = entries(&out)
-        .into_iter()
-        .map(|n| {
-            let bytes = std::fs::read(out.join(&n)).unwrap();
-            (n, bytes)
-        })
-        .collect();
+    let before = files(&out);
     assert!(before.len() >= 3, "{before:?}");
     // A long run into the same folder, signalled while its files are being
     // written (its staging folder exists).
@@ -347,25 +330,11 @@ fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones()
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let start = std::time::Instant::now();
-    let staging = || {
+    let done = interrupt_when(child, "a staging folder", || {
         entries(&out)
             .iter()
             .any(|n| n.starts_with(".quad-staging-"))
-    };
-    while !staging() {
-        assert!(start.elapsed().as_secs() < 300, "no staging folder");
-        std::thread::sleep(std::time::Duration::from_millis(2));
-    }
-    let pid = child.id().to_string();
-    assert!(
-        std::process::Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    let done = child.wait_with_output().unwrap();
+    });
     let err = String::from_utf8_lossy(&done.stderr);
     if done.status.code() == Some(0) {
         // The files were moved in before the signal arrived: a whole set.
@@ -374,13 +343,7 @@ fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones()
     }
     assert_eq!(done.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted"), "{err}");
-    let after: Vec<(String, Vec<u8>)> = entries(&out)
-        .into_iter()
-        .map(|n| {
-            let bytes = std::fs::read(out.join(&n)).unwrap();
-            (n, bytes)
-        })
-        .collect();
+    let after = files(&out);
     assert!(
         after == before,
         "the folder holds the previous run's files, nothing else: {:?}",
@@ -451,4 +414,38 @@ fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
         "{}",
         stderr(&out)
     );
+}
+
+/// Sends SIGINT to `child` once `ready()` (polled every 2 ms, at most
+/// 300 s, `what` naming it in the failure), then waits for its output.
+fn interrupt_when(
+    child: std::process::Child,
+    what: &str,
+    ready: impl Fn() -> bool,
+) -> std::process::Output {
+    let start = std::time::Instant::now();
+    while !ready() {
+        assert!(start.elapsed().as_secs() < 300, "no {what}");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    child.wait_with_output().unwrap()
+}
+
+/// The files of `dir` with their bytes, by name.
+fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    entries(dir)
+        .into_iter()
+        .map(|n| {
+            let bytes = std::fs::read(dir.join(&n)).unwrap();
+            (n, bytes)
+        })
+        .collect()
 }
