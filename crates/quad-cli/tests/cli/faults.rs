@@ -421,7 +421,7 @@ fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
 fn interrupt_when(
     child: std::process::Child,
     what: &str,
-    ready: impl Fn() -> bool,
+    mut ready: impl FnMut() -> bool,
 ) -> std::process::Output {
     let start = std::time::Instant::now();
     while !ready() {
@@ -448,4 +448,63 @@ fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
             (n, bytes)
         })
         .collect()
+}
+
+#[test]
+fn a_sweep_of_more_runs_than_memory_holds_starts_in_flat_memory_and_stops_on_a_signal() {
+    // Issue "Reliability", item 1: `--runs 1000000000` asked for 136 GB
+    // up front (abort, exit 134) and `--runs 18446744073709551615`
+    // panicked (exit 101). Now they start, keep their runs in the journal
+    // only, and stop on SIGINT with exit 130.
+    let sweep = crate::common::workspace().join("scenarios/sweeps/robustness.toml");
+    let sweep = sweep.display().to_string();
+    let dir = folder_with(&[]);
+    for runs in ["1000000000", "18446744073709551615"] {
+        let out = format!("big-{runs}");
+        let journal = dir.path().join(&out).join(".sweep-journal.jsonl");
+        let child = std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
+            .args([
+                "sweep",
+                &sweep,
+                "--runs",
+                runs,
+                "--threads",
+                "1",
+                "--quiet",
+                "--out",
+                &out,
+                // Short runs: the shipped sweep's window starts at 4 s.
+                "--set",
+                "sim.duration=0.2",
+                "--set",
+                "output.metrics_from=0.05",
+                "--set",
+                "pass.after=0.05",
+            ])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let status = format!("/proc/{}/status", child.id());
+        let mut peak_kb = 0u64;
+        let done = interrupt_when(child, "two batches in the journal", || {
+            // The memory high-water mark so far (where /proc tells).
+            if let Ok(text) = std::fs::read_to_string(&status)
+                && let Some(kb) = text
+                    .lines()
+                    .find_map(|l| l.strip_prefix("VmHWM:"))
+                    .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            {
+                peak_kb = kb;
+            }
+            std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) > 512
+        });
+        let err = String::from_utf8_lossy(&done.stderr);
+        assert_eq!(done.status.code(), Some(130), "{runs}: {err}");
+        assert!(err.contains(&format!("of {runs} runs")), "{err}");
+        assert!(
+            peak_kb < 200_000,
+            "{runs}: {peak_kb} kB high-water mark after 512 runs"
+        );
+    }
 }
