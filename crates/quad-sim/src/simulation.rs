@@ -57,7 +57,9 @@ pub struct Simulation {
     reference_position: [f64; 3],
     measured: Measured,
     phase: Phase,
-    segment: Option<usize>,
+    /// The `[[mission]]` entry of the active guidance segment (the last
+    /// one once the mission is over), as the `segment` channel logs it.
+    entry: Option<usize>,
     landed: bool,
     wind_now: Vector3<f64>,
     cos_max_tilt: f64,
@@ -118,7 +120,7 @@ impl Simulation {
                 body_rate: initial.body_rate,
             },
             phase: Phase::Idle,
-            segment: None,
+            entry: None,
             landed: false,
             wind_now: Vector3::zeros(),
             cos_max_tilt: setup.limits.max_tilt.cos(),
@@ -297,7 +299,11 @@ impl Simulation {
             let g = self.guidance.update(t, &meas);
             self.setpoint = g.setpoint;
             self.phase = g.phase;
-            self.segment = g.segment.or(self.segment);
+            // Mapped here, at the outer rate, not on every logged row.
+            self.entry = g
+                .segment
+                .and_then(|s| self.setup.mission_entries.get(s).copied())
+                .or(self.entry);
             self.landed = g.complete && g.phase == Phase::Landed;
             match &self.setpoint {
                 Setpoint::Position(r) => self.reference_position = r.position,
@@ -364,10 +370,7 @@ impl Simulation {
         row[ch::ROLL_MEAS..=ch::YAW_MEAS].copy_from_slice(m.attitude.as_slice());
         row[ch::STATUS] = f64::from(c.status.bits());
         row[ch::PHASE] = self.phase as u8 as f64;
-        row[ch::SEGMENT] = self
-            .segment
-            .and_then(|s| self.setup.mission_entries.get(s))
-            .map_or(-1.0, |&e| e as f64);
+        row[ch::SEGMENT] = self.entry.map_or(-1.0, |e| e as f64);
         let width = self.layout.width();
         let telemetry = self.controller.telemetry();
         let n = telemetry.len().min(width - ch::CORE_COUNT);

@@ -13,20 +13,17 @@ use std::sync::{Mutex, MutexGuard};
 
 static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-fn live() -> MutexGuard<'static, Vec<PathBuf>> {
+/// The list, locked: held while files move into place (the list is the
+/// guard's), and by every change to it.
+pub(crate) fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
     // A panic while holding the lock leaves the list valid: go on with it.
     LIVE.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-/// Holds the lock while files move into place; the list is the guard's.
-pub(crate) fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
-    live()
-}
-
 /// Records `path` (a temporary file or a staging folder) as being written.
 pub(crate) fn register(path: &Path) {
-    live().push(path.to_owned());
+    hold().push(path.to_owned());
 }
 
 /// `path` is no longer a temporary (moved into place or removed); `list` is
@@ -39,7 +36,7 @@ pub(crate) fn forget_in(list: &mut Vec<PathBuf>, path: &Path) {
 
 /// [`forget_in`], taking the lock.
 pub(crate) fn forget(path: &Path) {
-    forget_in(&mut live(), path);
+    forget_in(&mut hold(), path);
 }
 
 /// Removes every temporary file and staging folder this process is
@@ -47,7 +44,7 @@ pub(crate) fn forget(path: &Path) {
 /// afterwards: for a signal handler that exits the process right after.
 /// Returns how many were removed.
 pub fn remove_all() -> usize {
-    let mut list = live();
+    let mut list = hold();
     let n = list.len();
     for path in list.drain(..) {
         // NOTE: best effort, the process is about to exit.

@@ -262,16 +262,6 @@ pub struct JournalRuns<'a> {
     sweep: &'a Sweep,
 }
 
-impl JournalRuns<'_> {
-    /// Reads back the journal at `path` (written for `sweep`).
-    pub fn open<'a>(path: &Path, sweep: &'a Sweep) -> JournalRuns<'a> {
-        JournalRuns {
-            path: path.to_owned(),
-            sweep,
-        }
-    }
-}
-
 impl RunSource for JournalRuns<'_> {
     fn for_each(&self, f: &mut dyn FnMut(&RunResult)) -> Result<(), JournalError> {
         read(&self.path, self.sweep, f).map(|_| ())
