@@ -23,7 +23,10 @@ fn fig3_table2_attitude_settles_within_half_a_second() {
         // term η sign(s) adds to the linear reaching, so the step may settle
         // a little sooner (yaw: 0.37 s) but not by much.
         assert!(t > 0.8 * surface_settling(10.0) && t < 0.5, "{name}: {t} s");
-        assert!(axis.steady_state_error.abs() < 1e-3, "{name}: {axis:?}");
+        assert!(
+            axis.steady_state_error.unwrap().abs() < 1e-3,
+            "{name}: {axis:?}"
+        );
     }
 }
 
@@ -71,7 +74,11 @@ fn fig4_disturbed_inner_loops_still_settle_with_the_tuned_preset() {
         let t = settling(axis, name);
         assert!(t < limit, "{name}: {t} s");
     }
-    assert!(m.axes.z.steady_state_error.abs() < 0.01, "{:?}", m.axes.z);
+    assert!(
+        m.axes.z.steady_state_error.unwrap().abs() < 0.01,
+        "{:?}",
+        m.axes.z
+    );
 }
 
 /// Fig. 4 without its wind and noise: the plant 15 % heavier than the
@@ -103,6 +110,7 @@ fn fig4_mass_only_altitude_error(eta: Option<f64>) -> f64 {
         .axes
         .z
         .steady_state_error
+        .unwrap()
 }
 
 #[test]
@@ -162,14 +170,14 @@ fn fig5_tuned_preset_meets_the_outer_loop_claim() {
     for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
         let t = settling(axis, name);
         assert!(t < 3.0, "{name}: {t} s");
-        assert!(axis.steady_state_error.abs() < 1e-3, "{name}: {axis:?}");
+        assert!(
+            axis.steady_state_error.unwrap().abs() < 1e-3,
+            "{name}: {axis:?}"
+        );
     }
     // Time-scale separation: the attitude loop is the fast inner loop.
-    assert!(
-        m.max_tilt <= 30f64.to_radians() + 0.01,
-        "tilt limit: {}",
-        m.max_tilt
-    );
+    let tilt = m.max_tilt.unwrap();
+    assert!(tilt <= 30f64.to_radians() + 0.01, "tilt limit: {tilt}");
 }
 
 #[test]

@@ -61,8 +61,8 @@ impl Report<'_> {
         let _ = writeln!(s, "{}", self.headline);
         let _ = writeln!(
             s,
-            "metrics from t = {:.3} s to {:.3} s ({} rows)",
-            m.t_from, m.t_end, m.samples
+            "metrics from t = {:.3} s to {:.3} s ({} rows, {} airborne)",
+            m.t_from, m.t_end, m.samples, m.airborne_samples
         );
         let _ = writeln!(s);
         let _ = writeln!(
@@ -74,7 +74,15 @@ impl Report<'_> {
             let angle = matches!(name, "roll" | "pitch" | "yaw");
             let _ = writeln!(s, "{}", axis_line(name, axis, angle));
         }
-        let _ = writeln!(s, "max tilt {:.2} deg", m.max_tilt.to_degrees());
+        let _ = writeln!(
+            s,
+            "(- : does not apply: no reference, no step, not held; docs/metrics.md)"
+        );
+        let _ = writeln!(
+            s,
+            "max tilt {} deg",
+            or_dash(m.max_tilt, |v| format!("{:.2}", v.to_degrees()))
+        );
         let _ = writeln!(s);
         let _ = writeln!(s, "termination: {}", self.evaluation.termination);
         let _ = writeln!(s, "result: {}", self.verdict());
@@ -98,14 +106,18 @@ fn axis_line(name: &str, a: &AxisMetrics, angle: bool) -> String {
         ("m", 1.0)
     };
     let step = a.step.as_ref();
-    let settling = step
-        .and_then(|s| s.settling_time)
-        .map_or("-".to_string(), |t| format!("{t:.3}"));
-    let overshoot = step.map_or("-".to_string(), |s| format!("{:.1}", s.overshoot_percent));
-    format!(
-        "{name:<6} {unit:<4} {settling:>10} {overshoot:>10} {:>+13.4} {:>11.4} {:>11.4}",
-        a.steady_state_error * scale,
-        a.rmse * scale,
-        a.max_abs_error * scale
-    )
+    let settling = or_dash(step.and_then(|s| s.settling_time), |t| format!("{t:.3}"));
+    let overshoot = or_dash(step.map(|s| s.overshoot_percent), |o| format!("{o:.1}"));
+    let steady = or_dash(a.steady_state_error, |e| format!("{:+.4}", e * scale));
+    let rmse = or_dash(a.rmse, |e| format!("{:.4}", e * scale));
+    let max = or_dash(a.max_abs_error, |e| format!("{:.4}", e * scale));
+    format!("{name:<6} {unit:<4} {settling:>10} {overshoot:>10} {steady:>13} {rmse:>11} {max:>11}")
+}
+
+/// `-` for a metric that does not apply (or is not finite), else `f(v)`.
+fn or_dash(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    match v {
+        Some(v) if v.is_finite() => f(v),
+        _ => "-".to_string(),
+    }
 }

@@ -352,8 +352,10 @@ impl RunResult {
                 let d = PyDict::new(py);
                 d.set_item("criterion", f.criterion.key())?;
                 d.set_item("bound", f.bound)?;
-                d.set_item("worst", f.worst)?;
-                d.set_item("time", f.time)?;
+                // None where the bound applied to no row of the run.
+                d.set_item("worst", f.applied.then_some(f.worst))?;
+                d.set_item("time", f.applied.then_some(f.time))?;
+                d.set_item("applied", f.applied)?;
                 d.set_item("message", f.to_string())?;
                 Ok(d)
             })

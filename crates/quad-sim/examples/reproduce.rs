@@ -9,15 +9,17 @@ use quad_sim::{flight, scenario};
 use std::path::Path;
 
 fn fmt_axis(a: &AxisMetrics, unit: &str) -> String {
+    let steady = a
+        .steady_state_error
+        .map_or("–".to_string(), |e| format!("{e:+.4} {unit}"));
     match &a.step {
         Some(s) => format!(
-            "{} | {:.1} % | {:+.4} {unit}",
+            "{} | {:.1} % | {steady}",
             s.settling_time
                 .map_or("never".to_string(), |t| format!("{t:.2} s")),
             s.overshoot_percent,
-            a.steady_state_error
         ),
-        None => format!("no step | – | {:+.4} {unit}", a.steady_state_error),
+        None => format!("no step | – | {steady}"),
     }
 }
 

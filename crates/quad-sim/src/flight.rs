@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use crate::evaluation::{Evaluation, Evaluator};
 use crate::log::Log;
-use crate::metrics::{self, Metrics, MetricsConfig, MetricsError, Window};
+use crate::metrics::{self, Metrics, MetricsError, Window};
 use crate::scenario::Plan;
 use crate::simulation::{SetupError, Simulation};
 use crate::termination::Termination;
@@ -81,7 +81,7 @@ fn fly_simulation(
         return Ok(None);
     };
     let (log, evaluator) = recorder;
-    let evaluation = evaluator.finish(termination, || whole_log(&log));
+    let evaluation = evaluator.finish(termination, || whole_log(plan, &log));
     Ok(Some(Flight {
         log,
         evaluation,
@@ -96,7 +96,7 @@ pub fn replay(plan: &Plan, log: Log, termination: Termination) -> Flight {
     for row in log.rows() {
         evaluator.push(row);
     }
-    let evaluation = evaluator.finish(termination, || whole_log(&log));
+    let evaluation = evaluator.finish(termination, || whole_log(plan, &log));
     Flight {
         log,
         evaluation,
@@ -118,7 +118,7 @@ pub fn evaluate(plan: &Plan) -> Result<Evaluation, SetupError> {
     // ended before the window is flown again, as short, for the metrics of
     // all its rows, rather than have every run pay for them.
     Ok(evaluator.finish(termination, || {
-        let mut whole = Window::new(MetricsConfig::default());
+        let mut whole = Window::new(plan.evaluation().whole_run_config());
         if let Ok(mut again) = Simulation::new(plan.setup.clone()) {
             again.run(&mut whole, |_| {});
         }
@@ -126,8 +126,8 @@ pub fn evaluate(plan: &Plan) -> Result<Evaluation, SetupError> {
     }))
 }
 
-fn whole_log(log: &Log) -> Result<Metrics, MetricsError> {
-    metrics::compute(log, &MetricsConfig::default())
+fn whole_log(plan: &Plan, log: &Log) -> Result<Metrics, MetricsError> {
+    metrics::compute(log, &plan.evaluation().whole_run_config())
 }
 
 #[cfg(test)]
@@ -149,7 +149,7 @@ mod tests {
         let e = &flown.evaluation;
         assert!(e.termination.is_diverged(), "{:?}", e.termination);
         assert!(flown.log.len() >= 2 && e.end_time < 5.0);
-        let whole = metrics::compute(&flown.log, &MetricsConfig::default()).unwrap();
+        let whole = metrics::compute(&flown.log, &plan.evaluation().whole_run_config()).unwrap();
         assert_eq!(bits(e.metrics.as_ref().unwrap()), bits(&whole));
         assert_eq!(
             bits(evaluated.metrics.as_ref().unwrap()),

@@ -1,5 +1,13 @@
 //! Pass criteria: conditions on a run that set its verdict (and the CLI's
 //! exit status), checked online as the rows arrive ([`PassCheck`]).
+//!
+//! A bound covers the rows where it applies, as the metrics do
+//! ([`crate::metrics::scope`]): the vehicle airborne, and for the position,
+//! altitude and attitude errors the axes referenced by the active
+//! `[[mission]]` entry (see [`Criterion::key`] and docs/metrics.md). A
+//! bound set on a mission that never references its axes is refused when
+//! the scenario is loaded; a bound that applied to no row of a run (the
+//! vehicle never flew such a segment) fails, saying so.
 
 use std::fmt;
 
@@ -7,6 +15,7 @@ use quad_guidance::Phase;
 
 use crate::channels::{self as ch, PHASE, T};
 use crate::log::Log;
+use crate::metrics::{EntryScope, RowScope, Scope};
 use crate::record::Recorder;
 use crate::termination::Termination;
 
@@ -62,12 +71,50 @@ impl Criterion {
         }
     }
 
-    /// The measured value of a bound criterion in one row (m or rad).
-    fn measure(self, r: &[f64]) -> f64 {
+    /// Whether a bound criterion applies to a row of this scope: airborne,
+    /// with x, y, z commanded (position), z commanded (altitude), an angle
+    /// tracked (attitude).
+    #[inline]
+    fn applies(self, s: &RowScope) -> bool {
+        match self {
+            Criterion::MaxPositionError => s.commanded.bits() & 0b111 == 0b111,
+            Criterion::MaxAltitudeError => s.commanded.contains(2),
+            Criterion::MaxAttitudeError => s.tracked.bits() & 0b11_1000 != 0,
+            Criterion::MaxTilt => s.airborne,
+            Criterion::Landed => false,
+        }
+    }
+
+    /// Whether the criterion can apply under a mission entry of this scope.
+    pub fn can_apply(self, e: &EntryScope) -> bool {
+        self.applies(&RowScope {
+            airborne: true,
+            tracked: e.tracked,
+            commanded: e.commanded,
+        })
+    }
+
+    /// What the rows it covers are, for messages.
+    pub fn rows(self) -> &'static str {
+        match self {
+            Criterion::MaxPositionError => {
+                "airborne in a position segment (take-off, hover, waypoints, trajectory, position step, landing)"
+            }
+            Criterion::MaxAltitudeError => "airborne in a segment with an altitude reference",
+            Criterion::MaxAttitudeError => "airborne in a segment with a flying set-point",
+            Criterion::MaxTilt => "airborne",
+            Criterion::Landed => "the last row",
+        }
+    }
+
+    /// The measured value of a bound criterion in one row (m or rad); for
+    /// the attitude error, over the angles of `tracked`.
+    fn measure(self, r: &[f64], s: &RowScope) -> f64 {
         match self {
             Criterion::MaxPositionError => crate::metrics::position_error(r),
             Criterion::MaxAltitudeError => (r[ch::Z_REF] - r[ch::Z]).abs(),
             Criterion::MaxAttitudeError => (0..3)
+                .filter(|&i| s.tracked.contains(3 + i))
                 .map(|i| wrap(r[ch::ROLL_REF + i] - r[ch::ROLL + i]).abs())
                 .fold(0.0, f64::max),
             Criterion::MaxTilt => (r[ch::ROLL].cos() * r[ch::PITCH].cos())
@@ -95,12 +142,22 @@ pub struct Failure {
     pub worst: f64,
     /// Time of the worst value, s (the last row's for `landed`).
     pub time: f64,
+    /// False when the bound applied to no row of the run (`worst` and
+    /// `time` are NaN then).
+    pub applied: bool,
 }
 
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.criterion == Criterion::Landed {
             write!(f, "{}: the mission did not end landed", self.criterion)
+        } else if !self.applied {
+            write!(
+                f,
+                "{}: never applied: no row with the vehicle {}",
+                self.criterion,
+                self.criterion.rows()
+            )
         } else {
             write!(
                 f,
@@ -147,9 +204,9 @@ impl PassCriteria {
     }
 
     /// Checks the criteria on a finished run's log (replaying its rows
-    /// through a [`PassCheck`]).
-    pub fn evaluate(&self, log: &Log, termination: &Termination) -> Vec<Failure> {
-        let mut check = PassCheck::new(self.clone());
+    /// through a [`PassCheck`] of `scope`).
+    pub fn evaluate(&self, log: &Log, scope: &Scope, termination: &Termination) -> Vec<Failure> {
+        let mut check = PassCheck::new(self.clone(), scope.clone());
         for row in log.rows() {
             check.push(row);
         }
@@ -163,19 +220,24 @@ impl PassCriteria {
 #[derive(Clone, Debug)]
 pub struct PassCheck {
     criteria: PassCriteria,
+    scope: Scope,
     /// Per bound criterion: the worst value and its time.
     worst: [(f64, f64); 4],
+    /// Per bound criterion: whether it applied to a row.
+    applied: [bool; 4],
     /// The last row's time and phase.
     last: Option<(f64, f64)>,
 }
 
 impl PassCheck {
-    /// A check of `criteria` before any row.
-    pub fn new(criteria: PassCriteria) -> Self {
+    /// A check of `criteria` over the rows of `scope`, before any row.
+    pub fn new(criteria: PassCriteria, scope: Scope) -> Self {
         let start = (0.0, criteria.after);
         Self {
             criteria,
+            scope,
             worst: [start; 4],
+            applied: [false; 4],
             last: None,
         }
     }
@@ -185,12 +247,14 @@ impl PassCheck {
     pub fn push(&mut self, r: &[f64]) {
         let t = r[T];
         self.last = Some((t, r[PHASE]));
-        if t < self.criteria.after {
+        if t < self.criteria.after || self.criteria.is_empty() {
             return;
         }
+        let scope = self.scope.row(ch::core(r));
         for (k, criterion) in Criterion::BOUNDS.into_iter().enumerate() {
-            if self.criteria.bound(criterion).is_some() {
-                let value = criterion.measure(r);
+            if self.criteria.bound(criterion).is_some() && criterion.applies(&scope) {
+                self.applied[k] = true;
+                let value = criterion.measure(r, &scope);
                 let worst = &mut self.worst[k];
                 if value > worst.0 || value.is_nan() {
                     *worst = (value, t);
@@ -207,12 +271,21 @@ impl PassCheck {
                 continue;
             };
             let (worst, time) = self.worst[k];
-            if worst > bound || worst.is_nan() {
+            if !self.applied[k] {
+                failures.push(Failure {
+                    criterion,
+                    bound,
+                    worst: f64::NAN,
+                    time: f64::NAN,
+                    applied: false,
+                });
+            } else if worst > bound || worst.is_nan() {
                 failures.push(Failure {
                     criterion,
                     bound,
                     worst,
                     time,
+                    applied: true,
                 });
             }
         }
@@ -226,6 +299,7 @@ impl PassCheck {
                     bound: f64::NAN,
                     worst: f64::NAN,
                     time: self.last.map_or(0.0, |(t, _)| t),
+                    applied: true,
                 });
             }
         }
@@ -259,6 +333,7 @@ mod tests {
             row[X] = 1.0 - 0.1 * t;
             row[Z_REF] = 2.0;
             row[Z] = 2.0 - 0.05 * t * t;
+            row[PHASE] = Phase::Hovering as u8 as f64;
             log.push(&row);
         }
         log
@@ -272,7 +347,7 @@ mod tests {
             max_altitude_error: Some(0.1),
             ..PassCriteria::default()
         };
-        let failures = criteria.evaluate(&log(), &Termination::Completed);
+        let failures = criteria.evaluate(&log(), &Scope::every_axis(), &Termination::Completed);
         assert_eq!(failures.len(), 1, "{failures:?}");
         let f = &failures[0];
         assert_eq!(f.criterion, Criterion::MaxPositionError);
@@ -291,11 +366,15 @@ mod tests {
             landed: true,
             ..PassCriteria::default()
         };
-        let failures = criteria.evaluate(&log(), &Termination::Completed);
+        let failures = criteria.evaluate(&log(), &Scope::every_axis(), &Termination::Completed);
         assert_eq!(failures.len(), 1);
         assert_eq!(failures[0].criterion, Criterion::Landed);
         assert_eq!(failures[0].time, 1.0);
-        assert!(criteria.evaluate(&log(), &Termination::Landed).is_empty());
+        assert!(
+            criteria
+                .evaluate(&log(), &Scope::every_axis(), &Termination::Landed)
+                .is_empty()
+        );
         assert_eq!(criteria.count(), 1);
         assert!(PassCriteria::default().is_empty());
     }

@@ -4,7 +4,7 @@
 //! [`Evaluator`] that watched the run's rows go by, so they give the same
 //! answers; a sweep row is a projection of an [`Evaluation`].
 
-use crate::metrics::{Metrics, MetricsConfig, MetricsError, Window};
+use crate::metrics::{Metrics, MetricsConfig, MetricsError, Scope, Window};
 use crate::output::summary::{Summary, TerminationRecord};
 use crate::pass::{Failure, PassCheck, PassCriteria};
 use crate::record::Recorder;
@@ -18,6 +18,27 @@ pub struct EvaluationPlan {
     pub metrics_from: f64,
     /// The pass criteria (`[pass]`).
     pub pass: PassCriteria,
+    /// Which rows and axes the metrics and criteria cover (the mission's).
+    pub scope: Scope,
+}
+
+impl EvaluationPlan {
+    /// The metrics settings of the window `[metrics_from, end]`.
+    pub fn metrics_config(&self) -> MetricsConfig {
+        MetricsConfig {
+            t_from: Some(self.metrics_from),
+            ..self.whole_run_config()
+        }
+    }
+
+    /// The metrics settings of every row of the run (the fallback of a run
+    /// that ends before the window).
+    pub fn whole_run_config(&self) -> MetricsConfig {
+        MetricsConfig {
+            scope: self.scope.clone(),
+            ..MetricsConfig::default()
+        }
+    }
 }
 
 /// Watches a run's rows (a [`Recorder`]) and evaluates the run when it ends:
@@ -45,14 +66,10 @@ impl Evaluator {
     /// An evaluator with room for `rows` rows: watching up to that many
     /// allocates nothing (what the per-step loop needs).
     pub fn with_capacity(plan: &EvaluationPlan, rows: usize) -> Self {
-        let config = MetricsConfig {
-            t_from: Some(plan.metrics_from),
-            ..MetricsConfig::default()
-        };
         Self {
             metrics_from: plan.metrics_from,
-            window: Window::with_capacity(config, rows),
-            pass: PassCheck::new(plan.pass.clone()),
+            window: Window::with_capacity(plan.metrics_config(), rows),
+            pass: PassCheck::new(plan.pass.clone(), plan.scope.clone()),
             last_time: None,
         }
     }
@@ -67,8 +84,9 @@ impl Evaluator {
 
     /// The evaluation of the run, which ended with `termination`.
     ///
-    /// `whole` gives the metrics of every row of the run ([`MetricsConfig`]'s
-    /// default window, e.g. [`crate::metrics::compute`] over its log); it is
+    /// `whole` gives the metrics of every row of the run
+    /// ([`EvaluationPlan::whole_run_config`], e.g.
+    /// [`crate::metrics::compute`] over its log); it is
     /// called only when the window holds fewer than two rows.
     pub fn finish(
         &self,

@@ -3,36 +3,47 @@
 //! from a finished [`Log`] by replaying its rows through the same code
 //! ([`compute`]): the numbers are the same either way, bit for bit.
 //!
-//! For each of the six axes x, y, z, roll, pitch, yaw the true channel is
-//! compared with its `_ref` channel over an analysis window `[t_from,
-//! t_end]` (from [`MetricsConfig::t_from`] to the last row):
+//! Every metric is defined once, with the rows it covers, the unit and when
+//! it does not apply, in docs/metrics.md (generated from [`DOCS`] and
+//! checked by quad-sim's tests). In short:
 //!
-//! - **Tracking** (always): RMSE and largest |error| of `ref - y`, and the
-//!   steady-state error, the mean of `ref - y` over the last
-//!   [`MetricsConfig::steady_state_fraction`] (5%) of the window, signed.
-//!   For a held reference `ref = r_f`, this is the mean of `r_f - y`.
-//! - **Step response** (when there is a step): the step is the last jump of
-//!   the reference in the window, or the window start if it has none. A jump
-//!   is a change between consecutive rows larger than a tiny threshold
-//!   (`1e-9` relative plus `1e-12` absolute) *and* larger than
-//!   [`MetricsConfig::step_jump_ratio`] (10) times the changes just before
-//!   and after it, so a smoothly moving reference (a ramp, a circle, a
-//!   polynomial trajectory) has no jump. From the step at `t_s`: `y0 =
-//!   y(t_s)`, `r_f` = the final reference, `Δ = r_f - y0`; with `|Δ| <
-//!   `[`MetricsConfig::min_step`] there are no step metrics. Rise time
-//!   (10% → 90% of Δ), overshoot (% of |Δ|), settling time (2% band) follow
-//!   the usual definitions, with crossing times interpolated linearly
-//!   between rows.
+//! - **Rows**: the analysis window `[t_from, t_end]` (from
+//!   [`MetricsConfig::t_from`] to the last row); within it only the rows
+//!   with the vehicle airborne count ([`scope`]: not before take-off, not
+//!   after touchdown), and for an axis only those where the active
+//!   `[[mission]]` entry references it (x and y have no reference under an
+//!   attitude set-point; roll and pitch are tracked under a position
+//!   set-point, where the position loop makes their references, but not
+//!   commanded).
+//! - **Tracking** (tracked rows): RMSE and largest |error| of `ref - y`;
+//!   the steady-state error, the mean of `ref - y` over the commanded rows
+//!   of the last [`MetricsConfig::steady_state_fraction`] (5%) of the
+//!   airborne span, when the reference is held there (it moves by less
+//!   than the smallest step).
+//! - **Step response**: the step is the last jump of a commanded reference
+//!   of at least [`scope::STEP_MIN_POSITION`] (1 cm) or
+//!   [`scope::STEP_MIN_ANGLE`] (1°), standing out by
+//!   [`MetricsConfig::step_jump_ratio`] (10) from the changes just before
+//!   and after it (see `step.rs`), so a smoothly moving reference (a ramp, a
+//!   circle, a polynomial trajectory) has none. From the step at `t_s`: `y0
+//!   = y(t_s)`, `r_f` = the last commanded reference, `Δ = r_f - y0`. Rise
+//!   time (10% → 90% of Δ), overshoot (% of |Δ|), settling time (2% band)
+//!   follow the usual definitions, over the commanded rows, with crossing
+//!   times interpolated linearly between rows.
+//!
+//! What does not apply is `None` (`null` in summary.json, `-` in the CLI's
+//! table, an empty field in a sweep's runs.csv, `None` in Python).
 //!
 //! Angle errors (roll, pitch, yaw) are wrapped to (-π, π], so a yaw of
 //! `π - 0.01` tracking a reference of `-π + 0.01` has an error of 0.02 rad.
 //!
-//! Global metrics: largest tilt, largest distance to the position reference,
-//! RMS and total variation ("chattering") of the inputs u1..u4, and the
-//! fraction of rows whose controller status has a saturation bit set. Noisy references (e.g. `roll_ref` and `pitch_ref`
-//! computed by the position loop from noisy measurements) can show jumps;
-//! read their step metrics with that in mind.
+//! Global metrics (airborne rows): largest tilt, largest distance to the
+//! position reference (where x, y and z are commanded), RMS and total
+//! variation ("chattering") of the inputs u1..u4, and the fraction of rows
+//! whose controller status has a saturation bit set.
 
+mod docs;
+pub mod scope;
 mod step;
 #[cfg(test)]
 mod tests;
@@ -46,6 +57,8 @@ use crate::channels::{
     PITCH, PITCH_REF, ROLL, ROLL_REF, X, X_REF, Y, Y_REF, YAW, YAW_REF, Z, Z_REF,
 };
 use crate::log::Log;
+pub use docs::{DOCS, MetricDoc, table as docs_table};
+pub use scope::{AxisSet, EntryScope, RowScope, Scope};
 pub use window::Window;
 
 /// Settings of [`compute`].
@@ -66,13 +79,14 @@ pub struct MetricsConfig {
     /// Half-width of the settling band, as a fraction of |Δ|
     /// (dimensionless); 0.02 (2%) by default.
     pub settling_band: f64,
-    /// Smallest |Δ| = |r_f - y0| with step metrics, m or rad; 1e-6 by
-    /// default.
-    pub min_step: f64,
     /// A change of the reference is a jump when it exceeds this many times
     /// the changes of the rows just before and after it (dimensionless); 10
     /// by default.
     pub step_jump_ratio: f64,
+    /// Which rows and axes count: the mission's ([`Scope::of_mission`]), or
+    /// every axis whenever airborne ([`Scope::every_axis`], the default).
+    #[serde(skip)]
+    pub scope: Scope,
 }
 
 impl Default for MetricsConfig {
@@ -82,8 +96,8 @@ impl Default for MetricsConfig {
             saturated_mask: quad_control::Status::SATURATED,
             steady_state_fraction: 0.05,
             settling_band: 0.02,
-            min_step: 1e-6,
             step_jump_ratio: 10.0,
+            scope: Scope::every_axis(),
         }
     }
 }
@@ -120,23 +134,33 @@ pub struct Metrics {
     pub duration: f64,
     /// Rows in the window.
     pub samples: usize,
+    /// Rows of the window with the vehicle airborne (`z` above the ground
+    /// contact tolerance): the rows every other metric covers.
+    pub airborne_samples: usize,
+    /// Time airborne in the window, s: the sum of the spans of consecutive
+    /// airborne rows.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub airborne_duration: f64,
     /// Per-axis metrics.
     pub axes: Axes,
-    /// Largest tilt, the angle between body z and world z,
-    /// `acos(cos φ cos θ)`, rad.
-    #[serde(deserialize_with = "nan_if_null")]
-    pub max_tilt: f64,
-    /// RMS of each input over the window: u1 in N, u2..u4 in N·m.
-    pub control_effort_rms: Inputs,
-    /// Chattering: total variation of each input per second of window,
-    /// `Σ |u[k+1] - u[k]| / duration`: u1 in N/s, u2..u4 in N·m/s.
-    pub chattering: Inputs,
-    /// Fraction of the rows in the window whose status has a bit of
-    /// [`MetricsConfig::saturated_mask`] set, in [0, 1].
-    #[serde(deserialize_with = "nan_if_null")]
-    pub saturated_fraction: f64,
+    /// Largest tilt over the airborne rows, the angle between body z and
+    /// world z, `acos(cos φ cos θ)`, rad; `None` without airborne rows.
+    pub max_tilt: Option<f64>,
+    /// RMS of each input over the airborne rows: u1 in N, u2..u4 in N·m;
+    /// `None` without airborne rows.
+    pub control_effort_rms: Option<Inputs>,
+    /// Chattering: total variation of each input between consecutive
+    /// airborne rows per second airborne, `Σ |u[k+1] - u[k]| /
+    /// airborne_duration`: u1 in N/s, u2..u4 in N·m/s; `None` without
+    /// airborne time.
+    pub chattering: Option<Inputs>,
+    /// Fraction of the airborne rows whose status has a bit of
+    /// [`MetricsConfig::saturated_mask`] set, in [0, 1]; `None` without
+    /// airborne rows.
+    pub saturated_fraction: Option<f64>,
     /// Largest distance between the position and its reference
-    /// ([`position_error`]), m; NaN when any row's is. Not written to
+    /// ([`position_error`]) over the airborne rows that command x, y and z,
+    /// m; NaN without such rows or when any row's is. Not written to
     /// `summary.json` (whose keys are stable); the sweep's
     /// `position_max_error` column.
     #[serde(skip, default = "nan")]
@@ -180,36 +204,38 @@ impl Axes {
 }
 
 /// Metrics of one axis (the units of the axis: m for x, y, z; rad for roll,
-/// pitch, yaw).
+/// pitch, yaw). `None` where a metric does not apply.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AxisMetrics {
-    /// Root mean square of the error `ref - y` over the window.
-    #[serde(deserialize_with = "nan_if_null")]
-    pub rmse: f64,
-    /// Largest |ref - y| over the window.
-    #[serde(deserialize_with = "nan_if_null")]
-    pub max_abs_error: f64,
-    /// Mean of `ref - y` over the last
-    /// [`MetricsConfig::steady_state_fraction`] of the window, signed
-    /// (positive when y stays below the reference).
-    #[serde(deserialize_with = "nan_if_null")]
-    pub steady_state_error: f64,
-    /// The response to the last step of the reference; `None` when
-    /// `|Δ| < `[`MetricsConfig::min_step`].
+    /// Rows that track the axis: airborne, with a reference for it.
+    pub samples: usize,
+    /// Root mean square of the error `ref - y` over the tracked rows;
+    /// `None` without any.
+    pub rmse: Option<f64>,
+    /// Largest |ref - y| over the tracked rows; `None` without any.
+    pub max_abs_error: Option<f64>,
+    /// Mean of `ref - y` over the commanded rows of the last
+    /// [`MetricsConfig::steady_state_fraction`] of the airborne span,
+    /// signed (positive when y stays below the reference); `None` when no
+    /// row there commands the axis or its reference moves there by the
+    /// smallest step or more.
+    pub steady_state_error: Option<f64>,
+    /// The response to the last step of the reference; `None` without a
+    /// step of at least [`scope::STEP_MIN_POSITION`] or
+    /// [`scope::STEP_MIN_ANGLE`].
     pub step: Option<StepMetrics>,
 }
 
 /// Response to the last step of a reference (units of the axis).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepMetrics {
-    /// Time of the step (the row at which the reference jumped, or the
-    /// window start), s.
+    /// Time of the step (the row at which the reference jumped), s.
     #[serde(deserialize_with = "nan_if_null")]
     pub t_step: f64,
     /// Measured value at the step, `y0`.
     #[serde(deserialize_with = "nan_if_null")]
     pub initial: f64,
-    /// Final reference `r_f` (last row).
+    /// Final reference `r_f` (that of the last row commanding the axis).
     #[serde(deserialize_with = "nan_if_null")]
     pub target: f64,
     /// Step size `Δ = r_f - y0` (wrapped to (-π, π] for angles), signed.

@@ -1,55 +1,68 @@
-//! Step responses: the last jump of each reference, found online, and the
-//! rise time, overshoot and settling time of the response after it.
+//! Step responses: the last step of each commanded reference, found online,
+//! and the rise time, overshoot and settling time of the response after it.
 //!
 //! A jump is a row k whose change `d_k = |r_k − r_{k−1}|` of the reference
-//! is above rounding (`1e-9` relative plus `1e-12` absolute) and more than
-//! [`MetricsConfig::step_jump_ratio`] times the changes just before and
-//! after it (`d_{k−1}`, `d_{k+1}`, zero beyond the window's ends). Row k is
-//! decided when row k+1 arrives (the last row when the window ends); the
-//! last jump wins, the window's first row without one.
+//! is at least the axis' smallest step ([`step_min`]: 1 cm, 1°) and more
+//! than [`MetricsConfig::step_jump_ratio`] times the changes just before
+//! and after it (`d_{k−1}`, `d_{k+1}`, zero beyond the run's ends). Every
+//! row of the run is watched, the rows before the window too, and before
+//! the first row the reference is taken to be the measured value (a run
+//! that starts away from its first reference starts with a step). A jump is
+//! a *step* when its row is in the window and the axis is commanded there
+//! ([`super::scope`]); row k is decided when row k+1 arrives (the last row
+//! when the window ends); the last step wins. An axis without one has no
+//! step metrics.
 
+use super::scope::{AxisSet, step_min};
 use super::{AXES, MetricsConfig, StepMetrics};
-use crate::channels::{CORE_COUNT, T};
+use crate::channels::CORE_COUNT;
 
-/// Values kept per buffered row: `t`, then the measured value of the six
-/// axes.
-type Sample = [f64; 7];
+/// One window row as the step responses need it: `t`, the measured value of
+/// the six axes, and the axes commanded in it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Sample {
+    t: f64,
+    y: [f64; 6],
+    commanded: AxisSet,
+}
 
-/// Per axis: the reference of the last two rows and their changes.
+/// Per axis: the reference of the last row, the last two changes, the last
+/// step and the last commanded reference.
 #[derive(Clone, Copy, Debug, Default)]
 struct Track {
-    /// r_{i−1}, r_{i−2}.
+    /// r_{i−1}.
     r1: f64,
-    r2: f64,
     /// d_{i−1}, d_{i−2}.
     d1: f64,
     d2: f64,
-    /// Window row index of the last jump (0: none yet).
-    start: usize,
+    /// Window sample index of the last step.
+    start: Option<usize>,
+    /// The reference of the last window row that commands the axis.
+    last_commanded: Option<f64>,
 }
 
 impl Track {
-    /// Whether row `k = i − 1` (r1, its change d1) is a jump, given the
-    /// change `after` of the row following it.
-    fn is_jump(&self, k: usize, after: f64, ratio: f64) -> bool {
+    /// Whether the row before the newest (change d1, d2 before it) is a
+    /// jump, given the change `after` of the newest row.
+    #[inline]
+    fn is_jump(&self, after: f64, ratio: f64, min: f64) -> bool {
         let d = self.d1;
-        if d > 0.0 {
-            let tiny = 1e-9 * self.r1.abs().max(self.r2.abs()) + 1e-12;
-            let before = if k >= 2 { self.d2 } else { 0.0 };
-            d > tiny && d > ratio * before.max(after)
-        } else {
-            false
-        }
+        d >= min && d > ratio * self.d2.max(after)
     }
 }
 
-/// The jump detectors of the six references and the samples since the
-/// earliest of their last jumps.
+/// The step detectors of the six references and the window samples since
+/// the earliest of their last steps.
 #[derive(Clone, Debug)]
 pub(super) struct Jumps {
     ratio: f64,
     tracks: [Track; 6],
-    /// Rows pushed.
+    /// Rows seen (window or not).
+    seen: usize,
+    /// The previous row's window sample index and commanded axes, if it was
+    /// in the window.
+    previous: Option<(usize, AxisSet)>,
+    /// Window rows pushed.
     n: usize,
     /// Samples from window row `base` on.
     samples: Vec<Sample>,
@@ -62,38 +75,69 @@ impl Jumps {
         Self {
             ratio,
             tracks: [Track::default(); 6],
+            seen: 0,
+            previous: None,
             n: 0,
             samples: Vec::with_capacity(rows),
             base: 0,
         }
     }
 
-    /// Adds window row `i = n` (row indices of [`crate::channels`]).
-    pub(super) fn push(&mut self, row: &[f64; CORE_COUNT]) {
-        let i = self.n;
-        let mut sample = [0.0; 7];
-        sample[0] = row[T];
+    /// Watches one row of the run; `window` gives the axes it commands when
+    /// it is in the metrics window (`None` before the window).
+    #[inline]
+    pub(super) fn push(&mut self, row: &[f64; CORE_COUNT], window: Option<AxisSet>) {
+        let first = self.seen == 0;
         for (k, axis) in AXES.iter().enumerate() {
             let r = row[axis.r];
             let track = &mut self.tracks[k];
-            let d = if i >= 1 { (r - track.r1).abs() } else { 0.0 };
-            if i >= 2 && track.is_jump(i - 1, d, self.ratio) {
-                track.start = i - 1;
+            let before = if first { row[axis.y] } else { track.r1 };
+            let d = if axis.angle {
+                super::wrap_angle(r - before).abs()
+            } else {
+                (r - before).abs()
+            };
+            if !first
+                && let Some((index, commanded)) = self.previous
+                && commanded.contains(k)
+                && track.is_jump(d, self.ratio, step_min(k))
+            {
+                track.start = Some(index);
             }
-            track.r2 = track.r1;
             track.r1 = r;
             track.d2 = track.d1;
             track.d1 = d;
-            sample[1 + k] = row[axis.y];
+            if let Some(commanded) = window
+                && commanded.contains(k)
+            {
+                track.last_commanded = Some(r);
+            }
         }
-        self.samples.push(sample);
-        self.n += 1;
-        self.compact();
+        self.seen += 1;
+        self.previous = window.map(|commanded| (self.n, commanded));
+        if let Some(commanded) = window {
+            let mut y = [0.0; 6];
+            for (k, axis) in AXES.iter().enumerate() {
+                y[k] = row[axis.y];
+            }
+            self.samples.push(Sample {
+                t: row[crate::channels::T],
+                y,
+                commanded,
+            });
+            self.n += 1;
+            self.compact();
+        }
     }
 
-    /// Drops the samples before every axis' last jump, once they are many.
+    /// Drops the samples before every axis' last step, once they are many.
     fn compact(&mut self) {
-        let keep_from = self.tracks.iter().map(|t| t.start).min().unwrap_or(0);
+        let keep_from = self
+            .tracks
+            .iter()
+            .map(|t| t.start.unwrap_or(self.n))
+            .min()
+            .unwrap_or(self.n);
         let drop = keep_from - self.base;
         if drop >= 4096 && drop * 2 >= self.samples.len() {
             self.samples.drain(..drop);
@@ -101,27 +145,27 @@ impl Jumps {
         }
     }
 
-    /// Axis `k`'s samples from its last jump on, and its final reference
-    /// (the last row's, `r1`);
-    /// `None` without rows.
+    /// Axis `k`'s window samples from its last step on, and its final
+    /// reference (that of the last row commanding it); `None` without a
+    /// step.
     pub(super) fn since_last(&self, k: usize) -> Option<(&[Sample], f64)> {
-        if self.n == 0 {
-            return None;
-        }
         let track = &self.tracks[k];
         // The last row is decided now, with nothing after it.
-        let last = self.n - 1;
-        let start = if last >= 1 && track.is_jump(last, 0.0, self.ratio) {
-            last
-        } else {
-            track.start
-        };
-        Some((&self.samples[start - self.base..], track.r1))
+        let start = match self.previous {
+            Some((index, commanded))
+                if commanded.contains(k) && track.is_jump(0.0, self.ratio, step_min(k)) =>
+            {
+                Some(index)
+            }
+            _ => track.start,
+        }?;
+        Some((&self.samples[start - self.base..], track.last_commanded?))
     }
 }
 
-/// The response of axis `k` (sample column `1 + k`) to the step at the
-/// first of `s` towards `target`; `None` when `|Δ| < min_step`.
+/// The response of axis `k` to the step at the first of `s` towards
+/// `target`, over the samples that command the axis; `None` when `|Δ|` is
+/// below the axis' smallest step.
 pub(super) fn step_metrics(
     s: &[Sample],
     k: usize,
@@ -129,8 +173,14 @@ pub(super) fn step_metrics(
     target: f64,
     config: &MetricsConfig,
 ) -> Option<StepMetrics> {
-    let y = |i: usize| s[i][1 + k];
-    let t = |i: usize| s[i][0];
+    // NOTE: collected once per run (at `finish`), not per row.
+    let rows: Vec<(f64, f64)> = s
+        .iter()
+        .filter(|x| x.commanded.contains(k))
+        .map(|x| (x.t, x.y[k]))
+        .collect();
+    let y = |i: usize| rows[i].1;
+    let t = |i: usize| rows[i].0;
     let t_step = t(0);
     let initial = y(0);
     // Error to the final reference; progress from y0 towards r_f is Δ - e.
@@ -139,14 +189,15 @@ pub(super) fn step_metrics(
         if angle { super::wrap_angle(e) } else { e }
     };
     let amplitude = e(0);
-    if amplitude.is_nan() || amplitude.abs() < config.min_step {
+    if amplitude.is_nan() || amplitude.abs() < step_min(k) {
         return None;
     }
     // Fraction of the step done, 0 at y0 and 1 at r_f.
     let done = |i: usize| 1.0 - e(i) / amplitude;
+    let len = rows.len();
 
     let first_reach = |level: f64, from: usize| -> Option<(usize, f64)> {
-        (from..s.len()).find(|&i| done(i) >= level).map(|i| {
+        (from..len).find(|&i| done(i) >= level).map(|i| {
             let tc = if i == 0 {
                 t(0)
             } else {
@@ -158,15 +209,15 @@ pub(super) fn step_metrics(
     let rise_time =
         first_reach(0.1, 0).and_then(|(i10, t10)| first_reach(0.9, i10).map(|(_, t90)| t90 - t10));
 
-    let overshoot_percent = (0..s.len())
+    let overshoot_percent = (0..len)
         .map(|i| (done(i) - 1.0) * 100.0)
         .fold(0.0, f64::max);
 
     let band = config.settling_band;
     let outside = |i: usize| (e(i) / amplitude).abs() > band;
-    let settling_time = match (0..s.len()).rev().find(|&i| outside(i)) {
+    let settling_time = match (0..len).rev().find(|&i| outside(i)) {
         None => Some(0.0),
-        Some(i) if i + 1 == s.len() => None,
+        Some(i) if i + 1 == len => None,
         Some(i) => {
             // Leaves the band for good between rows i and i+1.
             let (ei, ej) = (e(i) / amplitude, e(i + 1) / amplitude);

@@ -1,29 +1,39 @@
 //! The metrics window, computed online: every sum and extremum is folded in
 //! as the rows arrive, in row order (so the floating-point results are those
 //! of a pass over the finished log); only what the end of the run decides
-//! is kept: the rows of the steady-state tail (the last
-//! [`MetricsConfig::steady_state_fraction`] of the window, whose start is
-//! known once the run ends) and, per axis, the time and value since the
-//! reference's last jump (the step response).
+//! is kept: the airborne rows of the steady-state tail (the last
+//! [`MetricsConfig::steady_state_fraction`] of the airborne span, whose end
+//! is known once the run ends) and, per axis, the time and value since the
+//! reference's last step (the step response). Each row is scoped first
+//! ([`super::Scope::row`]): what does not count is skipped.
 
 use std::collections::VecDeque;
 
+use super::scope::{AxisSet, step_min};
 use super::step::{Jumps, step_metrics};
 use super::{AXES, Axes, AxisMetrics, Inputs, Metrics, MetricsConfig, MetricsError};
 use super::{position_error, tilt};
 use crate::channels::{self, PITCH, ROLL, STATUS, T, U1, U2, U3, U4};
 use crate::record::Recorder;
 
-const INPUTS: [usize; 4] = [U1, U2, U3, U4];
+/// One airborne row of the steady-state tail: its time, errors, references
+/// and commanded axes.
+#[derive(Clone, Copy, Debug)]
+struct TailRow {
+    t: f64,
+    errors: [f64; 6],
+    references: [f64; 6],
+    commanded: AxisSet,
+}
 
 /// The metrics of the rows from [`MetricsConfig::t_from`] on, accumulated
 /// one row at a time ([`Window::push`], or as a
 /// [`Recorder`]); [`Window::finish`] gives the [`Metrics`].
 ///
 /// Memory: a few hundred bytes, the tail (a [`steady_state_fraction`]
-/// share of the rows, seven values each) and the step buffer (seven values
-/// per row since the earliest last jump of the six references); never the
-/// rows themselves.
+/// share of the rows, 19 values each) and the step buffer (seven values
+/// and the commanded axes per row since the earliest last step of the six
+/// references); never the rows themselves.
 ///
 /// [`steady_state_fraction`]: MetricsConfig::steady_state_fraction
 #[derive(Clone, Debug)]
@@ -35,16 +45,28 @@ pub struct Window {
     n: usize,
     t_first: f64,
     t_last: f64,
+    /// Per axis: rows tracked, sum of squared errors, largest |error|.
+    tracked: [usize; 6],
     sum_sq: [f64; 6],
     max_abs: [f64; 6],
+    /// Airborne rows in the window, the first one's time, the start of the
+    /// current stretch of airborne rows and the length of those before.
+    airborne: usize,
+    t_airborne: f64,
+    stretch_start: f64,
+    closed_time: f64,
     max_tilt: f64,
+    /// Largest distance to the position reference over the rows that
+    /// command x, y and z, and their number.
     position_max: f64,
+    position_rows: usize,
     effort: [f64; 4],
     variation: [f64; 4],
-    previous_inputs: [f64; 4],
+    /// The previous row's inputs and time, when it was airborne.
+    previous: Option<([f64; 4], f64)>,
     saturated: usize,
-    /// `(t, errors)` of the rows that may still be in the steady-state tail.
-    tail: VecDeque<(f64, [f64; 6])>,
+    /// The airborne rows that may still be in the steady-state tail.
+    tail: VecDeque<TailRow>,
     jumps: Jumps,
 }
 
@@ -67,13 +89,19 @@ impl Window {
             n: 0,
             t_first: f64::NAN,
             t_last: f64::NAN,
+            tracked: [0; 6],
             sum_sq: [0.0; 6],
             max_abs: [0.0; 6],
+            airborne: 0,
+            t_airborne: f64::NAN,
+            stretch_start: f64::NAN,
+            closed_time: 0.0,
             max_tilt: 0.0,
             position_max: 0.0,
+            position_rows: 0,
             effort: [0.0; 4],
             variation: [0.0; 4],
-            previous_inputs: [0.0; 4],
+            previous: None,
             saturated: 0,
             tail: VecDeque::with_capacity(tail.min(rows + 1)),
             jumps: Jumps::with_capacity(ratio, rows),
@@ -86,24 +114,45 @@ impl Window {
     }
 
     /// Adds one row (row indices of [`crate::channels`]); rows before
-    /// `t_from` are skipped.
+    /// `t_from` only feed the step detectors, rows on the ground only count
+    /// in the window's extent.
     pub fn push(&mut self, row: &[f64]) {
         let r = channels::core(row);
         let t = r[T];
         self.first_seen.get_or_insert(t);
         if self.config.t_from.is_some_and(|from| t < from) {
+            self.jumps.push(r, None);
             return;
         }
         if self.n == 0 {
             self.t_first = t;
         }
         self.t_last = t;
+        self.n += 1;
+        let scope = self.config.scope.row(r);
+        self.jumps.push(r, Some(scope.commanded));
+        if !scope.airborne {
+            // A stretch of flight ends.
+            if let Some((_, t_before)) = self.previous.take() {
+                self.closed_time += t_before - self.stretch_start;
+            }
+            return;
+        }
+        if self.airborne == 0 {
+            self.t_airborne = t;
+        }
+        self.airborne += 1;
         let mut errors = [0.0; 6];
+        let mut references = [0.0; 6];
         for (k, axis) in AXES.iter().enumerate() {
             let e = axis.error(r[axis.r], r[axis.y]);
             errors[k] = e;
-            self.sum_sq[k] += e * e;
-            self.max_abs[k] = self.max_abs[k].max(e.abs());
+            references[k] = r[axis.r];
+            if scope.tracked.contains(k) {
+                self.tracked[k] += 1;
+                self.sum_sq[k] += e * e;
+                self.max_abs[k] = self.max_abs[k].max(e.abs());
+            }
         }
         // tilt(φ, θ)² ≤ φ² + θ² (see `tilt`): skip the trigonometry when
         // even that bound, with room for rounding, cannot raise the maximum.
@@ -113,37 +162,70 @@ impl Window {
         if may_raise || bound_sq.is_nan() {
             self.max_tilt = self.max_tilt.max(tilt(r[ROLL], r[PITCH]));
         }
-        let d = position_error(r);
-        if d > self.position_max || d.is_nan() {
-            self.position_max = d;
-        }
-        for (j, &c) in INPUTS.iter().enumerate() {
-            self.effort[j] += r[c] * r[c];
-            if self.n > 0 {
-                self.variation[j] += (r[c] - self.previous_inputs[j]).abs();
+        // The distance to the position reference, where the mission sets
+        // one (x, y and z commanded).
+        if scope.commanded.bits() & 0b111 == 0b111 {
+            let d = position_error(r);
+            if d > self.position_max || d.is_nan() {
+                self.position_max = d;
             }
-            self.previous_inputs[j] = r[c];
+            self.position_rows += 1;
         }
+        let inputs = [r[U1], r[U2], r[U3], r[U4]];
+        for (j, &u) in inputs.iter().enumerate() {
+            self.effort[j] += u * u;
+        }
+        match self.previous {
+            Some((before, _)) => {
+                for j in 0..4 {
+                    self.variation[j] += (inputs[j] - before[j]).abs();
+                }
+            }
+            None => self.stretch_start = t,
+        }
+        self.previous = Some((inputs, t));
         if (r[STATUS] as u32) & self.config.saturated_mask != 0 {
             self.saturated += 1;
         }
-        self.jumps.push(r);
-        self.push_tail(t, errors);
-        self.n += 1;
+        self.push_tail(TailRow {
+            t,
+            errors,
+            references,
+            commanded: scope.commanded,
+        });
     }
 
-    /// Keeps `(t, errors)` for the steady-state mean and drops the rows that
-    /// can no longer be in the tail: the tail starts at
-    /// `t_end − f (t_end − t_from)`, which only grows with `t_end ≥ t`.
-    fn push_tail(&mut self, t: f64, errors: [f64; 6]) {
-        self.tail.push_back((t, errors));
+    /// Keeps an airborne row for the steady-state mean and drops the rows
+    /// that can no longer be in the tail: the tail starts at
+    /// `t_end − f (t_end − t_airborne)`, which only grows with `t_end ≥ t`.
+    fn push_tail(&mut self, row: TailRow) {
+        let t = row.t;
+        self.tail.push_back(row);
         let f = self.config.steady_state_fraction;
         // NOTE: the margin keeps rows the rounding of the bound could drop
         // wrongly; `finish` cuts the tail exactly.
-        let bound = t - f * (t - self.t_first) - 1e-9 * (t.abs() + 1.0);
-        while self.tail.len() > 1 && self.tail.front().is_some_and(|&(ti, _)| ti < bound) {
+        let bound = t - f * (t - self.t_airborne) - 1e-9 * (t.abs() + 1.0);
+        while self.tail.len() > 1 && self.tail.front().is_some_and(|r| r.t < bound) {
             self.tail.pop_front();
         }
+    }
+
+    /// The steady-state error of axis `k`: the mean error over the tail's
+    /// rows that command it, when it has some and their reference is held
+    /// (it moves by less than the axis' smallest step).
+    fn steady_state_error(&self, k: usize, start: usize) -> Option<f64> {
+        let (mut sum, mut count) = (0.0, 0usize);
+        let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+        for row in self.tail.range(start..) {
+            if row.commanded.contains(k) {
+                sum += row.errors[k];
+                count += 1;
+                low = low.min(row.references[k]);
+                high = high.max(row.references[k]);
+            }
+        }
+        let held = high - low < step_min(k);
+        (count > 0 && held).then(|| sum / count as f64)
     }
 
     /// The metrics of the rows pushed.
@@ -162,41 +244,53 @@ impl Window {
         }
         let (t_from, t_end) = (self.t_first, self.t_last);
         let duration = t_end - t_from;
-        let n = self.n as f64;
         // The steady-state tail: the last `steady_state_fraction` of the
-        // window, at least one row.
-        let t_tail = t_end - self.config.steady_state_fraction * duration;
-        let start = self
-            .tail
-            .partition_point(|&(t, _)| t < t_tail)
-            .min(self.tail.len() - 1);
-        let mut tail_sum = [0.0; 6];
-        for (_, e) in self.tail.range(start..) {
-            for k in 0..6 {
-                tail_sum[k] += e[k];
+        // airborne span, at least one row.
+        let start = match self.tail.back() {
+            Some(last) => {
+                let t_tail =
+                    last.t - self.config.steady_state_fraction * (last.t - self.t_airborne);
+                self.tail
+                    .partition_point(|r| r.t < t_tail)
+                    .min(self.tail.len() - 1)
             }
-        }
-        let tail_len = (self.tail.len() - start) as f64;
-        let axis = |k: usize| AxisMetrics {
-            rmse: (self.sum_sq[k] / n).sqrt(),
-            max_abs_error: self.max_abs[k],
-            steady_state_error: tail_sum[k] / tail_len,
-            step: self
-                .jumps
-                .since_last(k)
-                .and_then(|(s, target)| step_metrics(s, k, AXES[k].angle, target, &self.config)),
+            None => 0,
         };
+        let axis = |k: usize| {
+            let n = self.tracked[k];
+            let tracked = n > 0;
+            AxisMetrics {
+                samples: n,
+                rmse: tracked.then(|| (self.sum_sq[k] / n as f64).sqrt()),
+                max_abs_error: tracked.then_some(self.max_abs[k]),
+                steady_state_error: self.steady_state_error(k, start),
+                step: self.jumps.since_last(k).and_then(|(s, target)| {
+                    step_metrics(s, k, AXES[k].angle, target, &self.config)
+                }),
+            }
+        };
+        let airborne = self.airborne > 0;
+        let n = self.airborne as f64;
         let per_input = |v: [f64; 4]| Inputs {
             u1: v[0],
             u2: v[1],
             u3: v[2],
             u4: v[3],
         };
+        // Written so that a run airborne throughout gets exactly
+        // `t_end - t_from`.
+        let airborne_time = match self.previous {
+            Some((_, t_before)) => self.closed_time + (t_before - self.stretch_start),
+            None => self.closed_time,
+        };
+        let flew = airborne_time > 0.0;
         Ok(Metrics {
             t_from,
             t_end,
             duration,
             samples: self.n,
+            airborne_samples: self.airborne,
+            airborne_duration: airborne_time,
             axes: Axes {
                 x: axis(0),
                 y: axis(1),
@@ -205,11 +299,15 @@ impl Window {
                 pitch: axis(4),
                 yaw: axis(5),
             },
-            max_tilt: self.max_tilt,
-            control_effort_rms: per_input(self.effort.map(|s| (s / n).sqrt())),
-            chattering: per_input(self.variation.map(|s| s / duration)),
-            saturated_fraction: self.saturated as f64 / n,
-            position_max_error: self.position_max,
+            max_tilt: airborne.then_some(self.max_tilt),
+            control_effort_rms: airborne.then(|| per_input(self.effort.map(|s| (s / n).sqrt()))),
+            chattering: flew.then(|| per_input(self.variation.map(|s| s / airborne_time))),
+            saturated_fraction: airborne.then(|| self.saturated as f64 / n),
+            position_max_error: if self.position_rows > 0 {
+                self.position_max
+            } else {
+                f64::NAN
+            },
         })
     }
 }

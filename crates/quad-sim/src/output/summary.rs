@@ -147,7 +147,7 @@ mod tests {
     //! The summary is pretty JSON that reads back equal.
 
     use super::*;
-    use crate::channels::{CORE_COUNT, Layout, T, Z, Z_REF};
+    use crate::channels::{CORE_COUNT, Layout, PHASE, T, Z, Z_REF};
     use crate::log::Log;
     use crate::metrics::{MetricsConfig, compute};
 
@@ -158,7 +158,9 @@ mod tests {
             let mut row = [0.0; CORE_COUNT];
             row[T] = t;
             row[Z_REF] = 1.0;
-            row[Z] = 1.0 - (-t / 0.1).exp();
+            // Climbing from 1 mm, hovering (phase 2): airborne.
+            row[Z] = 1.0 - 0.999 * (-t / 0.1).exp();
+            row[PHASE] = 2.0;
             log.push(&row);
         }
         let metrics = compute(&log, &MetricsConfig::default()).unwrap();

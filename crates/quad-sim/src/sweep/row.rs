@@ -6,7 +6,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::evaluation::Evaluation;
-use crate::metrics::{AxisMetrics, Metrics};
+use crate::metrics::{AxisMetrics, Inputs, Metrics};
 use crate::termination::TerminationKind;
 
 /// How a sweep run ended: a [`TerminationKind`], or `invalid` when the
@@ -65,6 +65,16 @@ impl fmt::Display for RunEnd {
     }
 }
 
+/// A metric that may not apply, NaN (an empty field) when it does not.
+fn or_nan(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
+/// One input of an inputs metric that may not apply.
+fn input(v: Option<Inputs>, f: impl Fn(&Inputs) -> f64) -> f64 {
+    v.as_ref().map_or(f64::NAN, f)
+}
+
 fn settling(a: &AxisMetrics) -> f64 {
     a.step
         .as_ref()
@@ -77,8 +87,9 @@ fn settling(a: &AxisMetrics) -> f64 {
 macro_rules! run_metrics {
     ($($(#[doc = $doc:literal])* $name:ident = |$m:ident| $value:expr;)*) => {
         /// The metric columns of `runs.csv`, a projection of the run's
-        /// [`Metrics`] (NaN where undefined: a settling time without a step,
-        /// an invalid run). Units: m, rad, s, N/s and N·m/s.
+        /// [`Metrics`] (NaN where a metric does not apply, an empty field in
+        /// `runs.csv`: an axis without a reference, a settling time without
+        /// a step, an invalid run). Units: m, rad, s, N/s and N·m/s.
         #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
         pub struct RunMetrics {
             $($(#[doc = $doc])* pub $name: f64,)*
@@ -122,22 +133,22 @@ macro_rules! run_metrics {
 
 run_metrics! {
     /// RMSE of x, m.
-    x_rmse = |m| m.axes.x.rmse;
+    x_rmse = |m| or_nan(m.axes.x.rmse);
     /// RMSE of y, m.
-    y_rmse = |m| m.axes.y.rmse;
+    y_rmse = |m| or_nan(m.axes.y.rmse);
     /// RMSE of z, m.
-    z_rmse = |m| m.axes.z.rmse;
+    z_rmse = |m| or_nan(m.axes.z.rmse);
     /// Largest |x_ref − x|, m.
-    x_max_error = |m| m.axes.x.max_abs_error;
+    x_max_error = |m| or_nan(m.axes.x.max_abs_error);
     /// Largest |y_ref − y|, m.
-    y_max_error = |m| m.axes.y.max_abs_error;
+    y_max_error = |m| or_nan(m.axes.y.max_abs_error);
     /// Largest |z_ref − z|, m.
-    z_max_error = |m| m.axes.z.max_abs_error;
+    z_max_error = |m| or_nan(m.axes.z.max_abs_error);
     /// Largest distance to the position reference, m (the "worst run"
     /// measure of `sweep.json`).
     position_max_error = |m| m.position_max_error;
     /// Largest tilt, rad.
-    max_tilt = |m| m.max_tilt;
+    max_tilt = |m| or_nan(m.max_tilt);
     /// 2 % settling time of x after its last step, s.
     x_settling_time = |m| settling(&m.axes.x);
     /// 2 % settling time of y, s.
@@ -145,25 +156,25 @@ run_metrics! {
     /// 2 % settling time of z, s.
     z_settling_time = |m| settling(&m.axes.z);
     /// Total variation of u1 per second, N/s.
-    chattering_u1 = |m| m.chattering.u1;
+    chattering_u1 = |m| input(m.chattering, |c| c.u1);
     /// Total variation of u2 per second, N·m/s.
-    chattering_u2 = |m| m.chattering.u2;
+    chattering_u2 = |m| input(m.chattering, |c| c.u2);
     /// Total variation of u3 per second, N·m/s.
-    chattering_u3 = |m| m.chattering.u3;
+    chattering_u3 = |m| input(m.chattering, |c| c.u3);
     /// Total variation of u4 per second, N·m/s.
-    chattering_u4 = |m| m.chattering.u4;
+    chattering_u4 = |m| input(m.chattering, |c| c.u4);
     /// Sum of the four.
-    chattering_sum = |m| m.chattering.u1 + m.chattering.u2 + m.chattering.u3 + m.chattering.u4;
+    chattering_sum = |m| input(m.chattering, |c| c.u1 + c.u2 + c.u3 + c.u4);
     /// Fraction of the rows with the thrust or a rotor saturated.
-    saturated_fraction = |m| m.saturated_fraction;
+    saturated_fraction = |m| or_nan(m.saturated_fraction);
     /// RMS of the collective thrust U1 over the window, N (control effort).
-    effort_u1 = |m| m.control_effort_rms.u1;
+    effort_u1 = |m| input(m.control_effort_rms, |e| e.u1);
     /// RMS of the roll torque τφ, N·m.
-    effort_u2 = |m| m.control_effort_rms.u2;
+    effort_u2 = |m| input(m.control_effort_rms, |e| e.u2);
     /// RMS of the pitch torque τθ, N·m.
-    effort_u3 = |m| m.control_effort_rms.u3;
+    effort_u3 = |m| input(m.control_effort_rms, |e| e.u3);
     /// RMS of the yaw torque τψ, N·m.
-    effort_u4 = |m| m.control_effort_rms.u4;
+    effort_u4 = |m| input(m.control_effort_rms, |e| e.u4);
 }
 
 /// What a sweep row takes from one flight: how it ended, what happened,

@@ -4,6 +4,7 @@
 //! The MCAP file is also left at `$CARGO_TARGET_TMPDIR/quadsim-output.mcap`
 //! for `scripts/check_mcap.py` (the Python schema check).
 
+mod metrics_page;
 mod reference;
 
 use std::fs;
@@ -24,7 +25,9 @@ fn flight() -> Log {
         let mut row = [0.0; CORE_COUNT + 6];
         row[T] = t;
         row[Z_REF] = 1.0;
-        row[Z] = 1.0 - (-t / 0.2).exp();
+        // From 1 mm up, hovering: airborne throughout.
+        row[Z] = 1.0 - 0.999 * (-t / 0.2).exp();
+        row[quad_sim::channels::PHASE] = 2.0;
         row[X_REF] = if t >= 1.5 { 0.5 } else { 0.0 };
         row[X] = if t >= 1.5 {
             0.5 * (1.0 - (-(t - 1.5) / 0.1).exp())
@@ -71,7 +74,7 @@ fn run_outputs_are_written_side_by_side_and_read_back() {
     assert!((z.rise_time.unwrap() - 0.2 * 9f64.ln()).abs() < 1e-4);
     let x = metrics.axes.x.step.as_ref().unwrap();
     assert_eq!(x.t_step, 1.5);
-    assert!((metrics.saturated_fraction - 0.1).abs() < 1e-3);
+    assert!((metrics.saturated_fraction.unwrap() - 0.1).abs() < 1e-3);
 
     csv::write(&csv_path, &log).unwrap();
     mcap::write(&mcap_path, &log).unwrap();
@@ -142,9 +145,6 @@ fn a_failed_rewrite_keeps_the_previous_files() {
 fn yaw_tracking_error_wraps() {
     let m = metrics::compute(&flight(), &MetricsConfig::default()).unwrap();
     // yaw runs 2 → 5 rad (wrapped), the reference is π: |error| ≤ 2 rad, not 2π - 2.
-    assert!(
-        m.axes.yaw.max_abs_error <= std::f64::consts::PI - 1.0 + 1e-9,
-        "{}",
-        m.axes.yaw.max_abs_error
-    );
+    let max = m.axes.yaw.max_abs_error.unwrap();
+    assert!(max <= std::f64::consts::PI - 1.0 + 1e-9, "{max}");
 }

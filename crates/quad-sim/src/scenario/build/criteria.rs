@@ -2,7 +2,8 @@
 //! [`DivergenceLimits`].
 
 use super::check::Context;
-use crate::pass::PassCriteria;
+use crate::metrics::Scope;
+use crate::pass::{Criterion, PassCriteria};
 use crate::scenario::error::ScenarioError;
 use crate::scenario::schema::{LimitsSpec, PassSpec};
 use crate::termination::DivergenceLimits;
@@ -38,11 +39,36 @@ pub(super) fn pass(cx: &Context, p: &PassSpec) -> Result<PassCriteria, ScenarioE
     })
 }
 
+/// Refuses a bound that no entry of the mission can apply to (an altitude
+/// bound on a mission of `idle` entries, a position bound on attitude
+/// steps): it would never be checked.
+pub(super) fn check_applicable(
+    cx: &Context,
+    pass: &PassCriteria,
+    scope: &Scope,
+) -> Result<(), ScenarioError> {
+    for criterion in Criterion::BOUNDS {
+        if let Some(bound) = pass.bound(criterion)
+            && !scope.any_entry(|e| criterion.can_apply(e))
+        {
+            return Err(cx.invalid(
+                criterion.key(),
+                bound.to_string(),
+                format!(
+                    "never applies to this mission: it covers the rows with the vehicle {}, and no [[mission]] entry gives such rows; remove it or add such a segment",
+                    criterion.rows()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     //! Limits and criteria are positive.
 
-    use super::super::testing::{accepted, refused};
+    use super::super::testing::{accepted, refused, refused_mission};
 
     #[test]
     fn limits_and_bounds_are_positive() {
@@ -62,5 +88,51 @@ mod tests {
         }
         refused(&["pass.after=-1"], "pass.after", "≥ 0");
         accepted(&["pass.after=2.0", "pass.landed=true"]);
+    }
+
+    /// A position bound on a mission of attitude steps would never be
+    /// checked: refused at load time, naming the key; the altitude and
+    /// attitude bounds apply there.
+    #[test]
+    fn a_bound_that_never_applies_is_refused() {
+        let step = "type = \"attitude_step\"\nattitude = [0.1, 0.0, 0.0]\nz = 1.0\nduration = 1.0";
+        let e = refused_mission(
+            &format!("{step}\n[pass]\nmax_position_error = 0.3"),
+            "pass.max_position_error",
+            "never applies to this mission",
+        );
+        assert!(e.to_string().contains("position segment"), "{e}");
+        for ok in ["max_altitude_error", "max_attitude_error", "max_tilt"] {
+            let text = format!("name = \"m\"\n[[mission]]\n{step}\n[pass]\n{ok} = 0.3\n");
+            crate::scenario::parse(&text, "m.toml", &[])
+                .and_then(|s| s.plan("m.toml"))
+                .unwrap_or_else(|e| panic!("{ok}: {e}"));
+        }
+    }
+
+    /// A bound that applied to no row (the vehicle never left the ground)
+    /// fails the run, saying so.
+    #[test]
+    fn a_bound_that_applied_to_no_row_fails() {
+        let plan = super::super::testing::plan(&["pass.max_tilt=0.5"]);
+        let mut evaluator = crate::evaluation::Evaluator::new(&plan.evaluation());
+        let mut row = [0.0; crate::channels::CORE_COUNT];
+        for k in 0..10 {
+            row[crate::channels::T] = k as f64 * 0.01;
+            row[crate::channels::PHASE] = 1.0;
+            evaluator.push(&row);
+        }
+        let e = evaluator.finish(crate::Termination::Completed, || unreachable!());
+        let f = e
+            .failures
+            .iter()
+            .find(|f| f.criterion == crate::pass::Criterion::MaxTilt)
+            .unwrap();
+        assert!(!f.applied && !e.passed);
+        assert!(
+            f.to_string()
+                .starts_with("pass.max_tilt: never applied: no row with the vehicle airborne"),
+            "{f}"
+        );
     }
 }

@@ -37,12 +37,19 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// Which rows and axes the metrics and pass criteria cover: the
+    /// mission's ([`crate::metrics::Scope::of_mission`]).
+    pub fn scope(&self) -> crate::metrics::Scope {
+        crate::metrics::Scope::of_mission(self.setup.mission.iter(), &self.setup.mission_entries)
+    }
+
     /// What the run's evaluation needs: the metrics window and the pass
     /// criteria.
     pub fn evaluation(&self) -> EvaluationPlan {
         EvaluationPlan {
             metrics_from: self.output.metrics_from,
             pass: self.pass.clone(),
+            scope: self.scope(),
         }
     }
 }
@@ -110,6 +117,8 @@ impl Scenario {
         let disturbances = environment::disturbances(cx, &self.disturbance)?;
         let limits = criteria::limits(cx, &self.limits)?;
         let pass = criteria::pass(cx, &self.pass)?;
+        let scope = crate::metrics::Scope::of_mission(mission.iter(), &mission_entries);
+        criteria::check_applicable(cx, &pass, &scope)?;
         let output = output::output(cx, &self.output, &self.sim, &controller)?;
         let setup = Setup {
             name: self.name.clone(),
