@@ -21,4 +21,4 @@ def test_package_ships_py_typed_and_stubs():
     import importlib.resources as res
 
     files = {p.name for p in res.files("quadsim").iterdir()}
-    assert {"py.typed", "_quadsim.pyi", "plot.py", "gym.py", "__main__.py"} <= files
+    assert {"py.typed", "_quadsim.pyi", "plot", "gym.py", "__main__.py"} <= files
