@@ -69,6 +69,11 @@ def sweep_text(scenario: Path, overrides: List[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def num(v) -> float:
+    """A metric that may not apply (None) as the sweep's NaN."""
+    return math.nan if v is None else v
+
+
 def settling(axis: dict) -> float:
     step = axis["step"]
     t = None if step is None else step["settling_time"]
@@ -83,16 +88,19 @@ def same(a: float, b: float) -> bool:
 def expected_row(summary: dict, position_max_error: float) -> Dict[str, float]:
     """The sweep's metric columns, from summary.json's metrics."""
     m = summary["metrics"]
-    ax, ch, ef = m["axes"], m["chattering"], m["control_effort_rms"]
+    none = {u: None for u in ("u1", "u2", "u3", "u4")}
+    ax, ch, ef = m["axes"], m["chattering"] or none, m["control_effort_rms"] or none
+    ch = {k: num(v) for k, v in ch.items()}
+    ef = {k: num(v) for k, v in ef.items()}
     return {
-        "x_rmse": ax["x"]["rmse"],
-        "y_rmse": ax["y"]["rmse"],
-        "z_rmse": ax["z"]["rmse"],
-        "x_max_error": ax["x"]["max_abs_error"],
-        "y_max_error": ax["y"]["max_abs_error"],
-        "z_max_error": ax["z"]["max_abs_error"],
+        "x_rmse": num(ax["x"]["rmse"]),
+        "y_rmse": num(ax["y"]["rmse"]),
+        "z_rmse": num(ax["z"]["rmse"]),
+        "x_max_error": num(ax["x"]["max_abs_error"]),
+        "y_max_error": num(ax["y"]["max_abs_error"]),
+        "z_max_error": num(ax["z"]["max_abs_error"]),
         "position_max_error": position_max_error,
-        "max_tilt": m["max_tilt"],
+        "max_tilt": num(m["max_tilt"]),
         "x_settling_time": settling(ax["x"]),
         "y_settling_time": settling(ax["y"]),
         "z_settling_time": settling(ax["z"]),
@@ -101,7 +109,7 @@ def expected_row(summary: dict, position_max_error: float) -> Dict[str, float]:
         "chattering_u3": ch["u3"],
         "chattering_u4": ch["u4"],
         "chattering_sum": ch["u1"] + ch["u2"] + ch["u3"] + ch["u4"],
-        "saturated_fraction": m["saturated_fraction"],
+        "saturated_fraction": num(m["saturated_fraction"]),
         "effort_u1": ef["u1"],
         "effort_u2": ef["u2"],
         "effort_u3": ef["u3"],
@@ -110,12 +118,19 @@ def expected_row(summary: dict, position_max_error: float) -> Dict[str, float]:
 
 
 def position_max_error(r: quadsim.Result, t_from: float) -> float:
-    """max |position − reference| over the metrics window, in the summary's
-    arithmetic (dx² + dy² + dz², then the square root)."""
+    """max |position − reference| over the metrics window's rows that
+    command the position (docs/metrics.md: airborne, motors running, a
+    position entry of the mission), in the summary's arithmetic (dx² + dy² +
+    dz², then the square root); NaN without such rows."""
     t = r["t"]
     rows = t >= t_from
     if np.count_nonzero(rows) < 2:  # the window fell back to the whole run
         rows = np.ones_like(t, dtype=bool)
+    kinds = [m["type"] for m in r.scenario["mission"]]
+    position_entry = np.array([kinds[int(s)] not in ("idle", "attitude_step") if s >= 0 else False for s in r["segment"]])
+    rows &= (r["z"] > 1e-9) & ~np.isin(r["phase"], (0, 6)) & position_entry
+    if not rows.any():
+        return math.nan
     d = [r[f"{a}_ref"][rows] - r[a][rows] for a in "xyz"]
     e = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
     return float(np.nan if np.isnan(e).any() else e.max())

@@ -189,7 +189,7 @@ impl Scope {
         let phase = r[PHASE];
         let motors_off = phase == Phase::Idle as u8 as f64 || phase == Phase::Landed as u8 as f64;
         let segment = r[SEGMENT];
-        let entry = if !airborne || motors_off || !(segment >= 0.0) {
+        let entry = if !airborne || motors_off || segment < 0.0 || segment.is_nan() {
             EntryScope::NONE
         } else {
             *self
