@@ -186,9 +186,12 @@ fn fig6_disturbed_position_steps_settle_within_three_seconds_with_the_tuned_pres
     for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
         let t = settling(axis, name);
         assert!(t < 3.0, "{name}: {t} s");
-        assert!(axis.steady_state_error.abs() < 0.02, "{name}: {axis:?}");
+        assert!(
+            axis.steady_state_error.unwrap().abs() < 0.02,
+            "{name}: {axis:?}"
+        );
     }
-    assert!(m.axes.z.max_abs_error < 0.05, "{:?}", m.axes.z);
+    assert!(m.axes.z.max_abs_error.unwrap() < 0.05, "{:?}", m.axes.z);
 }
 
 #[test]
@@ -197,6 +200,9 @@ fn fig6_table2_gains_reject_the_disturbances_but_settle_slowly() {
     for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y)] {
         let t = settling(axis, name);
         assert!(t > 3.0 && t < 5.0, "{name}: {t} s");
-        assert!(axis.steady_state_error.abs() < 0.02, "{name}: {axis:?}");
+        assert!(
+            axis.steady_state_error.unwrap().abs() < 0.02,
+            "{name}: {axis:?}"
+        );
     }
 }

@@ -38,7 +38,7 @@ fn tracking_survives_30_percent_mass_and_inertia_mismatch_in_5_mps_wind_with_gus
                 .fold(0.0, f64::max);
             for (name, axis) in [("x", &m.axes.x), ("y", &m.axes.y), ("z", &m.axes.z)] {
                 assert!(
-                    axis.steady_state_error.abs() < 0.05,
+                    axis.steady_state_error.unwrap().abs() < 0.05,
                     "mass x{mass} inertia x{inertia} {name}: {axis:?}"
                 );
             }
@@ -68,8 +68,12 @@ fn boundary_layer_and_super_twisting_chatter_less_than_sign_under_noise() {
         let mut o: Vec<&str> = base.to_vec();
         o.push(switching);
         let (_, m) = run("fig4-inner-loop-disturbed", &o);
-        let torque = m.chattering.u2 + m.chattering.u3 + m.chattering.u4;
-        (torque, m.axes.roll.rmse + m.axes.pitch.rmse)
+        let c = m.chattering.unwrap();
+        let torque = c.u2 + c.u3 + c.u4;
+        (
+            torque,
+            m.axes.roll.rmse.unwrap() + m.axes.pitch.rmse.unwrap(),
+        )
     };
     let sign = chatter("controller.switching.attitude={kind=\"sign\"}");
     let sat = chatter("controller.switching.attitude={kind=\"sat\", boundary_layer=0.2}");
