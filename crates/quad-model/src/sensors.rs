@@ -211,16 +211,30 @@ impl Sensors {
     /// too extracts them from the quaternion once.
     #[inline]
     pub fn measure_with_euler(&mut self, state: &State, e: &Euler) -> Measured {
-        let c = self.config;
-        let attitude = self.corrupt(&Vector3::new(e.roll, e.pitch, e.yaw), &c.attitude);
+        // NOTE: the configuration is borrowed beside the generator, not
+        // copied out of `self` (its 192 bytes were a memcpy every tick).
+        let c = &self.config;
+        let mut noisy = Noisy {
+            rng: &mut self.rng,
+            noiseless: self.noiseless,
+        };
+        let attitude = noisy.corrupt(&Vector3::new(e.roll, e.pitch, e.yaw), &c.attitude);
         Measured {
-            position: self.corrupt(&state.position, &c.position),
-            velocity: self.corrupt(&state.velocity, &c.velocity),
+            position: noisy.corrupt(&state.position, &c.position),
+            velocity: noisy.corrupt(&state.velocity, &c.velocity),
             attitude: Vector3::new(wrap_pi(attitude.x), attitude.y, wrap_pi(attitude.z)),
-            body_rate: self.corrupt(&state.body_rate, &c.body_rate),
+            body_rate: noisy.corrupt(&state.body_rate, &c.body_rate),
         }
     }
+}
 
+/// The generator of a [`Sensors`], drawing in the order of the readings.
+struct Noisy<'a> {
+    rng: &'a mut ChaCha8Rng,
+    noiseless: bool,
+}
+
+impl Noisy<'_> {
     #[inline]
     fn corrupt(&mut self, value: &Vector3<f64>, noise: &Noise) -> Vector3<f64> {
         if self.noiseless {
@@ -228,7 +242,7 @@ impl Sensors {
         }
         let mut out = *value;
         for i in 0..3 {
-            let n: f64 = StandardNormal.sample(&mut self.rng);
+            let n: f64 = StandardNormal.sample(self.rng);
             out[i] += noise.bias[i] + noise.sigma[i] * n;
         }
         out

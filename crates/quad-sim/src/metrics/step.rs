@@ -51,6 +51,10 @@ impl Track {
     }
 }
 
+/// How often, in window samples, [`Jumps`] looks for samples it no longer
+/// needs: the buffer holds at most this many more than it must.
+const COMPACT_EVERY: usize = 1024;
+
 /// The step detectors of the six references and the window samples since
 /// the earliest of their last steps.
 #[derive(Clone, Debug)]
@@ -130,8 +134,12 @@ impl Jumps {
         }
     }
 
-    /// Drops the samples before every axis' last step, once they are many.
+    /// Drops the samples before every axis' last step, once they are many
+    /// (looked at every [`COMPACT_EVERY`] samples, not on every row).
     fn compact(&mut self) {
+        if self.n % COMPACT_EVERY != 0 {
+            return;
+        }
         let keep_from = self
             .tracks
             .iter()
