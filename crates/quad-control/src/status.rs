@@ -76,6 +76,24 @@ impl Status {
         .enumerate()
         .fold(0, |bits, (i, &on)| bits | (u32::from(on) << i))
     }
+
+    /// The flags of a bit set of [`Status::bits`]'s layout (bits above 9
+    /// are ignored): `Status::from_bits(s.bits()) == s`.
+    pub fn from_bits(bits: u32) -> Self {
+        let on = |i: u32| bits & (1 << i) != 0;
+        Self {
+            thrust_saturated: on(0),
+            rotor_saturated: on(1),
+            roll_pitch_reduced: on(2),
+            yaw_reduced: on(3),
+            tilt_limited: on(4),
+            non_finite_input: on(5),
+            input_clamped: on(6),
+            attitude_singular: on(7),
+            invalid_time_step: on(8),
+            motors_off: on(9),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -103,5 +121,13 @@ mod tests {
         assert_eq!(rotor.bits(), 2);
         assert_eq!(off.bits(), 1 << 9);
         assert!(thrust.is_saturated() && rotor.is_saturated() && !off.is_saturated());
+    }
+
+    #[test]
+    fn from_bits_inverts_bits_for_every_one_of_the_1024_sets() {
+        for bits in 0..1u32 << 10 {
+            assert_eq!(Status::from_bits(bits).bits(), bits);
+        }
+        assert_eq!(Status::from_bits(1 << 10), Status::default());
     }
 }

@@ -135,8 +135,7 @@ mod tests {
     fn sensor(tick: u32) -> Down {
         Down::Sensor(Sensor {
             tick,
-            outer: tick % 5 == 0,
-            time: tick as f32 * 1e-3,
+            outer_time: (tick % 5 == 0).then_some(tick as f32 * 1e-3),
             measurement: Measurement {
                 position: [1.0, -2.0, 0.0],
                 velocity: [0.5, 0.0, -0.25],
@@ -218,5 +217,47 @@ mod tests {
             }
         }
         assert_eq!(last, Some(Ok(Down::Start)));
+    }
+
+    /// Every byte costs a round trip through QEMU's USART model
+    /// (docs/embedded.md, "Speed"): the frames of a tick stay small. A
+    /// reply of six telemetry values (the SMC's) with the largest varints
+    /// (a tick of a long run, full 24-bit counts) and an outer tick's
+    /// sensor frame.
+    #[test]
+    fn a_ticks_frames_stay_small() {
+        let (_, down) = frame(&sensor(1_000_000));
+        let (_, inner) = frame(&Down::Sensor(Sensor {
+            outer_time: None,
+            ..match sensor(1_000_001) {
+                Down::Sensor(s) => s,
+                _ => unreachable!(),
+            }
+        }));
+        let reply = crate::wire::Up::Reply(crate::wire::Reply {
+            tick: 1_000_000,
+            rotor_speed: [400.0; 4],
+            u: [10.0, 0.1, -0.1, 0.01],
+            attitude_reference: [0.1, -0.1, 3.0],
+            status: (1 << 10) - 1,
+            telemetry: heapless::Vec::from_slice(&[0.5; 6]).unwrap(),
+            phase: 7,
+            timing: crate::wire::TickTiming {
+                outer: 0x00FF_FFFF,
+                inner: 0x00FF_FFFF,
+                total: 0x00FF_FFFF,
+            },
+        });
+        let mut scratch = [0; MAX_PAYLOAD];
+        let mut out = [0; MAX_FRAME];
+        let up = encode(&reply, &mut scratch, &mut out).unwrap();
+        std::println!("frames: sensor {down} (outer) / {inner} bytes, reply {up} bytes");
+        // postcard: variant 1, tick 3, time 1 + 4 (outer) or 1, 12 f32;
+        // then the CRC 4, COBS 1, the delimiter 1.
+        assert_eq!((down, inner), (63, 59));
+        // Variant 1, tick 3, 11 f32, status 2, telemetry 1 + 6 f32, phase
+        // 1, three 4-byte varints; 6 bytes of framing. (Version 1 sent ten
+        // bools and twelve telemetry values: 119 bytes.)
+        assert_eq!(up, 94);
     }
 }

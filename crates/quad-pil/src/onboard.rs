@@ -164,30 +164,34 @@ impl Onboard {
             });
         }
         let outer = sensor.tick % self.outer_every == 0;
-        if sensor.outer != outer {
+        if sensor.is_outer() != outer {
             return Err(Fault::Schedule { tick: sensor.tick });
         }
         let meas: Measurement<f32> = sensor.measurement;
         let controller = self.controller.as_dyn();
         let t0 = clock.now();
-        if outer {
-            let g = self.guidance.update(sensor.time, &meas);
+        if let Some(time) = sensor.outer_time {
+            let g = self.guidance.update(time, &meas);
             self.phase = g.phase;
             controller.update_outer(&meas, &g.setpoint, self.outer_dt);
         }
         let t1 = clock.now();
         let command = controller.update_inner(&meas, self.inner_dt);
         let t2 = clock.now();
-        let mut telemetry = [0.0; TELEMETRY_MAX];
         let values = controller.telemetry();
         let n = values.len().min(TELEMETRY_MAX);
-        telemetry[..n].copy_from_slice(&values[..n]);
+        // NOTE: cannot fail: at most TELEMETRY_MAX values.
+        let telemetry = heapless::Vec::from_slice(&values[..n]).unwrap_or_default();
         self.next_tick += 1;
+        // NOTE: the status has 10 flags: its bits fit a u16.
+        let status = command.status.bits() as u16;
         Ok(Reply {
             tick: sensor.tick,
-            command,
+            rotor_speed: command.rotor_speed,
+            u: command.u,
+            attitude_reference: command.attitude_reference,
+            status,
             telemetry,
-            telemetry_len: n as u8,
             phase: self.phase as u8,
             timing: TickTiming {
                 outer: if outer { clock.since(t0, t1) } else { 0 },

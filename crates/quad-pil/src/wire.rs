@@ -9,13 +9,14 @@
 //! frame that fails its checks, is answered by [`Up::Fault`] and ends the
 //! session.
 
-use quad_control::{Command, Measurement};
+use heapless::Vec;
+use quad_control::{Command, Measurement, Status};
 use quad_guidance::Segment;
 use serde::{Deserialize, Serialize};
 
 /// Version of the protocol; [`Down::Configure`] and [`Up::Hello`] carry it
 /// and a board refuses another.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 
 /// Most mission segments a board holds.
 pub const MISSION_CAPACITY: usize = 32;
@@ -72,17 +73,27 @@ pub enum ControllerSetup {
 }
 
 /// One inner tick's sample, the state estimate the controller flies on.
+///
+/// NOTE: only what the board needs crosses the link (each byte costs a
+/// round in QEMU's USART model, see docs/embedded.md): the time only on
+/// the ticks with the outer loop, where the guidance reads it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sensor {
     /// Inner tick, from 0 (the frame's sequence number).
     pub tick: u32,
-    /// The host runs the outer loop on this tick (the board checks it
-    /// against its own schedule).
-    pub outer: bool,
-    /// Simulation time of the tick, s.
-    pub time: f32,
+    /// On the ticks where the host runs the outer loop, the simulation
+    /// time of the tick, s (the guidance's clock); `None` on the others.
+    /// The board checks it against its own schedule.
+    pub outer_time: Option<f32>,
     /// The measured (estimated) state.
     pub measurement: Measurement<f32>,
+}
+
+impl Sensor {
+    /// Whether the outer loop runs on this tick.
+    pub fn is_outer(&self) -> bool {
+        self.outer_time.is_some()
+    }
 }
 
 /// Board to host.
@@ -124,21 +135,39 @@ pub struct Hello {
     pub calibration_counts: u32,
 }
 
-/// One tick's command.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// One tick's command: [`Command`]'s fields, its status as bits (a
+/// varint of 1 or 2 bytes instead of ten `bool`s), the telemetry the
+/// controller has (not [`TELEMETRY_MAX`] values padded with zeros).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reply {
     /// The tick of the sensor frame answered.
     pub tick: u32,
-    /// The controller's command (rotor speeds, rad/s, ...).
-    pub command: Command<f32>,
-    /// The controller's telemetry, first `telemetry_len` values.
-    pub telemetry: [f32; TELEMETRY_MAX],
-    /// Values of `telemetry` used.
-    pub telemetry_len: u8,
+    /// Rotor speed commands ω1..ω4, rad/s ([`Command::rotor_speed`]).
+    pub rotor_speed: [f32; 4],
+    /// `[U1 N, τφ N·m, τθ N·m, τψ N·m]` ([`Command::u`]).
+    pub u: [f32; 4],
+    /// `[φ_d, θ_d, ψ_d]`, rad ([`Command::attitude_reference`]).
+    pub attitude_reference: [f32; 3],
+    /// [`Status::bits`] of the command's status.
+    pub status: u16,
+    /// The controller's telemetry values, at most [`TELEMETRY_MAX`].
+    pub telemetry: Vec<f32, TELEMETRY_MAX>,
     /// The board's guidance phase (`quad_guidance::Phase as u8`).
     pub phase: u8,
     /// Time the tick took, in counts of the board's counter.
     pub timing: TickTiming,
+}
+
+impl Reply {
+    /// The command this reply carries.
+    pub fn command(&self) -> Command<f32> {
+        Command {
+            rotor_speed: self.rotor_speed,
+            u: self.u,
+            attitude_reference: self.attitude_reference,
+            status: Status::from_bits(u32::from(self.status)),
+        }
+    }
 }
 
 /// Time of one tick's work, in counts of the board's update counter

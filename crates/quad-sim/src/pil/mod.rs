@@ -184,10 +184,10 @@ impl PilController {
         let tick = self.tick;
         // The time of the tick exactly as the closed loop computes it.
         let time = (u64::from(tick) * self.inner_every) as f64 * self.plant_dt;
+        let outer = std::mem::take(&mut self.outer);
         let sensor = Sensor {
             tick,
-            outer: std::mem::take(&mut self.outer),
-            time: time as f32,
+            outer_time: outer.then_some(time as f32),
             measurement: to_f32(meas),
         };
         let up = self.link.exchange(&Down::Sensor(sensor))?;
@@ -208,15 +208,15 @@ impl PilController {
             }
         };
         self.tick += 1;
-        let n = usize::from(reply.telemetry_len).min(TELEMETRY_MAX);
+        let n = reply.telemetry.len().min(TELEMETRY_MAX);
         for (to, from) in self.telemetry.iter_mut().zip(&reply.telemetry[..n]) {
             *to = f64::from(*from);
         }
         self.telemetry_len = n.min(self.channels.len());
         if let Ok(mut stats) = self.shared.stats.lock() {
-            stats.push(sensor.outer, &reply.timing);
+            stats.push(outer, &reply.timing);
         }
-        let c = reply.command;
+        let c = reply.command();
         Ok(Command {
             rotor_speed: c.rotor_speed.map(f64::from),
             u: c.u.map(f64::from),
@@ -507,8 +507,7 @@ mod tests {
         let sensor = |tick| {
             Down::Sensor(Sensor {
                 tick,
-                outer: tick % plan.setup.timing.outer_every == 0,
-                time: 0.0,
+                outer_time: (tick % plan.setup.timing.outer_every == 0).then_some(0.0),
                 measurement: Measurement::default(),
             })
         };

@@ -1,5 +1,18 @@
 //! The board image under QEMU's `netduinoplus2` (STM32F405), its USART1
-//! on a Unix socket this process listens on.
+//! on a Unix socket this process listens on, through QEMU's multiplexer
+//! chardev (`mux=on`).
+//!
+//! NOTE: why the multiplexer (docs/embedded.md, "Speed"): QEMU's STM32
+//! USART model takes one received byte at a time (`can_receive` is 1 while
+//! DR is empty), so a plain socket chardev moves one byte per round of
+//! QEMU's main loop, each round waiting for the guest to read DR (about
+//! 40 ms per tick on this shared host). The multiplexer reads the socket
+//! into a 32-byte buffer of its own and hands the next byte to the USART
+//! as the guest reads DR (`chr_accept_input`), in the same instruction:
+//! the board's receive interrupt drains a frame in a few passes (about 4
+//! ms per tick). Its escape character is set to 0 (`-echr 0`), the only
+//! byte value COBS frames use just once, as their delimiter; the host
+//! doubles it ([`escape_zeros`]), which the multiplexer passes on as one 0.
 
 use std::fs::{self, File};
 use std::io::{ErrorKind, Read, Write};
@@ -20,8 +33,9 @@ use super::{PilError, QemuOptions, describe};
 /// no display or monitor, semihosting for the board's panic message, and
 /// `-icount shift=0` (one instruction, 1 ns of virtual time: SysTick at the
 /// model's 168 MHz counts 168 per 1000 instructions, the same every run);
-/// `sleep=off` skips idle time at once.
-pub const QEMU_ARGS: [&str; 10] = [
+/// `sleep=off` skips idle time at once; the multiplexer's escape
+/// character 0 (see the module's note).
+pub const QEMU_ARGS: [&str; 12] = [
     "-machine",
     "netduinoplus2",
     "-nographic",
@@ -32,7 +46,29 @@ pub const QEMU_ARGS: [&str; 10] = [
     "-icount",
     "shift=0,sleep=off",
     "-no-reboot",
+    "-echr",
+    "0",
 ];
+
+/// The id of the link's chardev.
+const CHARDEV: &str = "usart1";
+
+/// Writes `frame` to `out` with every `0` doubled: the multiplexer's
+/// escape character is 0, and an escape followed by itself is one 0.
+/// Returns `out`'s bytes used.
+fn escape_zeros(frame: &[u8], out: &mut [u8]) -> usize {
+    let mut n = 0;
+    for &byte in frame {
+        let copies = if byte == 0 { 2 } else { 1 };
+        for _ in 0..copies {
+            if let Some(slot) = out.get_mut(n) {
+                *slot = byte;
+                n += 1;
+            }
+        }
+    }
+    n
+}
 
 /// A running emulator with the board image, and the link to it. Dropping
 /// it ends QEMU and removes its files.
@@ -45,6 +81,7 @@ pub struct QemuLink {
     end: usize,
     scratch: Vec<u8>,
     frame: Vec<u8>,
+    wire: Vec<u8>,
     timeout: Duration,
     dir: PathBuf,
     hello: Hello,
@@ -84,8 +121,13 @@ impl QemuLink {
         let log = File::create(dir.join("qemu.log"))?;
         let child = Command::new(&options.qemu)
             .args(QEMU_ARGS)
+            .arg("-chardev")
+            .arg(format!(
+                "socket,id={CHARDEV},path={},mux=on",
+                socket.display()
+            ))
             .arg("-serial")
-            .arg(format!("unix:{}", socket.display()))
+            .arg(format!("chardev:{CHARDEV}"))
             .arg("-kernel")
             .arg(&options.image)
             .stdin(Stdio::null())
@@ -146,6 +188,7 @@ impl QemuLink {
             end: 0,
             scratch: vec![0; MAX_PAYLOAD],
             frame: vec![0; MAX_FRAME],
+            wire: vec![0; 2 * MAX_FRAME],
             timeout: options.timeout,
             dir,
             hello: Hello {
@@ -242,7 +285,8 @@ impl Link for QemuLink {
                 when: "encoding a frame for the board".into(),
             }
         })?;
-        self.stream.write_all(&self.frame[..n])?;
+        let m = escape_zeros(&self.frame[..n], &mut self.wire);
+        self.stream.write_all(&self.wire[..m])?;
         self.receive(|| format!("answering {}", describe(down)))
     }
 }
@@ -286,4 +330,18 @@ pub fn stop_emulators() -> usize {
         let _ = fs::remove_dir_all(dir);
     }
     n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zeros_are_doubled_and_nothing_else_changes() {
+        let mut out = [0xAA; 8];
+        assert_eq!(escape_zeros(&[3, 1, 2, 0], &mut out), 5);
+        assert_eq!(out[..5], [3, 1, 2, 0, 0]);
+        assert_eq!(escape_zeros(&[0, 7, 0], &mut out), 5);
+        assert_eq!(out[..5], [0, 0, 7, 0, 0]);
+    }
 }
