@@ -181,27 +181,29 @@ pub(super) fn step_metrics(
     target: f64,
     config: &MetricsConfig,
 ) -> Option<StepMetrics> {
-    // NOTE: collected once per run (at `finish`), not per row.
-    let rows: Vec<(f64, f64)> = s
-        .iter()
-        .filter(|x| x.commanded.contains(k))
-        .map(|x| (x.t, x.y[k]))
-        .collect();
-    let y = |i: usize| rows[i].1;
-    let t = |i: usize| rows[i].0;
-    let t_step = t(0);
-    let initial = y(0);
+    let commanded = || s.iter().filter(|x| x.commanded.contains(k));
+    let first = commanded().next()?;
+    let t_step = first.t;
+    let initial = first.y[k];
     // Error to the final reference; progress from y0 towards r_f is Δ - e.
-    let e = |i: usize| {
-        let e = target - y(i);
+    let error = |y: f64| {
+        let e = target - y;
         if angle { super::wrap_angle(e) } else { e }
     };
-    let amplitude = e(0);
+    let amplitude = error(initial);
     if amplitude.is_nan() || amplitude.abs() < step_min(k) {
         return None;
     }
+    // NOTE: `(t, e/Δ)` of each commanded sample, computed once for the
+    // passes below (collected once per run, at `finish`, not per row).
+    let rows: Vec<(f64, f64)> = commanded()
+        .map(|x| (x.t, error(x.y[k]) / amplitude))
+        .collect();
+    let t = |i: usize| rows[i].0;
+    // The error as a fraction of the step, 1 at y0 and 0 at r_f.
+    let q = |i: usize| rows[i].1;
     // Fraction of the step done, 0 at y0 and 1 at r_f.
-    let done = |i: usize| 1.0 - e(i) / amplitude;
+    let done = |i: usize| 1.0 - q(i);
     let len = rows.len();
 
     let first_reach = |level: f64, from: usize| -> Option<(usize, f64)> {
@@ -222,13 +224,13 @@ pub(super) fn step_metrics(
         .fold(0.0, f64::max);
 
     let band = config.settling_band;
-    let outside = |i: usize| (e(i) / amplitude).abs() > band;
+    let outside = |i: usize| q(i).abs() > band;
     let settling_time = match (0..len).rev().find(|&i| outside(i)) {
         None => Some(0.0),
         Some(i) if i + 1 == len => None,
         Some(i) => {
             // Leaves the band for good between rows i and i+1.
-            let (ei, ej) = (e(i) / amplitude, e(i + 1) / amplitude);
+            let (ei, ej) = (q(i), q(i + 1));
             let edge = if ei > 0.0 { band } else { -band };
             let ti = interpolate(t(i), ei, t(i + 1), ej, edge);
             Some(ti - t_step)
