@@ -112,6 +112,41 @@ def test_the_vector_env_equals_single_envs_bit_for_bit_with_autoreset(task, mode
     np.testing.assert_array_equal(vec.reset()[0], sync.reset()[0])
 
 
+@pytest.mark.parametrize("mode", ["rotor", "attitude"])
+def test_the_same_step_autoreset_equals_sync_vector_env_bit_for_bit(mode):
+    from gymnasium.vector import AutoresetMode
+
+    n, steps, seed = 6, 300, 5
+    kwargs = dict(RANDOMIZED, task="recover", action_mode=mode, max_episode_steps=50)
+    vec = QuadVectorEnv(num_envs=n, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
+    assert vec.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
+    sync = gym.vector.SyncVectorEnv(
+        [lambda: QuadEnv(**kwargs) for _ in range(n)], autoreset_mode=AutoresetMode.SAME_STEP
+    )
+    np.testing.assert_array_equal(vec.reset(seed=seed)[0], sync.reset(seed=seed)[0])
+    rng = np.random.default_rng(1)
+    ends = crashes = 0
+    for _ in range(steps):
+        a = rng.uniform(-1, 1, size=(n, 4)).astype(np.float32)
+        r1, r2 = vec.step(a), sync.step(a)
+        for x, y in zip(r1[:4], r2[:4]):
+            np.testing.assert_array_equal(x, y)
+        i1, i2 = r1[4], r2[4]
+        assert i1.keys() == i2.keys()
+        if i1:
+            np.testing.assert_array_equal(i1["_final_obs"], i2["_final_obs"])
+            for k in np.flatnonzero(i2["_final_obs"]):
+                np.testing.assert_array_equal(i1["final_obs"][k], i2["final_obs"][k])
+        ends += int(r1[2].sum() + r1[3].sum())
+        crashes += int(r1[2].sum())
+    assert ends >= n and crashes > 0, "episodes ended both ways and were reset"
+
+
+def test_a_bad_autoreset_mode_is_refused_by_name():
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        QuadVectorEnv(num_envs=2, autoreset_mode="partial")
+
+
 def test_seeding_the_same_gives_the_same_and_another_seed_another():
     env = QuadEnv("recover", randomize=RANDOMIZED["randomize"])
     a, _ = env.reset(seed=5)

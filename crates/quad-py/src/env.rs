@@ -460,4 +460,36 @@ impl NativeVecEnv {
         py.detach(|| envs.step(a, o, r, te, tr))
             .map_err(|e| env_error(&e))
     }
+
+    /// `step` with Gymnasium's same-step autoreset: a sub-environment whose
+    /// episode ends writes its last observation into its row of
+    /// `final_obs` (float32, (num_envs, 22); other rows untouched) and
+    /// `obs` holds the first observation of its next episode.
+    #[allow(clippy::too_many_arguments)]
+    fn step_same_step(
+        &mut self,
+        py: Python<'_>,
+        actions: PyReadonlyArray2<'_, f32>,
+        mut obs: PyReadwriteArray2<'_, f32>,
+        mut final_obs: PyReadwriteArray2<'_, f32>,
+        mut rewards: PyReadwriteArray1<'_, f64>,
+        mut terminated: PyReadwriteArray1<'_, bool>,
+        mut truncated: PyReadwriteArray1<'_, bool>,
+    ) -> PyResult<()> {
+        let a = actions
+            .as_slice()
+            .map_err(|_| errors::scenario("actions: expected a contiguous array"))?;
+        let o = obs
+            .as_slice_mut()
+            .map_err(|_| errors::scenario("obs: expected a contiguous array"))?;
+        let f = final_obs
+            .as_slice_mut()
+            .map_err(|_| errors::scenario("final_obs: expected a contiguous array"))?;
+        let r = slice_mut(&mut rewards, "rewards")?;
+        let te = slice_mut(&mut terminated, "terminated")?;
+        let tr = slice_mut(&mut truncated, "truncated")?;
+        let envs = &mut self.envs;
+        py.detach(|| envs.step_same_step(a, o, f, r, te, tr))
+            .map_err(|e| env_error(&e))
+    }
 }

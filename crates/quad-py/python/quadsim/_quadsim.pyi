@@ -253,6 +253,15 @@ class NativeVecEnv:
         terminated: npt.NDArray[np.bool_],
         truncated: npt.NDArray[np.bool_],
     ) -> None: ...
+    def step_same_step(
+        self,
+        actions: _F32,
+        obs: _F32,
+        final_obs: _F32,
+        rewards: _F64,
+        terminated: npt.NDArray[np.bool_],
+        truncated: npt.NDArray[np.bool_],
+    ) -> None: ...
 
 _Reference = Union[Mapping[str, Any], Sequence[float], str, None]
 

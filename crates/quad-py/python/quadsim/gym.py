@@ -174,12 +174,14 @@ class RecoverEnv(QuadEnv):
 
 
 class QuadVectorEnv(VectorEnv):
-    """``num_envs`` environments of one task stepped in one call to Rust,
-    with Gymnasium's ``AutoresetMode.NEXT_STEP``: sub-environment ``i`` is
-    the :class:`QuadEnv` seeded with ``seed + i``. With ``copy=True`` (the
-    default, as ``SyncVectorEnv``) the returned arrays are copies; with
-    ``copy=False`` they are the preallocated buffers, overwritten by the
-    next call."""
+    """``num_envs`` environments of one task stepped in one call to Rust:
+    sub-environment ``i`` is the :class:`QuadEnv` seeded with ``seed + i``.
+    ``autoreset_mode`` is Gymnasium's ``AutoresetMode.NEXT_STEP`` (the
+    default) or ``AutoresetMode.SAME_STEP`` (the last observation of an
+    ended episode in ``info["final_obs"]``, as ``SyncVectorEnv`` gives it;
+    Stable-Baselines3's semantics). With ``copy=True`` (the default, as
+    ``SyncVectorEnv``) the returned arrays are copies; with ``copy=False``
+    they are the preallocated buffers, overwritten by the next call."""
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
@@ -190,10 +192,21 @@ class QuadVectorEnv(VectorEnv):
         action_mode: str = "rotor",
         copy: bool = True,
         render_mode: Optional[str] = None,
+        autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
         **kwargs: Any,
     ) -> None:
         if render_mode is not None:
             raise ValueError("the vector env does not render; make single envs with render_mode='rgb_array'")
+        try:
+            mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            mode = None
+        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+            raise ValueError(
+                f"autoreset_mode = {autoreset_mode!r}: allowed: AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP"
+            )
+        self.autoreset_mode = mode
+        self.metadata = {**self.metadata, "autoreset_mode": mode}
         self.num_envs = int(num_envs)
         self.task = task
         self.action_mode = action_mode
@@ -208,6 +221,7 @@ class QuadVectorEnv(VectorEnv):
         self._rewards = np.zeros(n, dtype=np.float64)
         self._terminated = np.zeros(n, dtype=np.bool_)
         self._truncated = np.zeros(n, dtype=np.bool_)
+        self._final_obs = np.zeros_like(self._obs)
         self._seeded = False
 
     @property
@@ -241,16 +255,30 @@ class QuadVectorEnv(VectorEnv):
         a = np.ascontiguousarray(actions, dtype=np.float32)
         if a.shape != (self.num_envs, 4):
             raise ValueError(f"actions: expected shape ({self.num_envs}, 4), got {a.shape}")
-        self._native.step(a, self._obs, self._rewards, self._terminated, self._truncated)
+        info: Dict[str, Any] = {}
+        if self.autoreset_mode == AutoresetMode.SAME_STEP:
+            self._native.step_same_step(
+                a, self._obs, self._final_obs, self._rewards, self._terminated, self._truncated
+            )
+            ended = self._terminated | self._truncated
+            if ended.any():
+                # SyncVectorEnv's layout: an object array of the ended rows
+                # (None elsewhere) and its mask; the env infos are empty.
+                final = np.full(self.num_envs, None, dtype=object)
+                for i in np.flatnonzero(ended):
+                    final[i] = self._final_obs[i].copy()
+                info = {"final_obs": final, "_final_obs": ended.copy(), "final_info": {}, "_final_info": ended.copy()}
+        else:
+            self._native.step(a, self._obs, self._rewards, self._terminated, self._truncated)
         if self.copy:
             return (
                 self._obs.copy(),
                 self._rewards.copy(),
                 self._terminated.copy(),
                 self._truncated.copy(),
-                {},
+                info,
             )
-        return self._obs, self._rewards, self._terminated, self._truncated, {}
+        return self._obs, self._rewards, self._terminated, self._truncated, info
 
 
 def make_vec(num_envs: int = 1, task: str = "hover", **kwargs: Any) -> QuadVectorEnv:

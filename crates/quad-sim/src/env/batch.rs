@@ -1,5 +1,7 @@
 //! Many environments stepped at once on every core, with Gymnasium 1.x's
-//! default autoreset (next step).
+//! default autoreset (next step, [`VecEnv::step`]) or its same-step
+//! autoreset ([`VecEnv::step_same_step`], the semantics of
+//! Stable-Baselines3's vector envs).
 
 use std::sync::Arc;
 
@@ -129,6 +131,61 @@ impl VecEnv {
                     *term = s.terminated;
                     *trunc = s.truncated;
                     *pending = s.terminated || s.truncated;
+                }
+            });
+        Ok(())
+    }
+
+    /// One step of every sub-environment with Gymnasium's
+    /// `AutoresetMode.SAME_STEP` (and Stable-Baselines3's `VecEnv`): a
+    /// sub-environment whose episode ends on this step writes its last
+    /// observation into its row of `final_obs` (`len × OBS_DIM`), resets at
+    /// once and writes the first observation of its next episode into `obs`;
+    /// its reward and flags are those of the step that ended. Rows of
+    /// `final_obs` of sub-environments that did not end are left as they
+    /// were. The episodes are those of [`VecEnv::step`] without its reset
+    /// steps (the same streams). Do not mix the two on one `VecEnv` without
+    /// a [`VecEnv::reset`] between: a pending next-step reset is done here
+    /// first, before the step.
+    pub fn step_same_step(
+        &mut self,
+        actions: &[f32],
+        obs: &mut [f32],
+        final_obs: &mut [f32],
+        rewards: &mut [f64],
+        terminated: &mut [bool],
+        truncated: &mut [bool],
+    ) -> Result<(), EnvError> {
+        let n = self.len();
+        check_len("actions", actions.len(), n * ACTION_DIM)?;
+        check_len("observations", obs.len(), n * OBS_DIM)?;
+        check_len("final observations", final_obs.len(), n * OBS_DIM)?;
+        check_len("rewards", rewards.len(), n)?;
+        check_len("terminations", terminated.len(), n)?;
+        check_len("truncations", truncated.len(), n)?;
+        self.envs
+            .par_iter_mut()
+            .zip(self.pending.par_iter_mut())
+            .zip(actions.par_chunks(ACTION_DIM))
+            .zip(obs.par_chunks_mut(OBS_DIM))
+            .zip(final_obs.par_chunks_mut(OBS_DIM))
+            .zip(rewards.par_iter_mut())
+            .zip(terminated.par_iter_mut())
+            .zip(truncated.par_iter_mut())
+            .with_min_len(MIN_ENVS_PER_TASK)
+            .for_each(|(((((((env, pending), a), o), f), r), term), trunc)| {
+                if *pending {
+                    env.reset(None, o);
+                    *pending = false;
+                }
+                let a = [a[0] as f64, a[1] as f64, a[2] as f64, a[3] as f64];
+                let s = env.step(&a, o);
+                *r = s.reward;
+                *term = s.terminated;
+                *trunc = s.truncated;
+                if s.terminated || s.truncated {
+                    f.copy_from_slice(o);
+                    env.reset(None, o);
                 }
             });
         Ok(())

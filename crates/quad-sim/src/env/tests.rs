@@ -258,3 +258,92 @@ fn the_vector_env_steps_exactly_like_single_envs_with_autoreset() {
         assert!(ends > n, "{mode:?}: episodes ended and autoreset ({ends})");
     }
 }
+
+/// N single envs with Gymnasium's same-step autoreset by hand: the step,
+/// and on an end the last observation kept and a reset at once.
+fn singles_same_step(
+    c: &EnvConfig,
+    n: usize,
+    seed: u64,
+    actions: &[Vec<f32>],
+) -> Vec<(Batch, Vec<Option<Vec<f32>>>)> {
+    let c = Arc::new(c.clone());
+    let mut envs: Vec<Env> = (0..n)
+        .map(|i| Env::new(Arc::clone(&c), seed + i as u64).unwrap())
+        .collect();
+    let mut out = Vec::new();
+    for a in actions {
+        let (mut o, mut r, mut te, mut tr) = (
+            vec![0.0f32; n * OBS_DIM],
+            vec![0.0; n],
+            vec![false; n],
+            vec![false; n],
+        );
+        let mut finals = vec![None; n];
+        for i in 0..n {
+            let obs = &mut o[i * OBS_DIM..(i + 1) * OBS_DIM];
+            let ai = [0, 1, 2, 3].map(|k| a[4 * i + k] as f64);
+            let s = envs[i].step(&ai, obs);
+            (r[i], te[i], tr[i]) = (s.reward, s.terminated, s.truncated);
+            if s.terminated || s.truncated {
+                finals[i] = Some(obs.to_vec());
+                envs[i].reset(None, obs);
+            }
+        }
+        out.push(((o, r, te, tr), finals));
+    }
+    out
+}
+
+#[test]
+fn the_same_step_autoreset_steps_exactly_like_single_envs_reset_at_once() {
+    let mut c = EnvConfig::new(Task::Recover, ActionMode::RotorSpeeds);
+    // Long enough for the even envs, rotors at their minimum, to fall to
+    // the ground (terminated); the odd ones, random, mostly truncate.
+    c.max_episode_steps = 120;
+    c.randomization.mass = Some(crate::sweep::Law::Uniform {
+        low: 0.8,
+        high: 1.2,
+    });
+    let n = 150;
+    let mut stream = Stream::for_run(3, 4);
+    let actions: Vec<Vec<f32>> = (0..400)
+        .map(|_| {
+            (0..4 * n)
+                .map(|k| {
+                    let random = (2.0 * stream.unit() - 1.0) as f32;
+                    if (k / 4) % 2 == 0 { -1.0 } else { random }
+                })
+                .collect()
+        })
+        .collect();
+    let want = singles_same_step(&c, n, 100, &actions);
+    let mut v = VecEnv::new(c, n, 100).unwrap();
+    let (mut o, mut f, mut r, mut te, mut tr) = (
+        vec![0.0f32; n * OBS_DIM],
+        vec![f32::NAN; n * OBS_DIM],
+        vec![0.0; n],
+        vec![false; n],
+        vec![false; n],
+    );
+    let (mut ends, mut crashes) = (0, 0);
+    for (a, (w, finals)) in actions.iter().zip(&want) {
+        v.step_same_step(a, &mut o, &mut f, &mut r, &mut te, &mut tr)
+            .unwrap();
+        assert_eq!(&o, &w.0);
+        assert_eq!(&r, &w.1);
+        assert_eq!(&te, &w.2);
+        assert_eq!(&tr, &w.3);
+        for (i, last) in finals.iter().enumerate() {
+            if let Some(last) = last {
+                assert_eq!(&f[i * OBS_DIM..(i + 1) * OBS_DIM], &last[..]);
+            }
+        }
+        ends += te.iter().chain(&tr).filter(|&&b| b).count();
+        crashes += te.iter().filter(|&&b| b).count();
+    }
+    assert!(
+        ends > n && crashes > 0,
+        "episodes ended ({ends}, {crashes} terminated)"
+    );
+}

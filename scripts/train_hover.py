@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Stable-Baselines3 PPO learns hover on quadsim's Rust vector env
+(``gymnasium.make_vec("quadsim/Hover-v0", ...)`` through
+``quadsim.sb3.QuadSB3VecEnv``); opt-in, it needs torch (docs/rl.md,
+"Training"):
+
+    /work/venv-sb3/bin/python scripts/train_hover.py --seed 0 --out runs/hover
+
+The hover criterion (docs/rl.md): an evaluation episode succeeds if it runs
+its 5 s (500 env steps of 10 ms) without terminating and the mean distance
+to the target over its last second (the last 100 observations) is below
+0.1 m; a trained policy reaches hover if at least 95 of 100 evaluation
+episodes succeed, from Hover-v0's randomized initial states (seeds
+1,000,000 + k, never seen in training) with the deterministic (mean)
+action. The policy is evaluated every ``--eval-every`` env steps; the
+curve, the wall time and the final figures go to ``OUT/seed-S.json``.
+Single-threaded on purpose (torch and rayon one thread each), so that two
+seeds can run side by side on a 2-core host.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import sys
+import time
+
+# Before quadsim is imported: rayon sizes its pool on first use.
+os.environ.setdefault("RAYON_NUM_THREADS", "1")
+
+import gymnasium as gym  # noqa: E402
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+from stable_baselines3 import PPO  # noqa: E402
+from stable_baselines3.common.vec_env import VecMonitor  # noqa: E402
+
+import quadsim  # noqa: E402,F401  (registers the ids)
+from quadsim.sb3 import make_sb3_vec  # noqa: E402
+
+EPISODE_STEPS = 500
+LAST_SECOND = 100
+HOVER_DISTANCE = 0.1  # m
+EVAL_SEED = 1_000_000
+PASS_RATE = 0.95
+
+
+def evaluate(model: PPO, action_mode: str, episodes: int) -> dict:
+    """The hover criterion over `episodes` evaluation episodes (one vector
+    env of `episodes` sub-environments, one episode each)."""
+    envs = gym.make_vec("quadsim/Hover-v0", num_envs=episodes, action_mode=action_mode)
+    obs, _ = envs.reset(seed=EVAL_SEED)
+    ended = np.zeros(episodes, dtype=bool)
+    distance_sum = np.zeros(episodes)
+    for k in range(EPISODE_STEPS):
+        action, _ = model.predict(obs, deterministic=True)
+        obs, _, terminated, truncated, _ = envs.step(action)
+        # Rows that terminated earlier have autoreset: masked out.
+        if k >= EPISODE_STEPS - LAST_SECOND:
+            distance_sum += np.linalg.norm(obs[:, 0:3], axis=1)
+        ended |= terminated
+    envs.close()
+    mean_distance = distance_sum / LAST_SECOND
+    success = ~ended & (mean_distance < HOVER_DISTANCE)
+    alive = ~ended
+    return {
+        "success_rate": float(success.mean()),
+        "terminated": int(ended.sum()),
+        "median_last_second_distance_m": float(np.median(mean_distance[alive])) if alive.any() else None,
+        "max_last_second_distance_m": float(mean_distance[alive].max()) if alive.any() else None,
+    }
+
+
+class Curve:
+    """The training curve: an evaluation, SB3's mean episode reward and
+    the training time (evaluations excluded) at each point."""
+
+    def __init__(self, action_mode: str, episodes: int, start: float) -> None:
+        self.action_mode, self.episodes, self.start = action_mode, episodes, start
+        self.points: list = []
+        self.eval_seconds = 0.0
+
+    def record(self, model: PPO) -> dict:
+        t0 = time.perf_counter()
+        e = evaluate(model, self.action_mode, self.episodes)
+        self.eval_seconds += time.perf_counter() - t0
+        buf = model.ep_info_buffer
+        e["timesteps"] = int(model.num_timesteps)
+        e["train_seconds"] = time.perf_counter() - self.start - self.eval_seconds
+        e["episode_reward_mean"] = float(np.mean([i["r"] for i in buf])) if buf else None
+        e["episode_length_mean"] = float(np.mean([i["l"] for i in buf])) if buf else None
+        self.points.append(e)
+        print(json.dumps(e), flush=True)
+        return e
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--timesteps", type=int, default=2_000_000, help="env steps of training")
+    p.add_argument("--num-envs", type=int, default=64)
+    p.add_argument("--n-steps", type=int, default=128, help="PPO rollout length per sub-environment")
+    p.add_argument("--batch-size", type=int, default=2048)
+    p.add_argument("--action-mode", default="attitude", choices=["rotor", "rates", "attitude"])
+    p.add_argument("--eval-every", type=int, default=200_000, help="env steps between evaluations")
+    p.add_argument("--eval-episodes", type=int, default=100)
+    p.add_argument("--stop-at-pass", action="store_true", help="stop once an evaluation passes the criterion")
+    p.add_argument("--out", type=pathlib.Path, default=pathlib.Path("runs/hover"))
+    a = p.parse_args()
+    if a.timesteps <= 0 or a.num_envs <= 0 or a.eval_episodes <= 0:
+        p.error("--timesteps, --num-envs and --eval-episodes must be positive")
+
+    torch.set_num_threads(1)
+    venv = VecMonitor(make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode))
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=a.n_steps,
+        batch_size=a.batch_size,
+        n_epochs=10,
+        learning_rate=3e-4,
+        gamma=0.99,
+        gae_lambda=0.95,
+        clip_range=0.2,
+        policy_kwargs={"net_arch": [64, 64]},
+        seed=a.seed,
+        device="cpu",
+        verbose=0,
+    )
+    start = time.perf_counter()
+    curve = Curve(a.action_mode, a.eval_episodes, start)
+    passed_at = None
+    while model.num_timesteps < a.timesteps:
+        chunk = min(a.eval_every, a.timesteps - model.num_timesteps)
+        model.learn(chunk, reset_num_timesteps=model.num_timesteps == 0, progress_bar=False)
+        point = curve.record(model)
+        if passed_at is None and point["success_rate"] >= PASS_RATE:
+            passed_at = point
+            if a.stop_at_pass:
+                break
+    wall = time.perf_counter() - start
+    result = {
+        "seed": a.seed,
+        "action_mode": a.action_mode,
+        "num_envs": a.num_envs,
+        "n_steps": a.n_steps,
+        "batch_size": a.batch_size,
+        "timesteps": int(model.num_timesteps),
+        "wall_seconds": wall,
+        "train_seconds": wall - curve.eval_seconds,
+        "criterion": {
+            "episode_steps": EPISODE_STEPS,
+            "last_steps": LAST_SECOND,
+            "distance_m": HOVER_DISTANCE,
+            "episodes": a.eval_episodes,
+            "pass_rate": PASS_RATE,
+            "eval_seed": EVAL_SEED,
+        },
+        "passed": passed_at is not None,
+        "passed_at": passed_at,
+        "final": curve.points[-1],
+        "curve": curve.points,
+    }
+    a.out.mkdir(parents=True, exist_ok=True)
+    (a.out / f"seed-{a.seed}.json").write_text(json.dumps(result, indent=1))
+    print(f"seed {a.seed}: passed={result['passed']} wall {wall:.0f} s, final {curve.points[-1]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
