@@ -34,7 +34,7 @@ import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from stable_baselines3 import PPO  # noqa: E402
-from stable_baselines3.common.vec_env import VecMonitor  # noqa: E402
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize  # noqa: E402
 
 import quadsim  # noqa: E402,F401  (registers the ids)
 from quadsim.sb3 import make_sb3_vec  # noqa: E402
@@ -44,17 +44,25 @@ LAST_SECOND = 100
 HOVER_DISTANCE = 0.1  # m
 EVAL_SEED = 1_000_000
 PASS_RATE = 0.95
+# NOTE: Hover-v0's default weights (alive 1, position 1 per m) make a step
+# more than about 1 m from the target worth less than nothing, and the
+# randomized starts are up to 1.7 m away: PPO then learns to end episodes
+# early (crash 10 is cheaper than 500 negative steps). The recipe keeps a
+# step positive out to 3 m and makes ending dear.
+REWARD = {"alive": 3.0, "crash": 100.0}
 
 
-def evaluate(model: PPO, action_mode: str, episodes: int) -> dict:
+def evaluate(model: PPO, norm: VecNormalize, action_mode: str, episodes: int) -> dict:
     """The hover criterion over `episodes` evaluation episodes (one vector
-    env of `episodes` sub-environments, one episode each)."""
+    env of `episodes` sub-environments, one episode each); the policy sees
+    the observations normalised with the training statistics `norm`, the
+    criterion reads the raw ones."""
     envs = gym.make_vec("quadsim/Hover-v0", num_envs=episodes, action_mode=action_mode)
     obs, _ = envs.reset(seed=EVAL_SEED)
     ended = np.zeros(episodes, dtype=bool)
     distance_sum = np.zeros(episodes)
     for k in range(EPISODE_STEPS):
-        action, _ = model.predict(obs, deterministic=True)
+        action, _ = model.predict(norm.normalize_obs(obs), deterministic=True)
         obs, _, terminated, truncated, _ = envs.step(action)
         # Rows that terminated earlier have autoreset: masked out.
         if k >= EPISODE_STEPS - LAST_SECOND:
@@ -81,9 +89,9 @@ class Curve:
         self.points: list = []
         self.eval_seconds = 0.0
 
-    def record(self, model: PPO) -> dict:
+    def record(self, model: PPO, norm: VecNormalize) -> dict:
         t0 = time.perf_counter()
-        e = evaluate(model, self.action_mode, self.episodes)
+        e = evaluate(model, norm, self.action_mode, self.episodes)
         self.eval_seconds += time.perf_counter() - t0
         buf = model.ep_info_buffer
         e["timesteps"] = int(model.num_timesteps)
@@ -100,8 +108,8 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--timesteps", type=int, default=2_000_000, help="env steps of training")
     p.add_argument("--num-envs", type=int, default=64)
-    p.add_argument("--n-steps", type=int, default=128, help="PPO rollout length per sub-environment")
-    p.add_argument("--batch-size", type=int, default=2048)
+    p.add_argument("--n-steps", type=int, default=256, help="PPO rollout length per sub-environment")
+    p.add_argument("--batch-size", type=int, default=4096)
     p.add_argument("--action-mode", default="attitude", choices=["rotor", "rates", "attitude"])
     p.add_argument("--eval-every", type=int, default=200_000, help="env steps between evaluations")
     p.add_argument("--eval-episodes", type=int, default=100)
@@ -112,7 +120,15 @@ def main() -> int:
         p.error("--timesteps, --num-envs and --eval-episodes must be positive")
 
     torch.set_num_threads(1)
-    venv = VecMonitor(make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode))
+    # Observations and rewards normalised by running statistics (SB3's
+    # VecNormalize; the episode returns SB3 logs are VecMonitor's, raw).
+    venv = VecNormalize(
+        VecMonitor(make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode, reward=REWARD)),
+        norm_obs=True,
+        norm_reward=True,
+        clip_obs=10.0,
+        gamma=0.99,
+    )
     model = PPO(
         "MlpPolicy",
         venv,
@@ -123,7 +139,7 @@ def main() -> int:
         gamma=0.99,
         gae_lambda=0.95,
         clip_range=0.2,
-        policy_kwargs={"net_arch": [64, 64]},
+        policy_kwargs={"net_arch": [64, 64], "log_std_init": -0.5},
         seed=a.seed,
         device="cpu",
         verbose=0,
@@ -134,7 +150,7 @@ def main() -> int:
     while model.num_timesteps < a.timesteps:
         chunk = min(a.eval_every, a.timesteps - model.num_timesteps)
         model.learn(chunk, reset_num_timesteps=model.num_timesteps == 0, progress_bar=False)
-        point = curve.record(model)
+        point = curve.record(model, venv)
         if passed_at is None and point["success_rate"] >= PASS_RATE:
             passed_at = point
             if a.stop_at_pass:
@@ -143,6 +159,7 @@ def main() -> int:
     result = {
         "seed": a.seed,
         "action_mode": a.action_mode,
+        "reward": REWARD,
         "num_envs": a.num_envs,
         "n_steps": a.n_steps,
         "batch_size": a.batch_size,

@@ -49,19 +49,22 @@ pub(crate) struct Parts<'a> {
 /// Writes the observation into `out` (length [`OBS_DIM`]), clipped to `high`.
 #[inline]
 pub(crate) fn write(parts: &Parts<'_>, high: &[f32; OBS_DIM], out: &mut [f32]) {
-    let mut v = [0.0f64; OBS_DIM];
-    v[0..3].copy_from_slice(parts.position_error.as_slice());
-    v[3..6].copy_from_slice(parts.velocity_error.as_slice());
+    // NOTE: straight into `out` (no staging array); f32 rounding first,
+    // then the clip, so that a value at the bound stays inside the float32
+    // box.
+    let out = &mut out[..OBS_DIM];
+    let mut put = |i: usize, x: f64| out[i] = (x as f32).clamp(-high[i], high[i]);
+    for k in 0..3 {
+        put(k, parts.position_error[k]);
+        put(3 + k, parts.velocity_error[k]);
+        put(15 + k, parts.body_rate[k]);
+    }
     for r in 0..3 {
         for c in 0..3 {
-            v[6 + 3 * r + c] = parts.rotation[(r, c)];
+            put(6 + 3 * r + c, parts.rotation[(r, c)]);
         }
     }
-    v[15..18].copy_from_slice(parts.body_rate.as_slice());
-    v[18..22].copy_from_slice(parts.previous_action);
-    for ((o, x), h) in out.iter_mut().zip(v).zip(high) {
-        // NOTE: f32 rounding first, then the clip, so that a value at the
-        // bound stays inside the float32 box.
-        *o = (x as f32).clamp(-*h, *h);
+    for (k, &a) in parts.previous_action.iter().enumerate() {
+        put(18 + k, a);
     }
 }

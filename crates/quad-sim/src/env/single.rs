@@ -164,8 +164,22 @@ impl Env {
         let t = self.steps as f64 * self.config.dt;
         let (p_ref, v_ref) = self.reference.at(t);
         let s = *self.plant.state();
+        self.observe_state(&s, &p_ref, &v_ref, obs);
+    }
+
+    /// Writes the observation of the plant's state `s` (the current one)
+    /// against the reference `p_ref` (m), `v_ref` (m/s) into `obs`: the
+    /// step has both at hand.
+    #[inline]
+    fn observe_state(
+        &mut self,
+        s: &State,
+        p_ref: &Vector3<f64>,
+        v_ref: &Vector3<f64>,
+        obs: &mut [f32],
+    ) {
         let (position, velocity, rotation, body_rate) = if self.noisy {
-            let m = self.sensors.measure(&s);
+            let m = self.sensors.measure(s);
             let q = UnitQuaternion::from_euler_angles(m.attitude.x, m.attitude.y, m.attitude.z);
             (m.position, m.velocity, q.to_rotation_matrix(), m.body_rate)
         } else {
@@ -258,7 +272,7 @@ impl Env {
             action_change_sq: change,
             crashed: terminated,
         });
-        self.observe(obs);
+        self.observe_state(&s, &p_ref, &v_ref, obs);
         Step {
             reward,
             terminated,
