@@ -116,8 +116,8 @@ def test_the_vector_env_equals_single_envs_bit_for_bit_with_autoreset(task, mode
 def test_the_same_step_autoreset_equals_sync_vector_env_bit_for_bit(mode):
     from gymnasium.vector import AutoresetMode
 
-    n, steps, seed = 6, 300, 5
-    kwargs = dict(RANDOMIZED, task="recover", action_mode=mode, max_episode_steps=50)
+    n, steps, seed = 6, 400, 5
+    kwargs = dict(RANDOMIZED, task="recover", action_mode=mode, max_episode_steps=150)
     vec = QuadVectorEnv(num_envs=n, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
     assert vec.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
     sync = gym.vector.SyncVectorEnv(
@@ -128,6 +128,7 @@ def test_the_same_step_autoreset_equals_sync_vector_env_bit_for_bit(mode):
     ends = crashes = 0
     for _ in range(steps):
         a = rng.uniform(-1, 1, size=(n, 4)).astype(np.float32)
+        a[::2] = -1.0  # the even envs with the least thrust fall (terminated)
         r1, r2 = vec.step(a), sync.step(a)
         for x, y in zip(r1[:4], r2[:4]):
             np.testing.assert_array_equal(x, y)
