@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Plots the training curves written by scripts/train_hover.py (one
-``seed-S.json`` per seed in DIR) and prints the table of docs/rl.md:
+``seed-S.json`` per finished seed in DIR; a seed with only its printed log
+``log-S.txt``, one JSON evaluation per line, is a run stopped before it
+finished and is shown as such) and prints the table of docs/rl.md:
 
     python3 scripts/plot_hover.py runs/hover docs/rl-hover-ppo.png
 
@@ -20,6 +22,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+PASS_RATE = 0.95  # scripts/train_hover.py's
+
 
 def main() -> int:
     if len(sys.argv) != 3:
@@ -27,6 +31,27 @@ def main() -> int:
         return 2
     folder, png = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
     runs = [json.loads(f.read_text()) for f in sorted(folder.glob("seed-*.json"))]
+    done = {r["seed"] for r in runs}
+    for log in sorted(folder.glob("log-*.txt")):
+        seed = int(log.stem.split("-")[1])
+        points = [json.loads(line) for line in log.read_text().splitlines() if line.startswith("{")]
+        if seed in done or not points:
+            continue
+        passed = [p for p in points if p["success_rate"] >= PASS_RATE]
+        runs.append(
+            {
+                "seed": seed,
+                "action_mode": runs[0]["action_mode"] if runs else "attitude",
+                "criterion": runs[0]["criterion"] if runs else {"pass_rate": PASS_RATE, "episodes": 100, "distance_m": 0.1},
+                "curve": points,
+                "passed": bool(passed),
+                "passed_at": passed[0] if passed else None,
+                "final": points[-1],
+                "timesteps": points[-1]["timesteps"],
+                "wall_seconds": None,
+                "stopped": True,
+            }
+        )
     if not runs:
         print(f"{folder}: no seed-*.json", file=sys.stderr)
         return 1
@@ -34,7 +59,8 @@ def main() -> int:
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
     for r in runs:
         steps = [p["timesteps"] / 1e6 for p in r["curve"]]
-        ax1.plot(steps, [p["success_rate"] for p in r["curve"]], marker=".", label=f"seed {r['seed']}")
+        label = f"seed {r['seed']}" + (" (stopped)" if r.get("stopped") else "")
+        ax1.plot(steps, [p["success_rate"] for p in r["curve"]], marker=".", label=label)
         d = [(s, p["median_last_second_distance_m"]) for s, p in zip(steps, r["curve"]) if p["median_last_second_distance_m"]]
         ax2.plot([x for x, _ in d], [y for _, y in d], marker=".")
     c = runs[0]["criterion"]
@@ -52,19 +78,19 @@ def main() -> int:
     fig.tight_layout()
     png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(png, dpi=90)
-    print("| seed | passed | env steps to pass | train s to pass | final success | final median distance (m) | env steps | wall s |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| seed | reached hover | env steps to reach | training s to reach | last evaluation: success, median distance (m) | env steps run | wall s |")
+    print("|---|---|---|---|---|---|---|")
     for r in runs:
-        at = r["passed_at"]
-        f = r["final"]
+        at, f = r["passed_at"], r["final"]
+        reached = "yes" if r["passed"] else ("not yet (stopped at the deadline)" if r.get("stopped") else "no")
+        wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") else "-"
+        median = f["median_last_second_distance_m"]
         print(
-            f"| {r['seed']} | {'yes' if r['passed'] else 'no'} | {at['timesteps'] if at else '-'} "
-            f"| {at['train_seconds']:.0f} |" if at else f"| {r['seed']} | no | - | - |",
-            end="",
-        )
-        print(
-            f" {f['success_rate']:.2f} | {f['median_last_second_distance_m'] or float('nan'):.3f} "
-            f"| {r['timesteps']} | {r['wall_seconds']:.0f} |"
+            f"| {r['seed']} | {reached} | {at['timesteps'] if at else '-'} | {at['train_seconds']:.0f} |"
+            if at
+            else f"| {r['seed']} | {reached} | - | - |",
+            f"{f['success_rate']:.2f}, {median:.3f} |" if median is not None else f"{f['success_rate']:.2f}, - |",
+            f"{r['timesteps']} | {wall} |",
         )
     n = sum(r["passed"] for r in runs)
     print(f"\n{n} of {len(runs)} seeds reached the criterion")
