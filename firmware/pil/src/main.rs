@@ -69,7 +69,7 @@ impl SysTick {
         syst.enable_counter();
         // NOTE: the counter keeps running; `SYST::get_current` reads it
         // without the peripheral's handle.
-        core::mem::forget(syst);
+        let _ = syst;
         Self
     }
 }
@@ -194,6 +194,30 @@ fn USART1() {
     });
 }
 
+/// The next received byte, or `None` after sleeping until an interrupt.
+///
+/// NOTE: the check and the sleep run with interrupts masked. Unmasked, a
+/// byte that arrives between an empty check and `wfi` is taken by its
+/// interrupt at once, and `wfi` then sleeps until the next one: in
+/// lockstep the host sends nothing more until the board answers, so the
+/// board hung (seen once in a full-mission flight under QEMU, the host's
+/// read timing out after 10 s). Masked, the interrupt stays pending, and
+/// `wfi` returns at once for a pending interrupt even with PRIMASK set
+/// (ARMv7-M ARM, B1.5.19); unmasking then runs the handler.
+fn next_byte() -> Option<u8> {
+    let was_active = cortex_m::register::primask::read().is_active();
+    cortex_m::interrupt::disable();
+    let byte = RX.pop();
+    if byte.is_none() {
+        cortex_m::asm::wfi();
+    }
+    if was_active {
+        // SAFETY: interrupts were enabled on entry; this restores that.
+        unsafe { cortex_m::interrupt::enable() };
+    }
+    byte
+}
+
 /// USART1's transmitter and the frame buffers.
 struct Link {
     tx: Tx<USART1>,
@@ -207,8 +231,7 @@ impl Link {
     /// bytes) and returns it, undecoded.
     fn receive(&mut self) -> Result<&mut [u8], Fault> {
         loop {
-            let Some(byte) = RX.pop() else {
-                cortex_m::asm::wfi();
+            let Some(byte) = next_byte() else {
                 continue;
             };
             if RX_OVERRUN.swap(0, Ordering::Relaxed) != 0 {
