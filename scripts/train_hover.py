@@ -44,11 +44,13 @@ LAST_SECOND = 100
 HOVER_DISTANCE = 0.1  # m
 EVAL_SEED = 1_000_000
 PASS_RATE = 0.95
-# NOTE: Hover-v0's default weights (alive 1, position 1 per m) make a step
-# more than about 1 m from the target worth less than nothing, and the
-# randomized starts are up to 1.7 m away: PPO then learns to end episodes
-# early (crash 10 is cheaper than 500 negative steps). The recipe keeps a
-# step positive out to 3 m and makes ending dear.
+# NOTE: Hover-v0's defaults since 2026-12-21, passed explicitly so the
+# recipe does not move with them. The earlier defaults (alive 1, crash 10,
+# position 1 per m) made a step more than about 1 m from the target worth
+# less than nothing, and the randomized starts are up to 1.7 m away: PPO
+# then learned to end episodes early (crash 10 is cheaper than 500
+# negative steps). These keep a step positive out to 3 m and make ending
+# dear.
 REWARD = {"alive": 3.0, "crash": 100.0}
 
 

@@ -198,7 +198,8 @@ def test_the_hover_action_holds_altitude(mode):
     t = 500 * env.dt
     bound = 0.5 * 2e-7 * 9.8 * t * t
     assert np.all(np.abs(obs[:3]) <= bound), obs[:3]
-    assert reward == pytest.approx(1.0, abs=1e-3)
+    # At the target, level and still: the alive bonus (default 3) alone.
+    assert reward == pytest.approx(3.0, abs=1e-3)
 
 
 def test_the_vehicle_diverging_never_gives_nan():

@@ -14,7 +14,9 @@ use super::config::EnvError;
 /// `max_distance`, a diverged state).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RewardWeights {
-    /// Per-step bonus for staying in the air. Default 1.
+    /// Per-step bonus for staying in the air. Default 3: a step stays
+    /// worth something out to 3 m from the target, beyond the randomized
+    /// starts (up to 1.7 m), so ending an episode never pays.
     pub alive: f64,
     /// Per metre of position error. Default 1.
     pub position: f64,
@@ -26,20 +28,20 @@ pub struct RewardWeights {
     pub body_rate: f64,
     /// Times the squared change of the action. Default 0.01.
     pub action_change: f64,
-    /// Penalty on the terminating step. Default 10.
+    /// Penalty on the terminating step. Default 100.
     pub crash: f64,
 }
 
 impl Default for RewardWeights {
     fn default() -> Self {
         Self {
-            alive: 1.0,
+            alive: 3.0,
             position: 1.0,
             velocity: 0.1,
             tilt: 0.2,
             body_rate: 0.05,
             action_change: 0.01,
-            crash: 10.0,
+            crash: 100.0,
         }
     }
 }
