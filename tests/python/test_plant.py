@@ -146,5 +146,5 @@ def test_hover_env_is_a_gymnasium_env():
         total += reward
         assert not terminated
     assert truncated
-    # Alive bonus 1 per step, costs near zero at the target.
-    assert 49.0 < total <= 50.0
+    # Alive bonus 3 per step (the default), costs near zero at the target.
+    assert 147.0 < total <= 150.0
