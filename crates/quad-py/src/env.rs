@@ -5,7 +5,8 @@
 use std::sync::Arc;
 
 use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArray2,
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadwriteArray, PyReadwriteArray1,
+    PyReadwriteArray2,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -373,8 +374,8 @@ pub struct NativeVecEnv {
     envs: VecEnv,
 }
 
-fn slice_mut<'a, T: numpy::Element>(
-    a: &'a mut PyReadwriteArray1<'_, T>,
+fn slice_mut<'a, T: numpy::Element, D: numpy::ndarray::Dimension>(
+    a: &'a mut PyReadwriteArray<'_, T, D>,
     what: &str,
 ) -> PyResult<&'a mut [T]> {
     a.as_slice_mut()
@@ -427,9 +428,7 @@ impl NativeVecEnv {
         mut obs: PyReadwriteArray2<'_, f32>,
         seed: Option<u64>,
     ) -> PyResult<()> {
-        let o = obs
-            .as_slice_mut()
-            .map_err(|_| errors::scenario("obs: expected a contiguous array"))?;
+        let o = slice_mut(&mut obs, "obs")?;
         let envs = &mut self.envs;
         py.detach(|| envs.reset(seed, o)).map_err(|e| env_error(&e))
     }
@@ -450,9 +449,7 @@ impl NativeVecEnv {
         let a = actions
             .as_slice()
             .map_err(|_| errors::scenario("actions: expected a contiguous array"))?;
-        let o = obs
-            .as_slice_mut()
-            .map_err(|_| errors::scenario("obs: expected a contiguous array"))?;
+        let o = slice_mut(&mut obs, "obs")?;
         let r = slice_mut(&mut rewards, "rewards")?;
         let te = slice_mut(&mut terminated, "terminated")?;
         let tr = slice_mut(&mut truncated, "truncated")?;
@@ -479,12 +476,8 @@ impl NativeVecEnv {
         let a = actions
             .as_slice()
             .map_err(|_| errors::scenario("actions: expected a contiguous array"))?;
-        let o = obs
-            .as_slice_mut()
-            .map_err(|_| errors::scenario("obs: expected a contiguous array"))?;
-        let f = final_obs
-            .as_slice_mut()
-            .map_err(|_| errors::scenario("final_obs: expected a contiguous array"))?;
+        let o = slice_mut(&mut obs, "obs")?;
+        let f = slice_mut(&mut final_obs, "final_obs")?;
         let r = slice_mut(&mut rewards, "rewards")?;
         let te = slice_mut(&mut terminated, "terminated")?;
         let tr = slice_mut(&mut truncated, "truncated")?;

@@ -88,6 +88,23 @@ impl VecEnv {
         Ok(())
     }
 
+    /// The lengths of a step's buffers for [`VecEnv::len`] sub-environments.
+    fn check_step(
+        &self,
+        actions: &[f32],
+        obs: &[f32],
+        rewards: &[f64],
+        terminated: &[bool],
+        truncated: &[bool],
+    ) -> Result<(), EnvError> {
+        let n = self.len();
+        check_len("actions", actions.len(), n * ACTION_DIM)?;
+        check_len("observations", obs.len(), n * OBS_DIM)?;
+        check_len("rewards", rewards.len(), n)?;
+        check_len("terminations", terminated.len(), n)?;
+        check_len("truncations", truncated.len(), n)
+    }
+
     /// One step of every sub-environment with `actions` (`len × 4`,
     /// row-major), writing observations (`len × OBS_DIM`), rewards and the
     /// terminated and truncated flags (`len` each). A sub-environment whose
@@ -102,12 +119,7 @@ impl VecEnv {
         terminated: &mut [bool],
         truncated: &mut [bool],
     ) -> Result<(), EnvError> {
-        let n = self.len();
-        check_len("actions", actions.len(), n * ACTION_DIM)?;
-        check_len("observations", obs.len(), n * OBS_DIM)?;
-        check_len("rewards", rewards.len(), n)?;
-        check_len("terminations", terminated.len(), n)?;
-        check_len("truncations", truncated.len(), n)?;
+        self.check_step(actions, obs, rewards, terminated, truncated)?;
         self.envs
             .par_iter_mut()
             .zip(self.pending.par_iter_mut())
@@ -156,13 +168,8 @@ impl VecEnv {
         terminated: &mut [bool],
         truncated: &mut [bool],
     ) -> Result<(), EnvError> {
-        let n = self.len();
-        check_len("actions", actions.len(), n * ACTION_DIM)?;
-        check_len("observations", obs.len(), n * OBS_DIM)?;
-        check_len("final observations", final_obs.len(), n * OBS_DIM)?;
-        check_len("rewards", rewards.len(), n)?;
-        check_len("terminations", terminated.len(), n)?;
-        check_len("truncations", truncated.len(), n)?;
+        self.check_step(actions, obs, rewards, terminated, truncated)?;
+        check_len("final observations", final_obs.len(), self.len() * OBS_DIM)?;
         self.envs
             .par_iter_mut()
             .zip(self.pending.par_iter_mut())
