@@ -17,38 +17,22 @@ use super::scope::{AxisSet, step_min};
 use super::{AXES, MetricsConfig, StepMetrics};
 use crate::channels::CORE_COUNT;
 
-/// One window row as the step responses need it: `t`, the measured value of
-/// the six axes, and the axes commanded in it.
+/// One window row as the end of the run needs it (the step responses and
+/// the steady-state tail): `t`, the measured value and the reference of the
+/// six axes, and the axes commanded in it (none on the ground).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Sample {
-    t: f64,
-    y: [f64; 6],
-    commanded: AxisSet,
+    pub(super) t: f64,
+    pub(super) y: [f64; 6],
+    pub(super) r: [f64; 6],
+    pub(super) commanded: AxisSet,
 }
 
-/// Per axis: the reference of the last row, the last two changes, the last
-/// step and the last commanded reference.
-#[derive(Clone, Copy, Debug, Default)]
-struct Track {
-    /// r_{i−1}.
-    r1: f64,
-    /// d_{i−1}, d_{i−2}.
-    d1: f64,
-    d2: f64,
-    /// Window sample index of the last step.
-    start: Option<usize>,
-    /// The reference of the last window row that commands the axis.
-    last_commanded: Option<f64>,
-}
-
-impl Track {
-    /// Whether the row before the newest (change d1, d2 before it) is a
-    /// jump, given the change `after` of the newest row.
-    #[inline]
-    fn is_jump(&self, after: f64, ratio: f64, min: f64) -> bool {
-        let d = self.d1;
-        d >= min && d > ratio * self.d2.max(after)
-    }
+/// Whether a change `d` of an axis' reference (`before` and `after` the
+/// changes of the rows either side) is a jump, for smallest step `min`.
+#[inline]
+fn is_jump(d: f64, before: f64, after: f64, ratio: f64, min: f64) -> bool {
+    d >= min && d > ratio * before.max(after)
 }
 
 /// How often, in window samples, [`Jumps`] looks for samples it no longer
@@ -56,11 +40,23 @@ impl Track {
 const COMPACT_EVERY: usize = 1024;
 
 /// The step detectors of the six references and the window samples since
-/// the earliest of their last steps.
+/// the earliest of their last steps and of the rows that may still be in
+/// the steady-state tail (the window says which: [`Jumps::compact`]).
 #[derive(Clone, Debug)]
 pub(super) struct Jumps {
     ratio: f64,
-    tracks: [Track; 6],
+    /// Per axis: the reference of the last row r_{i−1}, and the last two
+    /// changes d_{i−1}, d_{i−2}.
+    r1: [f64; 6],
+    d1: [f64; 6],
+    d2: [f64; 6],
+    /// Some `d1` is at least its axis' smallest step (or NaN): the previous
+    /// row may be a jump.
+    candidates: bool,
+    /// Per axis: the window sample index of the last step.
+    start: [Option<usize>; 6],
+    /// Per axis: the reference of the last window row that commands it.
+    last_commanded: [Option<f64>; 6],
     /// Rows seen (window or not).
     seen: usize,
     /// The previous row's window sample index and commanded axes, if it was
@@ -78,7 +74,12 @@ impl Jumps {
     pub(super) fn with_capacity(ratio: f64, rows: usize) -> Self {
         Self {
             ratio,
-            tracks: [Track::default(); 6],
+            r1: [0.0; 6],
+            d1: [0.0; 6],
+            d2: [0.0; 6],
+            candidates: false,
+            start: [None; 6],
+            last_commanded: [None; 6],
             seen: 0,
             previous: None,
             n: 0,
@@ -89,63 +90,109 @@ impl Jumps {
 
     /// Watches one row of the run; `window` gives the axes it commands when
     /// it is in the metrics window (`None` before the window).
-    #[inline]
+    #[inline(always)]
     pub(super) fn push(&mut self, row: &[f64; CORE_COUNT], window: Option<AxisSet>) {
-        let first = self.seen == 0;
+        let mut r = [0.0; 6];
         for (k, axis) in AXES.iter().enumerate() {
-            let r = row[axis.r];
-            let track = &mut self.tracks[k];
-            let before = if first { row[axis.y] } else { track.r1 };
-            let d = if axis.angle {
-                super::wrap_angle(r - before).abs()
-            } else {
-                (r - before).abs()
-            };
-            if !first
-                && let Some((index, commanded)) = self.previous
-                && commanded.contains(k)
-                && track.is_jump(d, self.ratio, step_min(k))
-            {
-                track.start = Some(index);
-            }
-            track.r1 = r;
-            track.d2 = track.d1;
-            track.d1 = d;
-            if let Some(commanded) = window
-                && commanded.contains(k)
-            {
-                track.last_commanded = Some(r);
-            }
+            r[k] = row[axis.r];
+        }
+        if self.held(&r, window) {
+            // No reference moved: every change is +0, no row waits to be
+            // decided, and the commanded references are those kept.
+            self.d2 = self.d1;
+            self.d1 = [0.0; 6];
+            self.candidates = false;
+        } else {
+            self.moved(row, r, window);
         }
         self.seen += 1;
         self.previous = window.map(|commanded| (self.n, commanded));
         if let Some(commanded) = window {
-            let mut y = [0.0; 6];
-            for (k, axis) in AXES.iter().enumerate() {
-                y[k] = row[axis.y];
-            }
             self.samples.push(Sample {
                 t: row[crate::channels::T],
-                y,
+                y: AXES.map(|axis| row[axis.y]),
+                r,
                 commanded,
             });
             self.n += 1;
-            self.compact();
         }
     }
 
-    /// Drops the samples before every axis' last step, once they are many
-    /// (looked at every [`COMPACT_EVERY`] samples, not on every row).
-    fn compact(&mut self) {
-        if self.n % COMPACT_EVERY != 0 {
-            return;
+    /// Whether this row (references `r`, in the window with `window`) can
+    /// take the fast path of [`Jumps::push`]: the previous row was in the
+    /// window with the same commanded axes, its changes `d1` cannot make it
+    /// a jump (`candidates`), and no reference moved (bit for bit).
+    #[inline]
+    fn held(&self, r: &[f64; 6], window: Option<AxisSet>) -> bool {
+        let (Some((_, before)), Some(now)) = (self.previous, window) else {
+            return false;
+        };
+        before == now && !self.candidates && r.map(f64::to_bits) == self.r1.map(f64::to_bits)
+    }
+
+    /// [`Jumps::push`]'s general path: the changes, the decision on the
+    /// previous row, the commanded references.
+    fn moved(&mut self, row: &[f64; CORE_COUNT], r: [f64; 6], window: Option<AxisSet>) {
+        // Before the first row, the reference is the measured value.
+        let before = if self.seen == 0 {
+            AXES.map(|axis| row[axis.y])
+        } else {
+            self.r1
+        };
+        let mut d = [0.0; 6];
+        for (k, axis) in AXES.iter().enumerate() {
+            let change = r[k] - before[k];
+            d[k] = if axis.angle {
+                super::wrap_angle(change)
+            } else {
+                change
+            }
+            .abs();
         }
-        let keep_from = self
-            .tracks
+        // The previous row is decided now that its `after` is known.
+        if let Some((index, commanded)) = self.previous {
+            for (k, start) in self.start.iter_mut().enumerate() {
+                if commanded.contains(k)
+                    && is_jump(self.d1[k], self.d2[k], d[k], self.ratio, step_min(k))
+                {
+                    *start = Some(index);
+                }
+            }
+        }
+        self.r1 = r;
+        self.d2 = self.d1;
+        self.d1 = d;
+        // NaN counts as a candidate: only the general path decides it.
+        self.candidates = d
             .iter()
-            .map(|t| t.start.unwrap_or(self.n))
-            .min()
-            .unwrap_or(self.n);
+            .enumerate()
+            .any(|(k, &d)| d >= step_min(k) || d.is_nan());
+        if let Some(commanded) = window {
+            for (k, last) in self.last_commanded.iter_mut().enumerate() {
+                if commanded.contains(k) {
+                    *last = Some(r[k]);
+                }
+            }
+        }
+    }
+
+    /// Whether [`Jumps::compact`] is worth calling now: every
+    /// [`COMPACT_EVERY`] samples, not on every row.
+    #[inline]
+    pub(super) fn compact_due(&self) -> bool {
+        self.n % COMPACT_EVERY == 0
+    }
+
+    /// Drops the samples before every axis' last step and before
+    /// `keep_after` (s: no earlier row can be in the steady-state tail), once
+    /// they are many.
+    pub(super) fn compact(&mut self, keep_after: f64) {
+        let tail_from = self.base + self.samples.partition_point(|s| s.t < keep_after);
+        let keep_from = self
+            .start
+            .iter()
+            .map(|start| start.unwrap_or(self.n))
+            .fold(tail_from, usize::min);
         let drop = keep_from - self.base;
         if drop >= 4096 && drop * 2 >= self.samples.len() {
             self.samples.drain(..drop);
@@ -157,17 +204,22 @@ impl Jumps {
     /// reference (that of the last row commanding it); `None` without a
     /// step.
     pub(super) fn since_last(&self, k: usize) -> Option<(&[Sample], f64)> {
-        let track = &self.tracks[k];
         // The last row is decided now, with nothing after it.
         let start = match self.previous {
             Some((index, commanded))
-                if commanded.contains(k) && track.is_jump(0.0, self.ratio, step_min(k)) =>
+                if commanded.contains(k)
+                    && is_jump(self.d1[k], self.d2[k], 0.0, self.ratio, step_min(k)) =>
             {
                 Some(index)
             }
-            _ => track.start,
+            _ => self.start[k],
         }?;
-        Some((&self.samples[start - self.base..], track.last_commanded?))
+        Some((&self.samples[start - self.base..], self.last_commanded[k]?))
+    }
+
+    /// The samples kept, and the window sample index of the first.
+    pub(super) fn samples(&self) -> (&[Sample], usize) {
+        (&self.samples, self.base)
     }
 }
 
@@ -194,47 +246,59 @@ pub(super) fn step_metrics(
     if amplitude.is_nan() || amplitude.abs() < step_min(k) {
         return None;
     }
-    // NOTE: `(t, e/Δ)` of each commanded sample, computed once for the
-    // passes below (collected once per run, at `finish`, not per row).
-    let rows: Vec<(f64, f64)> = commanded()
-        .map(|x| (x.t, error(x.y[k]) / amplitude))
-        .collect();
-    let t = |i: usize| rows[i].0;
-    // The error as a fraction of the step, 1 at y0 and 0 at r_f.
-    let q = |i: usize| rows[i].1;
-    // Fraction of the step done, 0 at y0 and 1 at r_f.
-    let done = |i: usize| 1.0 - q(i);
-    let len = rows.len();
-
-    let first_reach = |level: f64, from: usize| -> Option<(usize, f64)> {
-        (from..len).find(|&i| done(i) >= level).map(|i| {
-            let tc = if i == 0 {
-                t(0)
-            } else {
-                interpolate(t(i - 1), done(i - 1), t(i), done(i), level)
-            };
-            (i, tc)
-        })
-    };
-    let rise_time =
-        first_reach(0.1, 0).and_then(|(i10, t10)| first_reach(0.9, i10).map(|(_, t90)| t90 - t10));
-
-    let overshoot_percent = (0..len)
-        .map(|i| (done(i) - 1.0) * 100.0)
-        .fold(0.0, f64::max);
-
+    // One pass over the commanded samples, in order: q = e/Δ is the error
+    // as a fraction of the step (1 at y0, 0 at r_f), `done` = 1 − q the
+    // fraction of the step done. Plain flags rather than `Option`s: this
+    // loop runs over every sample since the step.
     let band = config.settling_band;
-    let outside = |i: usize| q(i).abs() > band;
-    let settling_time = match (0..len).rev().find(|&i| outside(i)) {
-        None => Some(0.0),
-        Some(i) if i + 1 == len => None,
-        Some(i) => {
-            // Leaves the band for good between rows i and i+1.
-            let (ei, ej) = (q(i), q(i + 1));
-            let edge = if ei > 0.0 { band } else { -band };
-            let ti = interpolate(t(i), ei, t(i + 1), ej, edge);
-            Some(ti - t_step)
+    // The sample before (`t0`, `q0`), for the crossings' interpolation.
+    let (mut first_sample, mut t0, mut q0) = (true, 0.0, 0.0);
+    // The 10 % and 90 % crossings (the 90 % one from the 10 % sample on).
+    let (mut reached10, mut reached90, mut t10, mut t90) = (false, false, 0.0, 0.0);
+    let mut overshoot_percent = 0.0_f64;
+    // The last sample outside the band (`ti`, `qi`), and the one after it.
+    let (mut out, mut back, mut ti, mut qi, mut tj, mut qj) = (false, false, 0.0, 0.0, 0.0, 0.0);
+    for x in s {
+        if !x.commanded.contains(k) {
+            continue;
         }
+        let (t, q) = (x.t, error(x.y[k]) / amplitude);
+        let done = 1.0 - q;
+        let reach = |level: f64| {
+            if first_sample {
+                t
+            } else {
+                interpolate(t0, 1.0 - q0, t, done, level)
+            }
+        };
+        if !reached10 && done >= 0.1 {
+            (reached10, t10) = (true, reach(0.1));
+        }
+        if reached10 && !reached90 && done >= 0.9 {
+            (reached90, t90) = (true, reach(0.9));
+        }
+        // `max` without its NaN handling (a NaN is not `>`, as `f64::max`
+        // ignores it too).
+        let over = (done - 1.0) * 100.0;
+        if over > overshoot_percent {
+            overshoot_percent = over;
+        }
+        if q.abs() > band {
+            (out, back, ti, qi) = (true, false, t, q);
+        } else if out && !back {
+            (back, tj, qj) = (true, t, q);
+        }
+        (first_sample, t0, q0) = (false, t, q);
+    }
+    let rise_time = reached90.then_some(t90 - t10);
+    let settling_time = if !out {
+        Some(0.0)
+    } else if !back {
+        None
+    } else {
+        // Leaves the band for good between samples i and j.
+        let edge = if qi > 0.0 { band } else { -band };
+        Some(interpolate(ti, qi, tj, qj, edge) - t_step)
     };
 
     Some(StepMetrics {

@@ -447,6 +447,48 @@ fn the_ground_before_take_off_and_after_touchdown_does_not_count() {
     assert_eq!(m.max_tilt, Some(0.0));
 }
 
+#[test]
+fn the_tail_is_the_end_of_the_airborne_span_after_a_long_time_landed() {
+    // 1-21 s airborne with a roll error growing as 0.01 + 0.001 t rad, then
+    // 19 s landed (more rows than the window keeps without a reason, so its
+    // samples are compacted while on the ground) with another reference.
+    // (A bound on the tail taken from the latest row rather than the latest
+    // airborne row would drop the tail there.)
+    // The tail is the last 5 % of the airborne span, [20.0, 20.999] s: its
+    // mean error is 0.01 + 0.001 * 20.4995 rad.
+    // No reference jumps while airborne, so no step keeps samples.
+    let log = raw_log(40_001, |c, t| {
+        let flying = (1.0..21.0).contains(&t);
+        match c {
+            Z if flying => 1.0,
+            Z_REF => 1.0,
+            ROLL_REF if t < 21.0 => 0.01 + 0.001 * t,
+            ROLL_REF => 0.3,
+            PHASE if t < 1.0 => 1.0,
+            PHASE if flying => 2.0,
+            PHASE => 6.0,
+            _ => 0.0,
+        }
+    });
+    let m = compute_default(&log);
+    assert_eq!(m.airborne_samples, 20_000);
+    let expected = 0.01 + 0.001 * 20.4995;
+    let roll = m.axes.roll.steady_state_error.unwrap();
+    assert!((roll - expected).abs() < 1e-9, "{roll} against {expected}");
+    // A reference that moves in the tail is not held.
+    let log = raw_log(40_001, |c, t| {
+        let flying = (1.0..21.0).contains(&t);
+        match c {
+            Z | Z_REF if flying => 1.0,
+            ROLL_REF if flying => 0.1 * t,
+            PHASE if flying => 2.0,
+            PHASE => 6.0,
+            _ => 0.0,
+        }
+    });
+    assert_eq!(compute_default(&log).axes.roll.steady_state_error, None);
+}
+
 /// An attitude step references z, roll, pitch and yaw only: x and y have
 /// no metrics (the paper's Fig. 3), and a ground-only log has none at all.
 #[test]

@@ -1,41 +1,30 @@
 //! The metrics window, computed online: every sum and extremum is folded in
 //! as the rows arrive, in row order (so the floating-point results are those
 //! of a pass over the finished log); only what the end of the run decides
-//! is kept: the airborne rows of the steady-state tail (the last
+//! is kept, as the window's samples (time, measured values, references and
+//! commanded axes): those since each reference's last step (the step
+//! response) and those that may still be in the steady-state tail (the last
 //! [`MetricsConfig::steady_state_fraction`] of the airborne span, whose end
-//! is known once the run ends) and, per axis, the time and value since the
-//! reference's last step (the step response). Each row is scoped first
+//! is known once the run ends). Each row is scoped first
 //! ([`super::Scope::row`]): what does not count is skipped.
 
-use std::collections::VecDeque;
-
-use super::scope::{AxisSet, step_min};
-use super::step::{Jumps, step_metrics};
+use super::scope::{AxisSet, RowScope, step_min};
+use super::step::{Jumps, Sample, step_metrics};
 use super::{AXES, Axes, AxisMetrics, Inputs, Metrics, MetricsConfig, MetricsError};
 use super::{position_error, tilt};
-use crate::channels::{self, PITCH, ROLL, STATUS, T, U1, U2, U3, U4};
+use crate::channels::{
+    self, CORE_COUNT, PHASE, PITCH, ROLL, SEGMENT, STATUS, T, U1, U2, U3, U4, Z,
+};
 use crate::record::Recorder;
-
-/// One airborne row of the steady-state tail: its time, errors, references
-/// and commanded axes.
-#[derive(Clone, Copy, Debug)]
-struct TailRow {
-    t: f64,
-    errors: [f64; 6],
-    references: [f64; 6],
-    commanded: AxisSet,
-}
 
 /// The metrics of the rows from [`MetricsConfig::t_from`] on, accumulated
 /// one row at a time ([`Window::push`], or as a
 /// [`Recorder`]); [`Window::finish`] gives the [`Metrics`].
 ///
-/// Memory: a few hundred bytes, the tail (a [`steady_state_fraction`]
-/// share of the rows, 19 values each) and the step buffer (seven values
-/// and the commanded axes per row since the earliest last step of the six
-/// references); never the rows themselves.
-///
-/// [`steady_state_fraction`]: MetricsConfig::steady_state_fraction
+/// Memory: a few hundred bytes and the samples (13 values and the commanded
+/// axes per row) since the earliest last step of the six references or
+/// the start of the steady-state tail, whichever is first; never the rows
+/// themselves.
 #[derive(Clone, Debug)]
 pub struct Window {
     config: MetricsConfig,
@@ -55,6 +44,8 @@ pub struct Window {
     t_airborne: f64,
     stretch_start: f64,
     closed_time: f64,
+    /// The last airborne row: its window sample index and time.
+    last_airborne: (usize, f64),
     max_tilt: f64,
     /// Largest distance to the position reference over the rows that
     /// command x, y and z, and their number.
@@ -65,8 +56,10 @@ pub struct Window {
     /// The previous row's inputs and time, when it was airborne.
     previous: Option<([f64; 4], f64)>,
     saturated: usize,
-    /// The airborne rows that may still be in the steady-state tail.
-    tail: VecDeque<TailRow>,
+    /// The scope of the previous row, by its `z > 0`, `phase` and `segment`
+    /// (consecutive rows share it but at take-off, touchdown and a new
+    /// segment).
+    scope_of: Option<(bool, f64, f64, RowScope)>,
     jumps: Jumps,
 }
 
@@ -80,9 +73,6 @@ impl Window {
     /// does not allocate.
     pub fn with_capacity(config: MetricsConfig, rows: usize) -> Self {
         let ratio = config.step_jump_ratio;
-        // The tail holds a steady_state_fraction share of the rows, and a
-        // few more kept by the rounding margin.
-        let tail = (config.steady_state_fraction.clamp(0.0, 1.0) * rows as f64) as usize + 64;
         Self {
             config,
             first_seen: None,
@@ -96,6 +86,7 @@ impl Window {
             t_airborne: f64::NAN,
             stretch_start: f64::NAN,
             closed_time: 0.0,
+            last_airborne: (0, f64::NAN),
             max_tilt: 0.0,
             position_max: 0.0,
             position_rows: 0,
@@ -103,7 +94,7 @@ impl Window {
             variation: [0.0; 4],
             previous: None,
             saturated: 0,
-            tail: VecDeque::with_capacity(tail.min(rows + 1)),
+            scope_of: None,
             jumps: Jumps::with_capacity(ratio, rows),
         }
     }
@@ -129,8 +120,11 @@ impl Window {
         }
         self.t_last = t;
         self.n += 1;
-        let scope = self.config.scope.row(r);
+        let scope = self.scope(r);
         self.jumps.push(r, Some(scope.commanded));
+        if self.jumps.compact_due() {
+            self.jumps.compact(self.tail_bound());
+        }
         if !scope.airborne {
             // A stretch of flight ends.
             if let Some((_, t_before)) = self.previous.take() {
@@ -142,16 +136,17 @@ impl Window {
             self.t_airborne = t;
         }
         self.airborne += 1;
-        let mut errors = [0.0; 6];
-        let mut references = [0.0; 6];
-        for (k, axis) in AXES.iter().enumerate() {
-            let e = axis.error(r[axis.r], r[axis.y]);
-            errors[k] = e;
-            references[k] = r[axis.r];
-            if scope.tracked.contains(k) {
-                self.tracked[k] += 1;
-                self.sum_sq[k] += e * e;
-                self.max_abs[k] = self.max_abs[k].max(e.abs());
+        self.last_airborne = (self.n - 1, t);
+        if scope.tracked == AxisSet::ALL {
+            // The common case, without a test per axis.
+            for k in 0..6 {
+                self.track(k, r);
+            }
+        } else {
+            for k in 0..6 {
+                if scope.tracked.contains(k) {
+                    self.track(k, r);
+                }
             }
         }
         // tilt(φ, θ)² ≤ φ² + θ² (see `tilt`): skip the trigonometry when
@@ -187,41 +182,67 @@ impl Window {
         if (r[STATUS] as u32) & self.config.saturated_mask != 0 {
             self.saturated += 1;
         }
-        self.push_tail(TailRow {
-            t,
-            errors,
-            references,
-            commanded: scope.commanded,
-        });
     }
 
-    /// Keeps an airborne row for the steady-state mean and drops the rows
-    /// that can no longer be in the tail: the tail starts at
-    /// `t_end − f (t_end − t_airborne)`, which only grows with `t_end ≥ t`.
-    fn push_tail(&mut self, row: TailRow) {
-        let t = row.t;
-        self.tail.push_back(row);
-        let f = self.config.steady_state_fraction;
-        // NOTE: the margin keeps rows the rounding of the bound could drop
-        // wrongly; `finish` cuts the tail exactly.
-        let bound = t - f * (t - self.t_airborne) - 1e-9 * (t.abs() + 1.0);
-        while self.tail.len() > 1 && self.tail.front().is_some_and(|r| r.t < bound) {
-            self.tail.pop_front();
+    /// Adds row `r`'s error of axis `k` to the tracking sums.
+    #[inline(always)]
+    fn track(&mut self, k: usize, r: &[f64; CORE_COUNT]) {
+        let axis = AXES[k];
+        let e = axis.error(r[axis.r], r[axis.y]);
+        self.tracked[k] += 1;
+        self.sum_sq[k] += e * e;
+        // `max` without its NaN handling: a NaN |e| is not `>`, as
+        // `f64::max` ignores it too.
+        if e.abs() > self.max_abs[k] {
+            self.max_abs[k] = e.abs();
         }
     }
 
+    /// The scope of row `r`: the previous row's when it has the same
+    /// airborne flag, phase and segment ([`super::Scope::row`] reads only
+    /// those), else looked up.
+    #[inline]
+    fn scope(&mut self, r: &[f64; CORE_COUNT]) -> RowScope {
+        let key = (r[Z] > super::scope::AIRBORNE_ABOVE, r[PHASE], r[SEGMENT]);
+        if let Some((airborne, phase, segment, scope)) = self.scope_of
+            && (airborne, phase.to_bits(), segment.to_bits())
+                == (key.0, key.1.to_bits(), key.2.to_bits())
+        {
+            return scope;
+        }
+        let scope = self.config.scope.row(r);
+        self.scope_of = Some((key.0, key.1, key.2, scope));
+        scope
+    }
+
+    /// The time before which no row can be in the steady-state tail, s: the
+    /// tail starts at `t_end − f (t_end − t_airborne)` with `t_end` the last
+    /// airborne row's time, which only grows (+∞ before the first airborne
+    /// row).
+    fn tail_bound(&self) -> f64 {
+        if self.airborne == 0 {
+            return f64::INFINITY;
+        }
+        let t = self.last_airborne.1;
+        let f = self.config.steady_state_fraction;
+        // NOTE: the margin keeps rows the rounding of the bound could drop
+        // wrongly; `finish` cuts the tail exactly.
+        t - f * (t - self.t_airborne) - 1e-9 * (t.abs() + 1.0)
+    }
+
     /// The steady-state error of axis `k`: the mean error over the tail's
-    /// rows that command it, when it has some and their reference is held
-    /// (it moves by less than the axis' smallest step).
-    fn steady_state_error(&self, k: usize, start: usize) -> Option<f64> {
+    /// rows (`tail`) that command it, when it has some and their reference
+    /// is held (it moves by less than the axis' smallest step).
+    fn steady_state_error(tail: &[Sample], k: usize) -> Option<f64> {
+        let axis = AXES[k];
         let (mut sum, mut count) = (0.0, 0usize);
         let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
-        for row in self.tail.range(start..) {
+        for row in tail {
             if row.commanded.contains(k) {
-                sum += row.errors[k];
+                sum += axis.error(row.r[k], row.y[k]);
                 count += 1;
-                low = low.min(row.references[k]);
-                high = high.max(row.references[k]);
+                low = low.min(row.r[k]);
+                high = high.max(row.r[k]);
             }
         }
         let held = high - low < step_min(k);
@@ -245,16 +266,17 @@ impl Window {
         let (t_from, t_end) = (self.t_first, self.t_last);
         let duration = t_end - t_from;
         // The steady-state tail: the last `steady_state_fraction` of the
-        // airborne span, at least one row.
-        let start = match self.tail.back() {
-            Some(last) => {
-                let t_tail =
-                    last.t - self.config.steady_state_fraction * (last.t - self.t_airborne);
-                self.tail
-                    .partition_point(|r| r.t < t_tail)
-                    .min(self.tail.len() - 1)
-            }
-            None => 0,
+        // airborne span, at least one row (the rows on the ground in it
+        // command nothing).
+        let tail: &[Sample] = if self.airborne > 0 {
+            let (last, t_last) = self.last_airborne;
+            let t_tail = t_last - self.config.steady_state_fraction * (t_last - self.t_airborne);
+            let (samples, base) = self.jumps.samples();
+            let samples = &samples[..=last - base];
+            let start = samples.partition_point(|r| r.t < t_tail).min(last - base);
+            &samples[start..]
+        } else {
+            &[]
         };
         let axis = |k: usize| {
             let n = self.tracked[k];
@@ -263,7 +285,7 @@ impl Window {
                 samples: n,
                 rmse: tracked.then(|| (self.sum_sq[k] / n as f64).sqrt()),
                 max_abs_error: tracked.then_some(self.max_abs[k]),
-                steady_state_error: self.steady_state_error(k, start),
+                steady_state_error: Self::steady_state_error(tail, k),
                 step: self.jumps.since_last(k).and_then(|(s, target)| {
                     step_metrics(s, k, AXES[k].angle, target, &self.config)
                 }),
