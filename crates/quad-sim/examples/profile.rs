@@ -11,7 +11,9 @@
 //! `fig5_tuned_10s_1khz`), `fly` (`flight::fly`: the simulation, its log and
 //! the online evaluation, what `quad run` and `quadsim.run` do) and
 //! `evaluate` (`flight::evaluate`: the online evaluation without a log, a
-//! sweep run). Subtract a run of 1 from a run of N and divide by N - 1 for
+//! sweep run), and `bare` (the benchmark `plant_and_controller_10s_1khz`:
+//! the RK4 plant and the SMC through the `FlightController` trait, nothing
+//! else). Subtract a run of 1 from a run of N and divide by N - 1 for
 //! the instructions of one flight without the start-up.
 
 use std::hint::black_box;
@@ -48,12 +50,54 @@ fn main() {
             "evaluate" => {
                 black_box(flight::evaluate(black_box(&plan)).expect("a valid plan"));
             }
+            "bare" => {
+                black_box(bare_loop());
+            }
             other => usage(&format!("unknown mode `{other}`")),
         }
     }
 }
 
+/// benches/closed_loop.rs's `bare_loop` with the tuned SMC: 10,000 steps at
+/// 1 kHz from hover at 2 m towards the Fig. 5 step. Returns the final
+/// position (m).
+fn bare_loop() -> nalgebra::Vector3<f64> {
+    let mut smc = quad_smc::Controller::new(quad_smc::Config::<f64>::tuned()).expect("tuned");
+    fly_bare(&mut smc)
+}
+
+fn fly_bare(controller: &mut impl quad_control::FlightController<f64>) -> nalgebra::Vector3<f64> {
+    use nalgebra::Vector3;
+    use quad_control::{Measurement, PositionReference, Setpoint};
+    use quad_model::{Environment, Params, Plant, State};
+
+    let params = Params::paper();
+    let mut initial = State::at_rest(Vector3::new(0.0, 0.0, 2.0));
+    initial.rotor_speed = [params.hover_rotor_speed(); 4];
+    let setpoint = Setpoint::Position(PositionReference {
+        position: [2.0, -1.5, 2.0],
+        ..Default::default()
+    });
+    let mut plant = Plant::new(params, initial).expect("a valid state");
+    for k in 0..10_000 {
+        let s = plant.state();
+        let e = s.euler();
+        let meas = Measurement {
+            position: s.position.into(),
+            velocity: s.velocity.into(),
+            attitude: [e.roll, e.pitch, e.yaw],
+            body_rate: s.body_rate.into(),
+        };
+        if k % 5 == 0 {
+            controller.update_outer(&meas, black_box(&setpoint), 0.005);
+        }
+        let out = controller.update_inner(&meas, 0.001);
+        plant.step(&out.rotor_speed, &Environment::CALM, 0.001);
+    }
+    plant.state().position
+}
+
 fn usage(why: &str) -> ! {
-    eprintln!("profile: {why}\nusage: profile sim|fly|evaluate [COUNT]");
+    eprintln!("profile: {why}\nusage: profile sim|fly|evaluate|bare [COUNT]");
     std::process::exit(2)
 }
