@@ -104,16 +104,60 @@ fn attitude_and_altitude_lyapunov_functions_decrease_outside_the_boundary_layer(
         ..Default::default()
     });
     let history = fly(setpoint, 1.5);
+    // With the altitude step the yaw demand is beyond the rotors whenever
+    // its s is outside the layer (docs/reproduction.md): check yaw on its
+    // own steps too, and the altitude (whose thrust the yaw demand moves,
+    // flagged as not delivered) with roll and pitch but no yaw; yaw steps
+    // large enough to start on the braking parabola
+    // (|e| > 2 α_b / λ² = 0.10 rad); each leaves the layer for a few
+    // updates only, so pool three.
+    let yaw_alone: Vec<_> = [0.2, 0.4, -0.3]
+        .into_iter()
+        .map(|yaw| {
+            fly(
+                Setpoint::Attitude(AttitudeReference {
+                    attitude: [0.0, 0.0, yaw],
+                    z: 2.0,
+                    ..Default::default()
+                }),
+                1.0,
+            )
+        })
+        .collect();
+    let without_yaw = fly(
+        Setpoint::Attitude(AttitudeReference {
+            attitude: [0.15, -0.1, 0.0],
+            z: 2.3,
+            ..Default::default()
+        }),
+        1.5,
+    );
     let att = boundary_layer(&config.switching.attitude);
     let alt = boundary_layer(&config.switching.altitude);
     // The altitude law runs at the outer rate: check it there.
-    for (axis, name, phi, every) in [
-        (0, "roll", att, 1),
-        (1, "pitch", att, 1),
-        (2, "yaw", att, 1),
-        (3, "z", alt, OUTER_EVERY),
+    for (axis, name, phi, every, history) in [
+        (0, "roll", att, 1, std::slice::from_ref(&history)),
+        (1, "pitch", att, 1, std::slice::from_ref(&history)),
+        (2, "yaw", att, 1, std::slice::from_ref(&history)),
+        (2, "yaw (steps alone)", att, 1, &yaw_alone[..]),
+        (3, "z", alt, OUTER_EVERY, std::slice::from_ref(&history)),
+        (
+            3,
+            "z (no yaw step)",
+            alt,
+            OUTER_EVERY,
+            std::slice::from_ref(&without_yaw),
+        ),
     ] {
-        let (bad, checked) = violations(&history, axis, phi, every);
+        let (bad, checked) = history
+            .iter()
+            .map(|h| violations(h, axis, phi, every))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        if name == "yaw" || name == "z" {
+            // Not delivered outside the layer: nothing to check here.
+            assert_eq!(bad, 0, "{name}: V rose at {bad} of {checked} samples");
+            continue;
+        }
         assert!(
             checked > 10,
             "{name}: only {checked} samples outside the layer"

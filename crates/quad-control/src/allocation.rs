@@ -18,6 +18,17 @@
 //! scaled together instead (keeping their ratio), and the controller's
 //! in-flight thrust floor keeps that rare. Yaw then gets the largest feasible
 //! fraction of its demand. A final clamp absorbs rounding.
+//!
+//! [`allocate_trading`] adds one exception to "thrust before yaw": when the
+//! yaw demand does not fit, the collective level may move by a bounded
+//! amount ([`ThrustTrade`], at most `lower` N down and `raise` N up) toward
+//! the middle of the range, where the rotor pairs have room for the yaw
+//! differential (PX4's yaw margin, both ways). Roll and pitch keep their
+//! place; the thrust error this adds is bounded by the trade, so for the
+//! altitude loop it is a bounded matched disturbance, which a switching gain
+//! above `raise / m` rejects: persistent yaw demands cannot climb the
+//! vehicle (docs/control-law.md, section 7). With a zero trade it is
+//! [`allocate`], bit for bit.
 
 use crate::{ModelParams, Real, clip};
 
@@ -75,6 +86,72 @@ fn feasible_fraction<T: Real>(base: [T; 4], delta: [T; 4], lo: T, hi: T) -> T {
     k.fmax(T::zero())
 }
 
+/// How far [`allocate_trading`] may move the collective thrust U1 away from
+/// its (clamped) demand to fit a yaw torque that does not fit as it is.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ThrustTrade<T> {
+    /// Largest decrease of U1, N (≥ 0): room for yaw below ω_max².
+    pub lower: T,
+    /// Largest increase of U1, N (≥ 0): room for yaw above ω_min².
+    pub raise: T,
+}
+
+impl<T: Real> ThrustTrade<T> {
+    /// No trade: thrust strictly before yaw ([`allocate`]).
+    pub fn none() -> Self {
+        Self {
+            lower: T::zero(),
+            raise: T::zero(),
+        }
+    }
+
+    /// Whether some trade is allowed.
+    pub fn is_some(&self) -> bool {
+        self.lower > T::zero() || self.raise > T::zero()
+    }
+}
+
+/// The largest yaw fraction k in [0, 1] and the collective shift δ (in
+/// F = ω² units, within [−lower, raise]) with `base + δ + k yw` feasible.
+///
+/// Feasible for some allowed δ ⇔ every rotor lies in
+/// [lo − raise, hi + lower] (the shift's bounds) and the spread
+/// max − min fits in hi − lo. The yaw part is ±y on the two rotor pairs, so
+/// the spread grows as the gap between the pair that yaw raises and the pair
+/// it lowers, by 2 k |y|. δ is the smallest shift that then fits.
+fn yaw_with_shift<T: Real>(
+    base: [T; 4],
+    yw: [T; 4],
+    (lo, hi): (T, T),
+    (lower, raise): (T, T),
+) -> (T, T) {
+    let k_bounds = feasible_fraction(base, yw, lo - raise, hi + lower);
+    // Rotors 2 and 4 (indices 1, 3) carry +y, rotors 1 and 3 carry −y.
+    let (up, down) = if yw[1] > T::zero() {
+        ((1, 3), (0, 2))
+    } else {
+        ((0, 2), (1, 3))
+    };
+    let gap = base[up.0].fmax(base[up.1]) - base[down.0].fmin(base[down.1]);
+    let two_y = T::lit(2.0) * yw[1].abs();
+    // span − gap ≥ 0 since `base` is feasible; y ≠ 0 here (its demand did
+    // not fit), and a tiny y gives +inf, which `fmin` discards.
+    let k_spread = ((hi - lo - gap) / two_y).fmax(T::zero());
+    let k = k_bounds.fmin(k_spread);
+    let v = [
+        base[0] + k * yw[0],
+        base[1] + k * yw[1],
+        base[2] + k * yw[2],
+        base[3] + k * yw[3],
+    ];
+    let v_min = v[0].fmin(v[1]).fmin(v[2]).fmin(v[3]);
+    let v_max = v[0].fmax(v[1]).fmax(v[2]).fmax(v[3]);
+    // Smallest |δ| in [lo − v_min, hi − v_max], within the trade's bounds.
+    let delta = (lo - v_min).fmax((hi - v_max).fmin(T::zero()));
+    (k, delta.fmax(-lower).fmin(raise))
+}
+
 fn finite_or_zero<T: Real>(x: T) -> T {
     if x.is_finite() { x } else { T::zero() }
 }
@@ -87,6 +164,17 @@ fn feasible<T: Real>(f: &[T; 4], lo: T, hi: T) -> bool {
 /// of the module doc. Never NaN; non-finite components are taken as zero
 /// (flagged as thrust saturated for U1).
 pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
+    allocate_trading(model, u, ThrustTrade::none())
+}
+
+/// [`allocate`], except that a yaw demand that does not fit may move the
+/// collective thrust by at most `trade` (module doc). The thrust moved is
+/// flagged as `thrust_saturated`. `trade`'s fields must be finite and ≥ 0.
+pub fn allocate_trading<T: Real>(
+    model: &ModelParams<T>,
+    u: [T; 4],
+    trade: ThrustTrade<T>,
+) -> Allocation<T> {
     let two = T::lit(2.0);
     let four = T::lit(4.0);
     let b = model.thrust_coefficient;
@@ -160,7 +248,18 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
                 ]
             }
         };
-        let k_y = feasible_fraction(base, yw, lo, hi);
+        let mut base = base;
+        let mut k_y = feasible_fraction(base, yw, lo, hi);
+        if k_y < T::one() && trade.is_some() {
+            let bounds = (trade.lower / (four * b), trade.raise / (four * b));
+            let (k, delta) = yaw_with_shift(base, yw, (lo, hi), bounds);
+            // Never less yaw than without the trade (rounding).
+            if k > k_y {
+                k_y = k;
+                base = base.map(|f| f + delta);
+                thrust_saturated |= delta != T::zero();
+            }
+        }
         if k_y < T::one() {
             yaw_reduced = true;
         }

@@ -4,7 +4,15 @@
 
 use core::fmt;
 
+use quad_control::allocation::ThrustTrade;
 use quad_control::{ModelError, ModelParams, Real};
+
+/// The tuned preset's [`Config::yaw_trade_lower`], fraction of m g.
+pub const YAW_TRADE_LOWER: f64 = 0.2;
+/// The tuned preset's [`Config::yaw_trade_raise`], fraction of m g.
+pub const YAW_TRADE_RAISE: f64 = 0.05;
+/// The tuned preset's [`Config::yaw_braking`], rad/s².
+pub const YAW_BRAKING: f64 = 10.0;
 
 /// The three gains of one sliding-mode loop (see `docs/control-law.md`).
 ///
@@ -220,6 +228,22 @@ pub struct Config<T> {
     /// attitude uncontrolled; the floor bounds the commanded sink at
     /// (1 − ratio) g while keeping the attitude authority.
     pub min_thrust_ratio: T,
+    /// How far the allocation may lower the collective thrust below its
+    /// demand to fit a yaw torque that does not fit, as a fraction of the
+    /// model's hover thrust m g, ≥ 0 (not in the paper; 0: thrust before
+    /// yaw). quad-control's `allocate_trading`, docs/control-law.md
+    /// section 7.
+    pub yaw_trade_lower: T,
+    /// How far the allocation may raise the collective thrust above its
+    /// demand for yaw, as a fraction of m g, in [0, 1 − `min_thrust_ratio`)
+    /// (0: never raised). Keep `yaw_trade_raise · g` below the altitude
+    /// loop's switching gain η_z: the extra thrust is then a matched
+    /// disturbance the altitude loop rejects.
+    pub yaw_trade_raise: T,
+    /// Braking acceleration of the yaw loop's surface, rad/s², ≥ 0 (0: the
+    /// paper's linear surface): the yaw loop never approaches its reference
+    /// faster than it can stop at this deceleration (`SlidingAxis::with_braking`).
+    pub yaw_braking: T,
 }
 
 impl<T: Real> Config<T> {
@@ -234,6 +258,9 @@ impl<T: Real> Config<T> {
             attitude_reference_derivative: ReferenceDerivative::Zero,
             tilt_max: T::lit(30.0_f64.to_radians()),
             min_thrust_ratio: T::lit(0.2),
+            yaw_trade_lower: T::zero(),
+            yaw_trade_raise: T::zero(),
+            yaw_braking: T::zero(),
         }
     }
 
@@ -251,6 +278,18 @@ impl<T: Real> Config<T> {
             attitude_reference_derivative: ReferenceDerivative::Zero,
             tilt_max: T::lit(30.0_f64.to_radians()),
             min_thrust_ratio: T::lit(0.2),
+            yaw_trade_lower: T::lit(YAW_TRADE_LOWER),
+            yaw_trade_raise: T::lit(YAW_TRADE_RAISE),
+            yaw_braking: T::lit(YAW_BRAKING),
+        }
+    }
+
+    /// The allocation's [`ThrustTrade`] in N: the two ratios times m g.
+    pub fn thrust_trade(&self) -> ThrustTrade<T> {
+        let w = self.model.hover_thrust();
+        ThrustTrade {
+            lower: self.yaw_trade_lower * w,
+            raise: self.yaw_trade_raise * w,
         }
     }
 
@@ -291,6 +330,16 @@ impl<T: Real> Config<T> {
                 field: "min_thrust_ratio",
                 value: r.to_f64_lossy(),
                 range: "[0, 1)",
+            });
+        }
+        non_negative("yaw_trade_lower", self.yaw_trade_lower)?;
+        non_negative("yaw_braking", self.yaw_braking)?;
+        let up = self.yaw_trade_raise;
+        if !(up.is_finite() && up >= T::zero() && up < T::one() - r) {
+            return Err(ConfigError::OutOfRange {
+                field: "yaw_trade_raise",
+                value: up.to_f64_lossy(),
+                range: "[0, 1 − min_thrust_ratio)",
             });
         }
         Ok(())

@@ -1,7 +1,7 @@
 //! The cascaded controller: position and altitude (outer, slower) loops,
 //! attitude (inner, fast) loop, allocation to rotor speeds.
 
-use quad_control::allocation::{self, Allocation};
+use quad_control::allocation::{self, Allocation, ThrustTrade};
 use quad_control::{
     Channel, Command, FlightController, Measurement, ModelParams, Real, Setpoint, Status, clip,
 };
@@ -168,6 +168,8 @@ pub struct Controller<T> {
     sin_tilt_max: T,
     /// The sliding variables of the last inner update ([`TELEMETRY`]).
     sliding: [T; 6],
+    /// The allocation's yaw/thrust trade, N (from the configuration).
+    trade: ThrustTrade<T>,
 }
 
 /// `a` (rad) wrapped into [−π, π]. Errors are almost always inside already,
@@ -213,7 +215,7 @@ impl<T: Real> Controller<T> {
         Ok(Self {
             roll: SlidingAxis::new(g.roll, sw.attitude),
             pitch: SlidingAxis::new(g.pitch, sw.attitude),
-            yaw: SlidingAxis::new(g.yaw, sw.attitude),
+            yaw: SlidingAxis::new(g.yaw, sw.attitude).with_braking(config.yaw_braking),
             z: SlidingAxis::new(g.z, sw.altitude),
             x: SlidingAxis::new(g.x, sw.position),
             y: SlidingAxis::new(g.y, sw.position),
@@ -223,6 +225,7 @@ impl<T: Real> Controller<T> {
             tilt_rate: [T::zero(); 2],
             sin_tilt_max: config.tilt_max.sincos().0,
             sliding: [T::zero(); 6],
+            trade: config.thrust_trade(),
             config,
         })
     }
@@ -449,7 +452,7 @@ impl<T: Real> Controller<T> {
             [model.hover_thrust(), T::zero(), T::zero(), T::zero()]
         };
 
-        let a: Allocation<T> = allocation::allocate(&model, u);
+        let a: Allocation<T> = allocation::allocate_trading(&model, u, self.trade);
         status.thrust_saturated = a.thrust_saturated || thrust_floored;
         status.rotor_saturated = a.rotor_saturated;
         status.roll_pitch_reduced = a.roll_pitch_reduced;

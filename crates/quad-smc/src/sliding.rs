@@ -57,6 +57,9 @@ pub struct SlidingAxis<T> {
     switching: Switching<T>,
     /// Super-twisting integrator w, unit of ṡ.
     w: T,
+    /// Braking acceleration α_b of the surface, unit of ẍ (0: the linear
+    /// surface of eq. (21)); see [`SlidingAxis::with_braking`].
+    braking: T,
 }
 
 impl<T: Real> SlidingAxis<T> {
@@ -67,7 +70,19 @@ impl<T: Real> SlidingAxis<T> {
             gains,
             switching,
             w: T::zero(),
+            braking: T::zero(),
         }
+    }
+
+    /// The same loop on a surface that never asks to approach the reference
+    /// faster than a braking acceleration `braking` (unit of ẍ, > 0; 0 keeps
+    /// the linear surface) can stop: `s = −ė − σ(e)` with
+    /// `σ(e) = sign(e) min(λ |e|, √(2 α_b |e|))`, linear for
+    /// `|e| ≤ 2 α_b / λ²` and a braking parabola beyond
+    /// (docs/control-law.md, section 1).
+    pub fn with_braking(mut self, braking: T) -> Self {
+        self.braking = braking;
+        self
     }
 
     /// The loop's gains.
@@ -117,11 +132,23 @@ impl<T: Real> SlidingAxis<T> {
         let lambda = self.gains.slope;
         let kappa = self.gains.linear;
 
-        // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
-        let s = -e_dot - lambda * e;
-        let reach = self.reaching(s);
-        // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
-        let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
+        let two_braking = self.braking + self.braking;
+        let (s, a) = if two_braking > T::zero() && lambda * lambda * e.abs() > two_braking {
+            // Braking parabola σ = sign(e) √(2 α_b |e|), σ' = α_b / |σ|:
+            // s = −ė − σ, and ṡ = ẍ − ẍ_d − σ' ė must equal e − κ s + reach.
+            let root = (two_braking * e.abs()).fsqrt();
+            let s = -e_dot - sign(e) * root;
+            let reach = self.reaching(s);
+            let a = xdd_d + self.braking / root * e_dot + e - kappa * s + reach;
+            (s, a)
+        } else {
+            // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
+            let s = -e_dot - lambda * e;
+            let reach = self.reaching(s);
+            // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
+            let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
+            (s, a)
+        };
 
         if let Switching::SuperTwisting { beta, .. } = self.switching {
             if dt.is_finite() && dt > T::zero() {

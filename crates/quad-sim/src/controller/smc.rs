@@ -43,6 +43,18 @@ pub struct SmcSpec {
     pub attitude_reference_time_constant: Option<f64>,
     /// `"zero"` (the paper) or `"filtered"`.
     pub attitude_reference_derivative: Option<ReferenceDerivativeKind>,
+    /// How far the allocation may lower the collective thrust to fit a yaw
+    /// torque, fraction of m g, ≥ 0 (tuned 0.2, paper 0).
+    #[schemars(range(min = 0))]
+    pub yaw_trade_lower: Option<f64>,
+    /// How far the allocation may raise the collective thrust for yaw,
+    /// fraction of m g, in [0, 1 − 0.2) (tuned 0.05, paper 0).
+    #[schemars(range(min = 0))]
+    pub yaw_trade_raise: Option<f64>,
+    /// Braking acceleration of the yaw loop's surface, rad/s², ≥ 0 (0: the
+    /// paper's linear surface; tuned 10).
+    #[schemars(range(min = 0))]
+    pub yaw_braking: Option<f64>,
     /// Gain overrides per loop.
     #[serde(default)]
     pub gains: GainsSpec,
@@ -165,6 +177,15 @@ impl SmcSpec {
         }
         if let Some(t) = self.tilt_max {
             config.tilt_max = t;
+        }
+        if let Some(v) = self.yaw_trade_lower {
+            config.yaw_trade_lower = v;
+        }
+        if let Some(v) = self.yaw_trade_raise {
+            config.yaw_trade_raise = v;
+        }
+        if let Some(v) = self.yaw_braking {
+            config.yaw_braking = v;
         }
         match (
             self.attitude_reference_derivative,
