@@ -8,6 +8,9 @@
 use crate::common::{run, settling, surface_settling};
 
 const PAPER: &str = "controller.preset=\"paper\"";
+
+/// "Within approximately 0.5 s" (section 4-1) with a 10 % margin, s.
+const INNER_CLAIM: f64 = 0.55;
 const TUNED: &str = "controller.preset=\"tuned\"";
 
 #[test]
@@ -45,16 +48,17 @@ fn fig3_table2_altitude_settles_as_slowly_as_its_slope_k7_predicts() {
 #[test]
 fn fig3_tuned_preset_meets_the_inner_loop_claim() {
     let (_, m) = run("fig3-inner-loop", &[TUNED]);
-    for (name, axis, limit) in [
-        ("roll", &m.axes.roll, 0.55),
-        ("pitch", &m.axes.pitch, 0.55),
-        ("z", &m.axes.z, 0.55),
-        // The yaw torque is at most 2 d ω_max² = 0.24 N m and the 0.5 m
-        // altitude step takes the rotors' headroom first (docs/reproduction.md).
-        ("yaw", &m.axes.yaw, 0.7),
+    // Yaw included: the 0.5 m altitude step takes the rotors' headroom at
+    // the same time, and the allocation's bounded yaw/thrust trade with the
+    // yaw loop's braking surface share it (docs/reproduction.md).
+    for (name, axis) in [
+        ("roll", &m.axes.roll),
+        ("pitch", &m.axes.pitch),
+        ("z", &m.axes.z),
+        ("yaw", &m.axes.yaw),
     ] {
         let t = settling(axis, name);
-        assert!(t < limit, "{name}: {t} s");
+        assert!(t < INNER_CLAIM, "{name}: {t} s");
         assert!(
             axis.step.as_ref().unwrap().overshoot_percent < 10.0,
             "{name}: {axis:?}"
@@ -63,16 +67,16 @@ fn fig3_tuned_preset_meets_the_inner_loop_claim() {
 }
 
 #[test]
-fn fig4_disturbed_inner_loops_still_settle_with_the_tuned_preset() {
+fn fig4_disturbed_inner_loops_meet_the_claim_with_the_tuned_preset() {
     let (_, m) = run("fig4-inner-loop-disturbed", &[TUNED]);
-    for (name, axis, limit) in [
-        ("roll", &m.axes.roll, 0.6),
-        ("pitch", &m.axes.pitch, 0.6),
-        ("z", &m.axes.z, 0.7),
-        ("yaw", &m.axes.yaw, 0.7),
+    for (name, axis) in [
+        ("roll", &m.axes.roll),
+        ("pitch", &m.axes.pitch),
+        ("z", &m.axes.z),
+        ("yaw", &m.axes.yaw),
     ] {
         let t = settling(axis, name);
-        assert!(t < limit, "{name}: {t} s");
+        assert!(t < INNER_CLAIM, "{name}: {t} s");
     }
     assert!(
         m.axes.z.steady_state_error.unwrap().abs() < 0.01,

@@ -4,3 +4,4 @@
 
 mod allocation;
 mod estimator;
+mod yaw_trade;

@@ -75,6 +75,26 @@ fn bad_switching_and_limits_name_the_field() {
 }
 
 #[test]
+fn bad_yaw_trade_and_braking_name_the_field() {
+    let mut c = Config::<f64>::tuned();
+    c.yaw_trade_lower = -0.1;
+    assert_eq!(
+        err(c),
+        "`yaw_trade_lower` must be non-negative and finite, got -0.1"
+    );
+    let mut c = Config::<f64>::tuned();
+    c.yaw_braking = f64::INFINITY;
+    assert!(err(c).starts_with("`yaw_braking` must be non-negative"));
+    // The in-flight floor plus the raise must stay below hover thrust.
+    let mut c = Config::<f64>::tuned();
+    c.yaw_trade_raise = 0.8;
+    assert_eq!(
+        err(c),
+        "`yaw_trade_raise` must be in [0, 1 − min_thrust_ratio), got 0.8"
+    );
+}
+
+#[test]
 fn presets_are_valid_in_both_precisions() {
     assert!(Config::<f64>::paper().validate().is_ok());
     assert!(Config::<f64>::tuned().validate().is_ok());

@@ -2,6 +2,7 @@
 //! eq. (15) inversion, robustness to any input, Lyapunov descent,
 //! super-twisting, configuration errors.
 
+mod braking;
 mod common;
 mod config_errors;
 mod finite_outputs;
