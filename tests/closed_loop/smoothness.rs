@@ -79,6 +79,8 @@ fn fly(estimator: &str) -> Smoothness {
 fn the_full_mission_flies_smoothly_with_its_estimator_and_tracks_no_worse() {
     let with = fly("complementary");
     let without = fly("none");
+    // The figures of docs/reproduction.md ("A whole mission").
+    println!("with: {with:?}\nwithout: {without:?}");
     // Without the estimator the 1 cm position noise drives the rotors to
     // their floor and the attitude reference chatters: the test can tell.
     assert!(without.rotor_floor > 0.01, "without: {without:?}");

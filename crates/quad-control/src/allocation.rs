@@ -8,16 +8,17 @@
 //! F3 = U1/4b − τθ/2lb − τψ/4d        F4 = U1/4b + τφ/2lb + τψ/4d
 //! ```
 //!
-//! Priority when a rotor would leave [ω_min², ω_max²]: roll and pitch, then
-//! thrust, then yaw, with the thrust only ever lowered for them. U1 is
-//! clamped to [4bω_min², 4bω_max²]; if the roll and pitch torques do not fit
-//! below ω_max² at that collective level, the level is lowered just enough
-//! (full thrust must not cost the attitude). It is never raised: raising it
-//! to make room above ω_min² would let persistent torque demands (noise, a
-//! bad tuning) climb the vehicle away; near zero thrust, roll and pitch are
-//! scaled together instead (keeping their ratio), and the controller's
-//! in-flight thrust floor keeps that rare. Yaw then gets the largest feasible
-//! fraction of its demand. A final clamp absorbs rounding.
+//! Priority when a rotor would leave [ω_min², ω_max²] ([`allocate`]): roll
+//! and pitch, then thrust, then yaw, with the thrust only ever lowered for
+//! them. U1 is clamped to [4bω_min², 4bω_max²]; if the roll and pitch torques
+//! do not fit below ω_max² at that collective level, the level is lowered
+//! just enough (full thrust must not cost the attitude). It is never raised
+//! for them: an unbounded raise to make room above ω_min² would let
+//! persistent torque demands (noise, a bad tuning) climb the vehicle away;
+//! near zero thrust, roll and pitch are scaled together instead (keeping
+//! their ratio), and the controller's in-flight thrust floor keeps that
+//! rare. Yaw then gets the largest feasible fraction of its demand. A final
+//! clamp absorbs rounding.
 //!
 //! [`allocate_trading`] adds one exception to "thrust before yaw": when the
 //! yaw demand does not fit, the collective level may move by a bounded
@@ -26,8 +27,8 @@
 //! differential (PX4's yaw margin, both ways). Roll and pitch keep their
 //! place; the thrust error this adds is bounded by the trade, so for the
 //! altitude loop it is a bounded matched disturbance, which a switching gain
-//! above `raise / m` rejects: persistent yaw demands cannot climb the
-//! vehicle (docs/control-law.md, section 7). With a zero trade it is
+//! above `max(lower, raise) / m` rejects: persistent yaw demands cannot
+//! climb the vehicle (docs/control-law.md, section 7). With a zero trade it is
 //! [`allocate`], bit for bit.
 
 use crate::{ModelParams, Real, clip};
