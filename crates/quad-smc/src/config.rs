@@ -232,7 +232,8 @@ pub struct Config<T> {
     /// demand to fit a yaw torque that does not fit, as a fraction of the
     /// model's hover thrust m g, ≥ 0 (not in the paper; 0: thrust before
     /// yaw). quad-control's `allocate_trading`, docs/control-law.md
-    /// section 7.
+    /// section 7. Keep `yaw_trade_lower · g` below the altitude loop's
+    /// switching gain η_z, as for the raise.
     pub yaw_trade_lower: T,
     /// How far the allocation may raise the collective thrust above its
     /// demand for yaw, as a fraction of m g, in [0, 1 − `min_thrust_ratio`)

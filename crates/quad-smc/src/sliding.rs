@@ -9,6 +9,10 @@
 //! a    = ẍ_d − λ² e − λ s + e − κ s − η sw(s)      (acceleration command)
 //! V    = ½ (e² + s²),  V̇ = −λ e² − κ s² − η s sw(s) ≤ 0
 //! ```
+//!
+//! With a braking acceleration α_b ([`SlidingAxis::with_braking`]), `λ e`
+//! becomes `σ(e) = sign(e) min(λ |e|, √(2 α_b |e|))`: the same law, and
+//! `V̇ = −e σ(e) − κ s² − η s sw(s) ≤ 0`.
 
 use quad_control::{Real, clip};
 
@@ -29,7 +33,8 @@ pub struct AxisState<T> {
     pub error: T,
     /// Its rate ė = ẋ_d − ẋ (m/s or rad/s).
     pub error_rate: T,
-    /// Sliding variable s = ẋ − ẋ_d − λ e (m/s or rad/s), eq. (21).
+    /// Sliding variable s = ẋ − ẋ_d − λ e (m/s or rad/s), eq. (21)
+    /// (`− σ(e)` instead of `− λ e` on a braking surface).
     pub sliding: T,
     /// Lyapunov function V = ½ (e² + s²), eq. (22).
     pub lyapunov: T,

@@ -112,8 +112,16 @@ impl Actuator {
                 ))
             }
             ActionMode::AttitudeThrust => {
+                // The tuned preset without its yaw/thrust trade and yaw
+                // braking surface (both serve its own altitude loop's step
+                // responses): the agent's thrust is delivered as
+                // commanded (docs/rl.md), and the env's dynamics stay those
+                // its training results were measured with.
                 let smc = quad_smc::Config {
                     model,
+                    yaw_trade_lower: 0.0,
+                    yaw_trade_raise: 0.0,
+                    yaw_braking: 0.0,
                     ..quad_smc::Config::tuned()
                 };
                 Low::Attitude(ControllerConfig::Smc(smc).build().map_err(|e| bad(&e))?)
