@@ -230,7 +230,7 @@ pub struct Config<T> {
     pub min_thrust_ratio: T,
     /// How far the allocation may lower the collective thrust below its
     /// demand to fit a yaw torque that does not fit, as a fraction of the
-    /// model's hover thrust m g, ≥ 0 (not in the paper; 0: thrust before
+    /// model's hover thrust m g, in [0, 10] (not in the paper; 0: thrust before
     /// yaw). quad-control's `allocate_trading`, docs/control-law.md
     /// section 7. Keep `yaw_trade_lower · g` below the altitude loop's
     /// switching gain η_z, as for the raise.
@@ -241,7 +241,7 @@ pub struct Config<T> {
     /// loop's switching gain η_z: the extra thrust is then a matched
     /// disturbance the altitude loop rejects.
     pub yaw_trade_raise: T,
-    /// Braking acceleration of the yaw loop's surface, rad/s², ≥ 0 (0: the
+    /// Braking acceleration of the yaw loop's surface, rad/s², in [0, 1e4] (0: the
     /// paper's linear surface): the yaw loop never approaches its reference
     /// faster than it can stop at this deceleration (`SlidingAxis::with_braking`).
     pub yaw_braking: T,
@@ -333,8 +333,18 @@ impl<T: Real> Config<T> {
                 range: "[0, 1)",
             });
         }
-        non_negative("yaw_trade_lower", self.yaw_trade_lower)?;
-        non_negative("yaw_braking", self.yaw_braking)?;
+        for (field, value, max, range) in [
+            ("yaw_trade_lower", self.yaw_trade_lower, 10.0, "[0, 10]"),
+            ("yaw_braking", self.yaw_braking, MAX_GAIN, "[0, 1e4] rad/s²"),
+        ] {
+            if !(value.is_finite() && value >= T::zero() && value <= T::lit(max)) {
+                return Err(ConfigError::OutOfRange {
+                    field,
+                    value: value.to_f64_lossy(),
+                    range,
+                });
+            }
+        }
         let up = self.yaw_trade_raise;
         if !(up.is_finite() && up >= T::zero() && up < T::one() - r) {
             return Err(ConfigError::OutOfRange {

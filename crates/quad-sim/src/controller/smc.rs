@@ -44,16 +44,16 @@ pub struct SmcSpec {
     /// `"zero"` (the paper) or `"filtered"`.
     pub attitude_reference_derivative: Option<ReferenceDerivativeKind>,
     /// How far the allocation may lower the collective thrust to fit a yaw
-    /// torque, fraction of m g, ≥ 0 (tuned 0.2, paper 0).
-    #[schemars(range(min = 0))]
+    /// torque, fraction of m g, in [0, 10] (tuned 0.2, paper 0).
+    #[schemars(range(min = 0, max = 10))]
     pub yaw_trade_lower: Option<f64>,
     /// How far the allocation may raise the collective thrust for yaw,
     /// fraction of m g, in [0, 1 − 0.2) (tuned 0.05, paper 0).
-    #[schemars(range(min = 0))]
+    #[schemars(range(min = 0), extend("exclusiveMaximum" = 0.8))]
     pub yaw_trade_raise: Option<f64>,
-    /// Braking acceleration of the yaw loop's surface, rad/s², ≥ 0 (0: the
-    /// paper's linear surface; tuned 10).
-    #[schemars(range(min = 0))]
+    /// Braking acceleration of the yaw loop's surface, rad/s², in [0, 1e4]
+    /// (0: the paper's linear surface; tuned 10).
+    #[schemars(range(min = 0, max = 1e4))]
     pub yaw_braking: Option<f64>,
     /// Gain overrides per loop.
     #[serde(default)]

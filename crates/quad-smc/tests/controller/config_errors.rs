@@ -78,13 +78,13 @@ fn bad_switching_and_limits_name_the_field() {
 fn bad_yaw_trade_and_braking_name_the_field() {
     let mut c = Config::<f64>::tuned();
     c.yaw_trade_lower = -0.1;
-    assert_eq!(
-        err(c),
-        "`yaw_trade_lower` must be non-negative and finite, got -0.1"
-    );
+    assert_eq!(err(c), "`yaw_trade_lower` must be in [0, 10], got -0.1");
     let mut c = Config::<f64>::tuned();
     c.yaw_braking = f64::INFINITY;
-    assert!(err(c).starts_with("`yaw_braking` must be non-negative"));
+    assert_eq!(err(c), "`yaw_braking` must be in [0, 1e4] rad/s², got inf");
+    let mut c = Config::<f64>::tuned();
+    c.yaw_braking = 2e4;
+    assert!(err(c).starts_with("`yaw_braking` must be in [0, 1e4]"));
     // The in-flight floor plus the raise must stay below hover thrust.
     let mut c = Config::<f64>::tuned();
     c.yaw_trade_raise = 0.8;
