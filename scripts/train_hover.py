@@ -34,7 +34,7 @@ import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from stable_baselines3 import PPO  # noqa: E402
-from stable_baselines3.common.vec_env import VecMonitor, VecNormalize  # noqa: E402
+from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize  # noqa: E402
 
 import quadsim  # noqa: E402,F401  (registers the ids)
 from quadsim.sb3 import make_sb3_vec  # noqa: E402
@@ -54,7 +54,85 @@ PASS_RATE = 0.95
 REWARD = {"alive": 3.0, "crash": 100.0}
 
 
-def evaluate(model: PPO, norm: VecNormalize, action_mode: str, episodes: int) -> dict:
+class PrecisionBonus(VecEnvWrapper):
+    """Adds the recipe's precision term to Hover-v0's reward:
+    ``weight * exp(-|e_p| / scale)`` per env step, |e_p| (m) the distance
+    to the target after the step (the observation's first three values;
+    the ended episode's last observation on the step that ends it). It
+    rewards the last centimetres, where Hover-v0's `position` term (linear
+    in |e_p|) changes the return by little against the alive bonus. The
+    term is the training script's shaping, not the env's: evaluation reads
+    the raw observation."""
+
+    def __init__(self, venv, weight: float, scale: float) -> None:
+        super().__init__(venv)
+        self.weight, self.scale = weight, scale
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        position = obs[:, 0:3].astype(np.float64)
+        for i in np.flatnonzero(dones):
+            position[i] = infos[i]["terminal_observation"][0:3]
+        rewards = rewards + (self.weight * np.exp(-np.linalg.norm(position, axis=1) / self.scale)).astype(np.float32)
+        return obs, rewards, dones, infos
+
+
+class HoverOffset(VecEnvWrapper):
+    """The policy's action is taken relative to the env's hover action:
+    the env receives ``clip(a + hover_action, -1, 1)``. Hover-v0's action 0
+    in the attitude mode is half the maximum collective thrust, 1.75 times
+    the nominal weight, so an untrained policy (mean action 0) climbs away
+    at about 7 m/s² and its episodes end at `max_distance`; with the offset
+    the untrained policy starts near hover (L2F's and most hover recipes'
+    choice). A change of variable, not of the env: `evaluate` applies it
+    too."""
+
+    def __init__(self, venv, hover_action: np.ndarray) -> None:
+        super().__init__(venv)
+        self.hover = np.asarray(hover_action, dtype=np.float32)
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_async(self, actions):
+        self.venv.step_async(np.clip(actions + self.hover, -1.0, 1.0).astype(np.float32))
+
+    def step_wait(self):
+        return self.venv.step_wait()
+
+
+class Progress(VecEnvWrapper):
+    """Potential-based shaping (Ng, Harada and Russell 1999) with the
+    potential ``-weight * |e_p|``: adds ``weight * (|e_p| - gamma * |e_p'|)``
+    per env step, |e_p| and |e_p'| (m) the distance to the target before
+    and after the step, so moving towards the target pays at once rather
+    than through the critic (the optimal policy is unchanged)."""
+
+    def __init__(self, venv, weight: float, gamma: float) -> None:
+        super().__init__(venv)
+        self.weight, self.gamma = weight, gamma
+        self.before = np.zeros(venv.num_envs)
+
+    def reset(self):
+        obs = self.venv.reset()
+        self.before = np.linalg.norm(obs[:, 0:3].astype(np.float64), axis=1)
+        return obs
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        now = np.linalg.norm(obs[:, 0:3].astype(np.float64), axis=1)
+        after = now.copy()
+        for i in np.flatnonzero(dones):
+            after[i] = np.linalg.norm(infos[i]["terminal_observation"][0:3])
+        rewards = rewards + (self.weight * (self.before - self.gamma * after)).astype(np.float32)
+        self.before = now
+        return obs, rewards, dones, infos
+
+
+def evaluate(model: PPO, norm: VecNormalize, action_mode: str, episodes: int, offset: np.ndarray) -> dict:
     """The hover criterion over `episodes` evaluation episodes (one vector
     env of `episodes` sub-environments, one episode each); the policy sees
     the observations normalised with the training statistics `norm`, the
@@ -65,7 +143,7 @@ def evaluate(model: PPO, norm: VecNormalize, action_mode: str, episodes: int) ->
     distance_sum = np.zeros(episodes)
     for k in range(EPISODE_STEPS):
         action, _ = model.predict(norm.normalize_obs(obs), deterministic=True)
-        obs, _, terminated, truncated, _ = envs.step(action)
+        obs, _, terminated, truncated, _ = envs.step(np.clip(action + offset, -1.0, 1.0).astype(np.float32))
         # Rows that terminated earlier have autoreset: masked out.
         if k >= EPISODE_STEPS - LAST_SECOND:
             distance_sum += np.linalg.norm(obs[:, 0:3], axis=1)
@@ -86,14 +164,14 @@ class Curve:
     """The training curve: an evaluation, SB3's mean episode reward and
     the training time (evaluations excluded) at each point."""
 
-    def __init__(self, action_mode: str, episodes: int, start: float) -> None:
-        self.action_mode, self.episodes, self.start = action_mode, episodes, start
+    def __init__(self, action_mode: str, episodes: int, start: float, offset: np.ndarray) -> None:
+        self.action_mode, self.episodes, self.start, self.offset = action_mode, episodes, start, offset
         self.points: list = []
         self.eval_seconds = 0.0
 
     def record(self, model: PPO, norm: VecNormalize) -> dict:
         t0 = time.perf_counter()
-        e = evaluate(model, norm, self.action_mode, self.episodes)
+        e = evaluate(model, norm, self.action_mode, self.episodes, self.offset)
         self.eval_seconds += time.perf_counter() - t0
         buf = model.ep_info_buffer
         e["timesteps"] = int(model.num_timesteps)
@@ -112,42 +190,86 @@ def main() -> int:
     p.add_argument("--num-envs", type=int, default=64)
     p.add_argument("--n-steps", type=int, default=256, help="PPO rollout length per sub-environment")
     p.add_argument("--batch-size", type=int, default=4096)
+    p.add_argument("--n-epochs", type=int, default=10, help="PPO epochs per rollout")
+    p.add_argument("--learning-rate", type=float, default=3e-4)
+    p.add_argument("--lr-final", type=float, default=None, help="decay the learning rate linearly to this at --timesteps (default: constant)")
+    p.add_argument("--gamma", type=float, default=0.99)
+    p.add_argument("--ent-coef", type=float, default=0.0)
+    p.add_argument("--log-std-init", type=float, default=-0.5)
+    p.add_argument("--log-std-init-yaw", type=float, default=None, help="initial log std of the yaw action alone (default: --log-std-init)")
+    p.add_argument("--progress", type=float, default=0.0, help="weight of the potential-based progress term (Progress), per m")
+    p.add_argument("--reward", action="append", default=[], metavar="KEY=VALUE", help="a Hover-v0 reward weight over the recipe's (repeatable)")
+    p.add_argument("--gae-lambda", type=float, default=0.95)
+    p.add_argument("--hover-offset", action="store_true", help="actions relative to the hover action (HoverOffset)")
+    p.add_argument("--precision", type=float, default=0.0, help="weight of the precision term (PrecisionBonus), per step")
+    p.add_argument("--precision-scale", type=float, default=0.1, help="its length scale, m")
     p.add_argument("--action-mode", default="attitude", choices=["rotor", "rates", "attitude"])
     p.add_argument("--eval-every", type=int, default=200_000, help="env steps between evaluations")
     p.add_argument("--eval-episodes", type=int, default=100)
     p.add_argument("--stop-at-pass", action="store_true", help="stop once an evaluation passes the criterion")
     p.add_argument("--out", type=pathlib.Path, default=pathlib.Path("runs/hover"))
     a = p.parse_args()
-    if a.timesteps <= 0 or a.num_envs <= 0 or a.eval_episodes <= 0:
-        p.error("--timesteps, --num-envs and --eval-episodes must be positive")
+    if a.timesteps <= 0 or a.num_envs <= 0 or a.eval_episodes <= 0 or a.n_epochs <= 0:
+        p.error("--timesteps, --num-envs, --n-epochs and --eval-episodes must be positive")
+    if a.precision < 0 or a.precision_scale <= 0:
+        p.error("--precision must be >= 0 and --precision-scale > 0 (m)")
 
     torch.set_num_threads(1)
     # Observations and rewards normalised by running statistics (SB3's
     # VecNormalize; the episode returns SB3 logs are VecMonitor's, raw).
-    venv = VecNormalize(
-        VecMonitor(make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode, reward=REWARD)),
-        norm_obs=True,
-        norm_reward=True,
-        clip_obs=10.0,
-        gamma=0.99,
-    )
+    reward = dict(REWARD)
+    for kv in a.reward:
+        key, _, value = kv.partition("=")
+        try:
+            reward[key] = float(value)
+        except ValueError:
+            p.error(f"--reward {kv!r}: expected KEY=NUMBER, e.g. velocity=0.5")
+    env = make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode, reward=reward)
+    offset = np.zeros(4, dtype=np.float32)
+    if a.hover_offset:
+        offset = gym.make("quadsim/Hover-v0", action_mode=a.action_mode).unwrapped.hover_action.astype(np.float32)
+        env = HoverOffset(env, offset)
+    if a.precision > 0:
+        env = PrecisionBonus(env, a.precision, a.precision_scale)
+    if a.progress > 0:
+        env = Progress(env, a.progress, a.gamma)
+    venv = VecNormalize(VecMonitor(env), norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=a.gamma)
+    holder: list = []
+
+    def learning_rate(_progress: float) -> float:
+        # Linear in the env steps done out of --timesteps (SB3's own
+        # progress restarts with every learn() call of the loop below).
+        if a.lr_final is None or not holder:
+            return a.learning_rate
+        f = min(1.0, holder[0].num_timesteps / a.timesteps)
+        return a.learning_rate + f * (a.lr_final - a.learning_rate)
+
     model = PPO(
         "MlpPolicy",
         venv,
         n_steps=a.n_steps,
         batch_size=a.batch_size,
-        n_epochs=10,
-        learning_rate=3e-4,
-        gamma=0.99,
-        gae_lambda=0.95,
+        n_epochs=a.n_epochs,
+        learning_rate=learning_rate,
+        gamma=a.gamma,
+        gae_lambda=a.gae_lambda,
         clip_range=0.2,
-        policy_kwargs={"net_arch": [64, 64], "log_std_init": -0.5},
+        ent_coef=a.ent_coef,
+        policy_kwargs={"net_arch": [64, 64], "log_std_init": a.log_std_init},
         seed=a.seed,
         device="cpu",
         verbose=0,
     )
+    if a.log_std_init_yaw is not None:
+        # Attitude mode: a[3] is the absolute yaw command, a · π rad; the
+        # shared initial std (0.61 at log std -0.5) would make it a random
+        # heading every step, and with it the frame of the roll and pitch
+        # commands.
+        with torch.no_grad():
+            model.policy.log_std[3] = a.log_std_init_yaw
+    holder.append(model)
     start = time.perf_counter()
-    curve = Curve(a.action_mode, a.eval_episodes, start)
+    curve = Curve(a.action_mode, a.eval_episodes, start, offset)
     passed_at = None
     while model.num_timesteps < a.timesteps:
         chunk = min(a.eval_every, a.timesteps - model.num_timesteps)
@@ -161,10 +283,22 @@ def main() -> int:
     result = {
         "seed": a.seed,
         "action_mode": a.action_mode,
-        "reward": REWARD,
+        "reward": reward,
         "num_envs": a.num_envs,
         "n_steps": a.n_steps,
         "batch_size": a.batch_size,
+        "n_epochs": a.n_epochs,
+        "learning_rate": a.learning_rate,
+        "lr_final": a.lr_final,
+        "gamma": a.gamma,
+        "ent_coef": a.ent_coef,
+        "log_std_init": a.log_std_init,
+        "log_std_init_yaw": a.log_std_init_yaw,
+        "hover_offset": a.hover_offset,
+        "precision": a.precision,
+        "progress": a.progress,
+        "gae_lambda": a.gae_lambda,
+        "precision_scale_m": a.precision_scale,
         "timesteps": int(model.num_timesteps),
         "wall_seconds": wall,
         "train_seconds": wall - curve.eval_seconds,
