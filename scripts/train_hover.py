@@ -199,6 +199,7 @@ def main() -> int:
     p.add_argument("--log-std-init-yaw", type=float, default=None, help="initial log std of the yaw action alone (default: --log-std-init)")
     p.add_argument("--progress", type=float, default=0.0, help="weight of the potential-based progress term (Progress), per m")
     p.add_argument("--reward", action="append", default=[], metavar="KEY=VALUE", help="a Hover-v0 reward weight over the recipe's (repeatable)")
+    p.add_argument("--train-env", action="append", default=[], metavar="KEY=NUMBER", help="a Hover-v0 keyword of the training env only, e.g. init_yaw=0.2 (diagnostics; evaluation keeps the defaults)")
     p.add_argument("--gae-lambda", type=float, default=0.95)
     p.add_argument("--hover-offset", action="store_true", help="actions relative to the hover action (HoverOffset)")
     p.add_argument("--precision", type=float, default=0.0, help="weight of the precision term (PrecisionBonus), per step")
@@ -224,7 +225,14 @@ def main() -> int:
             reward[key] = float(value)
         except ValueError:
             p.error(f"--reward {kv!r}: expected KEY=NUMBER, e.g. velocity=0.5")
-    env = make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode, reward=reward)
+    train_env = {}
+    for kv in a.train_env:
+        key, _, value = kv.partition("=")
+        try:
+            train_env[key] = float(value)
+        except ValueError:
+            p.error(f"--train-env {kv!r}: expected KEY=NUMBER, e.g. init_yaw=0.2")
+    env = make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode, reward=reward, **train_env)
     offset = np.zeros(4, dtype=np.float32)
     if a.hover_offset:
         offset = gym.make("quadsim/Hover-v0", action_mode=a.action_mode).unwrapped.hover_action.astype(np.float32)
@@ -298,6 +306,7 @@ def main() -> int:
         "precision": a.precision,
         "progress": a.progress,
         "gae_lambda": a.gae_lambda,
+        "train_env": train_env,
         "precision_scale_m": a.precision_scale,
         "timesteps": int(model.num_timesteps),
         "wall_seconds": wall,
