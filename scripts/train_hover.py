@@ -16,6 +16,13 @@ action. The policy is evaluated every ``--eval-every`` env steps; the
 curve, the wall time and the final figures go to ``OUT/seed-S.json``.
 Single-threaded on purpose (torch and rayon one thread each), so that two
 seeds can run side by side on a 2-core host.
+
+The defaults are the recipe of docs/rl.md: 256 sub-environments x 64 steps
+per rollout, minibatch 1,024, 10 epochs, Adam 1e-3 decayed linearly to 1e-4
+over the budget, initial log std -1.5 (yaw -3), actions relative to the
+hover action (`HoverOffset`) and the precision term 3 exp(-|e_p| / 0.05 m)
+(`PrecisionBonus`) added to Hover-v0's reward in training. Evaluation uses
+the env's own reward-free criterion, so the shaping cannot make it easier.
 """
 
 from __future__ import annotations
@@ -185,27 +192,29 @@ class Curve:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    # The defaults are the recipe of docs/rl.md ("The recipe"); the other
+    # values were candidates (docs/rl.md, "Candidates tried").
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--timesteps", type=int, default=2_000_000, help="env steps of training")
-    p.add_argument("--num-envs", type=int, default=64)
-    p.add_argument("--n-steps", type=int, default=256, help="PPO rollout length per sub-environment")
-    p.add_argument("--batch-size", type=int, default=4096)
+    p.add_argument("--timesteps", type=int, default=2_097_152, help="env steps of training (the budget)")
+    p.add_argument("--num-envs", type=int, default=256)
+    p.add_argument("--n-steps", type=int, default=64, help="PPO rollout length per sub-environment")
+    p.add_argument("--batch-size", type=int, default=1024, help="PPO minibatch, samples")
     p.add_argument("--n-epochs", type=int, default=10, help="PPO epochs per rollout")
-    p.add_argument("--learning-rate", type=float, default=3e-4)
-    p.add_argument("--lr-final", type=float, default=None, help="decay the learning rate linearly to this at --timesteps (default: constant)")
+    p.add_argument("--learning-rate", type=float, default=1e-3, help="Adam's learning rate at the start")
+    p.add_argument("--lr-final", type=float, default=1e-4, help="decayed linearly to this at --timesteps (a negative value: constant)")
     p.add_argument("--gamma", type=float, default=0.99)
-    p.add_argument("--ent-coef", type=float, default=0.0)
-    p.add_argument("--log-std-init", type=float, default=-0.5)
-    p.add_argument("--log-std-init-yaw", type=float, default=None, help="initial log std of the yaw action alone (default: --log-std-init)")
-    p.add_argument("--progress", type=float, default=0.0, help="weight of the potential-based progress term (Progress), per m")
-    p.add_argument("--reward", action="append", default=[], metavar="KEY=VALUE", help="a Hover-v0 reward weight over the recipe's (repeatable)")
-    p.add_argument("--train-env", action="append", default=[], metavar="KEY=NUMBER", help="a Hover-v0 keyword of the training env only, e.g. init_yaw=0.2 (diagnostics; evaluation keeps the defaults)")
     p.add_argument("--gae-lambda", type=float, default=0.95)
-    p.add_argument("--hover-offset", action="store_true", help="actions relative to the hover action (HoverOffset)")
-    p.add_argument("--precision", type=float, default=0.0, help="weight of the precision term (PrecisionBonus), per step")
-    p.add_argument("--precision-scale", type=float, default=0.1, help="its length scale, m")
+    p.add_argument("--ent-coef", type=float, default=0.0)
+    p.add_argument("--log-std-init", type=float, default=-1.5, help="initial log std of the Gaussian policy")
+    p.add_argument("--log-std-init-yaw", type=float, default=-3.0, help="initial log std of the yaw action alone (attitude mode)")
+    p.add_argument("--hover-offset", action=argparse.BooleanOptionalAction, default=True, help="actions relative to the hover action (HoverOffset)")
+    p.add_argument("--precision", type=float, default=3.0, help="weight of the precision term (PrecisionBonus), per step; 0: none")
+    p.add_argument("--precision-scale", type=float, default=0.05, help="its length scale, m")
+    p.add_argument("--progress", type=float, default=0.0, help="weight of the potential-based progress term (Progress), per m; 0: none")
+    p.add_argument("--reward", action="append", default=[], metavar="KEY=NUMBER", help="a Hover-v0 reward weight over the recipe's (repeatable)")
+    p.add_argument("--train-env", action="append", default=[], metavar="KEY=NUMBER", help="a Hover-v0 keyword of the training env only, e.g. init_yaw=0.2 (diagnostics; evaluation keeps the defaults)")
     p.add_argument("--action-mode", default="attitude", choices=["rotor", "rates", "attitude"])
-    p.add_argument("--eval-every", type=int, default=200_000, help="env steps between evaluations")
+    p.add_argument("--eval-every", type=int, default=131_072, help="env steps between evaluations")
     p.add_argument("--eval-episodes", type=int, default=100)
     p.add_argument("--stop-at-pass", action="store_true", help="stop once an evaluation passes the criterion")
     p.add_argument("--out", type=pathlib.Path, default=pathlib.Path("runs/hover"))
@@ -247,7 +256,7 @@ def main() -> int:
     def learning_rate(_progress: float) -> float:
         # Linear in the env steps done out of --timesteps (SB3's own
         # progress restarts with every learn() call of the loop below).
-        if a.lr_final is None or not holder:
+        if a.lr_final is None or a.lr_final < 0 or not holder:
             return a.learning_rate
         f = min(1.0, holder[0].num_timesteps / a.timesteps)
         return a.learning_rate + f * (a.lr_final - a.learning_rate)
@@ -268,7 +277,7 @@ def main() -> int:
         device="cpu",
         verbose=0,
     )
-    if a.log_std_init_yaw is not None:
+    if a.log_std_init_yaw is not None and a.action_mode == "attitude":
         # Attitude mode: a[3] is the absolute yaw command, a · π rad; the
         # shared initial std (0.61 at log std -0.5) would make it a random
         # heading every step, and with it the frame of the roll and pitch
