@@ -60,7 +60,10 @@ def main() -> int:
     for r in runs:
         steps = [p["timesteps"] / 1e6 for p in r["curve"]]
         label = f"seed {r['seed']}" + (" (stopped)" if r.get("stopped") else "")
-        ax1.plot(steps, [p["success_rate"] for p in r["curve"]], marker=".", label=label)
+        (line,) = ax1.plot(steps, [p["success_rate"] for p in r["curve"]], marker=".", label=label)
+        if r["passed_at"]:
+            # The first passing evaluation (where --stop-at-pass stopped).
+            ax1.plot(r["passed_at"]["timesteps"] / 1e6, r["passed_at"]["success_rate"], marker="*", ms=10, color=line.get_color())
         d = [(s, p["median_last_second_distance_m"]) for s, p in zip(steps, r["curve"]) if p["median_last_second_distance_m"]]
         ax2.plot([x for x, _ in d], [y for _, y in d], marker=".")
     c = runs[0]["criterion"]
@@ -82,7 +85,7 @@ def main() -> int:
     print("|---|---|---|---|---|---|---|")
     for r in runs:
         at, f = r["passed_at"], r["final"]
-        reached = "yes" if r["passed"] else ("not yet (stopped at the deadline)" if r.get("stopped") else "no")
+        reached = "yes" if r["passed"] else (f"stopped at {r['timesteps']:,}" if r.get("stopped") else f"no (budget {r['timesteps']:,})")
         wall = f"{r['wall_seconds']:.0f}" if r.get("wall_seconds") else "-"
         median = f["median_last_second_distance_m"]
         print(
@@ -93,7 +96,7 @@ def main() -> int:
             f"{r['timesteps']} | {wall} |",
         )
     n = sum(r["passed"] for r in runs)
-    print(f"\n{n} of {len(runs)} seeds reached the criterion")
+    print(f"\n{n} of {len(runs)} seeds run reached the criterion")
     return 0
 
 
