@@ -87,8 +87,9 @@ def profile(name: str, steps: int) -> None:
     def cum(fn_name: str, file_part: str = "") -> float:
         return sum(v[3] for k, v in stats.items() if k[2] == fn_name and file_part in k[0])
 
-    def tot(fn_name: str) -> float:
-        return sum(v[2] for k, v in stats.items() if k[2] == fn_name)
+    def tot(fn_part: str) -> float:
+        # A method of an extension type is keyed "<method 'name' of ...>".
+        return sum(v[2] for k, v in stats.items() if fn_part in k[2])
 
     collect, train = cum("collect_rollouts"), cum("train", "ppo.py")
     rust = tot("step_same_step")
