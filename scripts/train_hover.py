@@ -90,9 +90,9 @@ class PrecisionBonus(VecEnvWrapper):
 class HoverOffset(VecEnvWrapper):
     """The policy's action is taken relative to the env's hover action:
     the env receives ``clip(a + hover_action, -1, 1)``. Hover-v0's action 0
-    in the attitude mode is half the maximum collective thrust, 1.75 times
+    in the attitude mode is half the maximum collective thrust, 1.57 times
     the nominal weight, so an untrained policy (mean action 0) climbs away
-    at about 7 m/s² and its episodes end at `max_distance`; with the offset
+    at about 5.6 m/s² and its episodes end at `max_distance`; with the offset
     the untrained policy starts near hover (L2F's and most hover recipes'
     choice). A change of variable, not of the env: `evaluate` applies it
     too."""
