@@ -9,11 +9,15 @@ scripts/test):
 Exits non-zero if SB3's `check_env` raises or warns for any of them, or if
 `quadsim.sb3`'s VecEnv adapter breaks SB3's vector contract (reset/step
 shapes and dtypes, `terminal_observation` on every ended sub-environment,
-the same episodes as single envs reset at once).
+the same episodes as single envs reset at once), or if the training-only
+wrappers of scripts/train_hover.py (`HoverOffset`, `PrecisionBonus`) do not
+do what docs/rl.md says.
 """
 
 from __future__ import annotations
 
+import importlib.util
+import pathlib
 import sys
 import warnings
 
@@ -58,6 +62,54 @@ def check_adapter() -> str:
     return "" if ends >= n else "no episode ended"
 
 
+def check_recipe_wrappers() -> str:
+    """'' if scripts/train_hover.py's wrappers keep their documented
+    meaning, else what broke: with `HoverOffset` a zero action holds the
+    nominal vehicle started at rest on the target (without it, the same
+    action climbs at about 5.6 m/s²), and `PrecisionBonus` adds exactly
+    weight * exp(-|e_p| / scale) to Hover-v0's reward, episode ends included."""
+    spec = importlib.util.spec_from_file_location("train_hover", pathlib.Path(__file__).with_name("train_hover.py"))
+    train_hover = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(train_hover)
+    at_rest = {"init_position": 0.0, "init_velocity": 0.0, "init_tilt": 0.0, "init_yaw": 0.0, "init_body_rate": 0.0}
+    hover = gym.make("quadsim/Hover-v0", action_mode="attitude").unwrapped.hover_action
+    for offset, lo, hi in ((True, 0.0, 0.01), (False, 2.0, 3.5)):
+        venv = make_sb3_vec("quadsim/Hover-v0", num_envs=2, action_mode="attitude", **at_rest)
+        if offset:
+            venv = train_hover.HoverOffset(venv, hover)
+        venv.seed(0)
+        venv.reset()
+        for _ in range(100):  # 1 s
+            obs, _, dones, _ = venv.step(np.zeros((2, 4), dtype=np.float32))
+            if dones.any():
+                return f"HoverOffset={offset}: an episode ended within 1 s"
+        d = float(np.abs(obs[:, 0:3]).max())
+        if not lo <= d <= hi:
+            return f"HoverOffset={offset}: position error {d:.3f} m after 1 s of zero actions, expected {lo} to {hi} m"
+    n, weight, scale = 8, 3.0, 0.05
+    plain = make_sb3_vec("quadsim/Hover-v0", num_envs=n, action_mode="attitude", max_episode_steps=20)
+    shaped = train_hover.PrecisionBonus(
+        make_sb3_vec("quadsim/Hover-v0", num_envs=n, action_mode="attitude", max_episode_steps=20), weight, scale
+    )
+    for v in (plain, shaped):
+        v.seed(5)
+        v.reset()
+    rng = np.random.default_rng(1)
+    ends = 0
+    for _ in range(50):
+        a = rng.uniform(-1, 1, (n, 4)).astype(np.float32)
+        _, r0, _, _ = plain.step(a)
+        obs, r1, dones, infos = shaped.step(a)
+        position = obs[:, 0:3].astype(np.float64)
+        for i in np.flatnonzero(dones):
+            ends += 1
+            position[i] = infos[i]["terminal_observation"][0:3]
+        want = r0 + (weight * np.exp(-np.linalg.norm(position, axis=1) / scale)).astype(np.float32)
+        if not np.allclose(r1, want, rtol=0, atol=1e-5):
+            return f"PrecisionBonus: reward {r1} where {want} was expected"
+    return "" if ends >= n else "PrecisionBonus: no episode ended"
+
+
 def main() -> int:
     failed = 0
     for env_id in sorted(ENV_IDS):
@@ -83,6 +135,12 @@ def main() -> int:
         failed += 1
     else:
         print("ok   quadsim.sb3 adapter (SB3 VecEnv contract, same episodes as single envs)")
+    broken = check_recipe_wrappers()
+    if broken:
+        print(f"FAIL scripts/train_hover.py wrappers: {broken}")
+        failed += 1
+    else:
+        print("ok   scripts/train_hover.py wrappers (HoverOffset holds hover at rest, PrecisionBonus adds its term)")
     return 1 if failed else 0
 
 
