@@ -93,8 +93,7 @@ class HoverOffset(VecEnvWrapper):
     in the attitude mode is half the maximum collective thrust, 1.57 times
     the nominal weight, so an untrained policy (mean action 0) climbs away
     at about 5.6 m/s² and its episodes end at `max_distance`; with the offset
-    the untrained policy starts near hover (L2F's and most hover recipes'
-    choice). A change of variable, not of the env: `evaluate` applies it
+    the untrained policy starts near hover. A change of variable, not of the env: `evaluate` applies it
     too."""
 
     def __init__(self, venv, hover_action: np.ndarray) -> None:
