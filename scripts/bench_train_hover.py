@@ -46,7 +46,8 @@ _spec.loader.exec_module(train_hover)
 CONFIGS = {
     "old": (64, 256, 4096, 10, False),  # the recipe before this change
     "old-256x64": (256, 64, 4096, 10, False),  # the same rollout size, 4x the sub-envs
-    "new": (256, 64, 1024, 10, True),  # scripts/train_hover.py's defaults
+    "new": (256, 64, 1024, 10, True),  # the recipe of the ten seeds (K17)
+    "new-5x512": (256, 64, 512, 5, True),  # the faster variant (K18): the same Adam steps, half the epochs
 }
 
 
