@@ -21,6 +21,11 @@ use std::path::Path;
 
 use quad_sim::{Log, Simulation, flight, scenario};
 
+// benches/closed_loop.rs's bare loop, the same code.
+#[path = "../benches/support/bare_loop.rs"]
+mod bare;
+use bare::bare_loop;
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let mode = args.next().unwrap_or_else(|| "fly".into());
@@ -37,6 +42,7 @@ fn main() {
         "mission[1].duration=9".to_string(),
     ];
     let plan = scenario::plan_file(&path, &overrides).unwrap_or_else(|e| usage(&e.to_string()));
+    let mut smc = quad_smc::Controller::new(quad_smc::Config::<f64>::tuned()).expect("tuned");
     for _ in 0..n {
         match mode.as_str() {
             "sim" => {
@@ -51,50 +57,11 @@ fn main() {
                 black_box(flight::evaluate(black_box(&plan)).expect("a valid plan"));
             }
             "bare" => {
-                black_box(bare_loop());
+                black_box(bare_loop(&mut smc));
             }
             other => usage(&format!("unknown mode `{other}`")),
         }
     }
-}
-
-/// benches/closed_loop.rs's `bare_loop` with the tuned SMC: 10,000 steps at
-/// 1 kHz from hover at 2 m towards the Fig. 5 step. Returns the final
-/// position (m).
-fn bare_loop() -> nalgebra::Vector3<f64> {
-    let mut smc = quad_smc::Controller::new(quad_smc::Config::<f64>::tuned()).expect("tuned");
-    fly_bare(&mut smc)
-}
-
-fn fly_bare(controller: &mut impl quad_control::FlightController<f64>) -> nalgebra::Vector3<f64> {
-    use nalgebra::Vector3;
-    use quad_control::{Measurement, PositionReference, Setpoint};
-    use quad_model::{Environment, Params, Plant, State};
-
-    let params = Params::paper();
-    let mut initial = State::at_rest(Vector3::new(0.0, 0.0, 2.0));
-    initial.rotor_speed = [params.hover_rotor_speed(); 4];
-    let setpoint = Setpoint::Position(PositionReference {
-        position: [2.0, -1.5, 2.0],
-        ..Default::default()
-    });
-    let mut plant = Plant::new(params, initial).expect("a valid state");
-    for k in 0..10_000 {
-        let s = plant.state();
-        let e = s.euler();
-        let meas = Measurement {
-            position: s.position.into(),
-            velocity: s.velocity.into(),
-            attitude: [e.roll, e.pitch, e.yaw],
-            body_rate: s.body_rate.into(),
-        };
-        if k % 5 == 0 {
-            controller.update_outer(&meas, black_box(&setpoint), 0.005);
-        }
-        let out = controller.update_inner(&meas, 0.001);
-        plant.step(&out.rotor_speed, &Environment::CALM, 0.001);
-    }
-    plant.state().position
 }
 
 fn usage(why: &str) -> ! {
