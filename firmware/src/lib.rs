@@ -9,7 +9,6 @@
 use core::fmt::Write;
 
 use cortex_m::peripheral::SYST;
-use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_semihosting::{debug, hio};
 
 pub use cortex_m_semihosting::hprintln;
@@ -118,8 +117,10 @@ pub mod stack {
 pub mod count {
     use super::*;
 
-    /// SysTick's 24-bit reload value, the largest.
-    pub const RELOAD: u32 = 0x00FF_FFFF;
+    // NOTE: the counter, its calibration loops and SysTick's set-up are
+    // firmware/support's, shared with the PIL board (firmware/pil).
+    pub use quadsim_fw_support::{RELOAD, loop2, loop4};
+    use quadsim_fw_support::CALIBRATION_INSTRUCTIONS;
 
     /// A free-running SysTick (no interrupt).
     pub struct Counter {
@@ -144,11 +145,7 @@ pub mod count {
     impl Counter {
         /// Starts SysTick free running from the processor clock.
         pub fn new(mut syst: SYST) -> Self {
-            syst.disable_interrupt();
-            syst.set_clock_source(SystClkSource::Core);
-            syst.set_reload(RELOAD);
-            syst.clear_current();
-            syst.enable_counter();
+            quadsim_fw_support::start_systick(&mut syst);
             Self {
                 syst,
                 instructions_per_tick: 0,
@@ -166,7 +163,7 @@ pub mod count {
         /// less than 2^24 counts apart).
         #[inline(always)]
         pub fn ticks(start: u32, end: u32) -> u32 {
-            start.wrapping_sub(end) & RELOAD
+            quadsim_fw_support::counts(start, end)
         }
 
         /// SysTick counts taken by `f`.
@@ -187,11 +184,13 @@ pub mod count {
         /// of two lengths cancels the call and the reads), then checks the
         /// ratio on a loop of 4 instructions per iteration.
         pub fn calibrate(&mut self) -> Calibration {
-            const N0: u32 = 10_000;
-            const N1: u32 = 510_000;
+            use quadsim_fw_support::{CALIBRATION_LONG as N1, CALIBRATION_SHORT as N0};
+            // NOTE: the two loops timed here, not through the closure of
+            // `quadsim_fw_support::calibration_counts`: the same count, and
+            // the images' code stays what it was, byte for byte.
             let (t0, ()) = self.time(|| loop2(N0));
             let (t1, ()) = self.time(|| loop2(N1));
-            let instructions = 2 * (N1 - N0);
+            let instructions = CALIBRATION_INSTRUCTIONS;
             let ticks = t1 - t0;
             let per_tick = (instructions + ticks / 2) / ticks.max(1);
             self.instructions_per_tick = per_tick;
@@ -207,37 +206,6 @@ pub mod count {
         }
     }
 
-    /// `n` iterations of `subs; bne`: exactly 2 n instructions.
-    #[inline(never)]
-    pub fn loop2(n: u32) {
-        // SAFETY: register-only loop.
-        unsafe {
-            core::arch::asm!(
-                "2:",
-                "subs {0}, {0}, #1",
-                "bne 2b",
-                inout(reg) n => _,
-                options(nomem, nostack),
-            );
-        }
-    }
-
-    /// `n` iterations of `subs; nop; nop; bne`: exactly 4 n instructions.
-    #[inline(never)]
-    pub fn loop4(n: u32) {
-        // SAFETY: register-only loop.
-        unsafe {
-            core::arch::asm!(
-                "2:",
-                "subs {0}, {0}, #1",
-                "nop",
-                "nop",
-                "bne 2b",
-                inout(reg) n => _,
-                options(nomem, nostack),
-            );
-        }
-    }
 }
 
 /// Running statistics of a cost in SysTick counts.

@@ -84,7 +84,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         use quad_sim::pil::PilError;
         match self {
-            Self::Pil(PilError::Unsupported(_) | PilError::Config(_) | PilError::Setup(_)) => 2,
+            Self::Pil(PilError::Config(_) | PilError::Setup(_)) => 2,
             Self::Pil(_) => 3,
             _ => 2,
         }

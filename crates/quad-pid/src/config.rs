@@ -19,6 +19,7 @@ pub const MAX_LIMIT: f64 = 1.0e4;
 /// [`Config::derivative_time_constant`]), the integral clamped to
 /// `±integral_limit`. Units depend on the loop (see [`Gains`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Pid<T> {
     /// Proportional gain, output per unit of error (> 0).
     pub p: T,
@@ -46,6 +47,7 @@ impl<T: Real> Pid<T> {
 
 /// Gains of the cascade, named after PX4's parameters (docs/pid.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gains<T> {
     /// Horizontal position P, 1/s: velocity set-point per metre of error
     /// (PX4 `MPC_XY_P`). Default 1.1 1/s (the tuned SMC's Fig. 5 settling, docs/comparison.md).
@@ -113,6 +115,7 @@ impl<T: Real> Default for Gains<T> {
 
 /// Everything [`crate::Controller::new`] needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Config<T> {
     /// The controller's model of the vehicle (mass, inertia, rotor limits).
     pub model: ModelParams<T>,

@@ -260,4 +260,30 @@ mod tests {
         // bools and twelve telemetry values: 119 bytes.)
         assert_eq!(up, 94);
     }
+
+    /// The longest message, a configuration, fits a frame for every
+    /// controller a board flies, and decodes to itself.
+    #[test]
+    fn every_controllers_configuration_fits_a_frame() {
+        use crate::wire::{Configure, ControllerSetup, VERSION};
+        for controller in [
+            ControllerSetup::Smc(quad_smc::Config::tuned()),
+            ControllerSetup::Pid(quad_pid::Config::tuned()),
+            ControllerSetup::Se3(quad_se3::Config::tuned()),
+        ] {
+            let m = Down::Configure(Configure {
+                version: VERSION,
+                controller,
+                segments: 3,
+                outer_every: 5,
+                inner_dt: 0.001,
+                outer_dt: 0.005,
+            });
+            let (out, n) = frame(&m);
+            std::println!("configuration frame: {n} bytes");
+            assert!(n < MAX_FRAME / 2, "{n} bytes");
+            let mut body = out;
+            assert_eq!(decode::<Down>(&mut body[..n - 1]).unwrap(), m);
+        }
+    }
 }

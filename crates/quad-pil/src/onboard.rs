@@ -34,16 +34,35 @@ impl Clock for NoClock {
     }
 }
 
-/// The controllers a board flies.
+/// The controllers a board flies, one per [`ControllerSetup`] variant.
+///
+/// NOTE: a value, not a `Box` (no heap on the board): the enum is as large
+/// as the largest controller (the SMC's, 548 bytes in f32).
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
 enum Controller {
     Smc(quad_smc::Controller<f32>),
+    Pid(quad_pid::Controller<f32>),
+    Se3(quad_se3::Controller<f32>),
 }
 
 impl Controller {
+    /// Builds the controller `setup` names; [`Fault::Controller`] when it
+    /// refuses its configuration.
+    fn new(setup: &ControllerSetup) -> Result<Self, Fault> {
+        let built = match setup {
+            ControllerSetup::Smc(c) => quad_smc::Controller::new(*c).map(Self::Smc).ok(),
+            ControllerSetup::Pid(c) => quad_pid::Controller::new(*c).map(Self::Pid).ok(),
+            ControllerSetup::Se3(c) => quad_se3::Controller::new(*c).map(Self::Se3).ok(),
+        };
+        built.ok_or(Fault::Controller)
+    }
+
     fn as_dyn(&mut self) -> &mut dyn FlightController<f32> {
         match self {
             Self::Smc(c) => c,
+            Self::Pid(c) => c,
+            Self::Se3(c) => c,
         }
     }
 }
@@ -80,11 +99,7 @@ impl Loader {
                 index: configure.segments,
             });
         }
-        let controller = match &configure.controller {
-            ControllerSetup::Smc(config) => {
-                Controller::Smc(quad_smc::Controller::new(*config).map_err(|_| Fault::Controller)?)
-            }
-        };
+        let controller = Controller::new(&configure.controller)?;
         Ok(Self {
             configure: configure.clone(),
             controller,
@@ -269,5 +284,106 @@ impl Session {
             }
             _ => Err(Fault::Unexpected),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! A session with each controller a board flies: it is built from its
+    //! setup, and its replies carry its own telemetry.
+
+    use super::*;
+    use crate::wire::Sensor;
+    use quad_control::Measurement;
+
+    fn configure(controller: ControllerSetup) -> Down {
+        Down::Configure(Configure {
+            version: VERSION,
+            controller,
+            segments: 1,
+            outer_every: 5,
+            inner_dt: 0.001,
+            outer_dt: 0.005,
+        })
+    }
+
+    fn hover() -> Measurement<f32> {
+        Measurement {
+            position: [0.0, 0.0, 1.0],
+            ..Measurement::default()
+        }
+    }
+
+    /// Configures a session with `controller` and flies `ticks` ticks at
+    /// hover; the last reply.
+    fn fly(controller: ControllerSetup, ticks: u32) -> Reply {
+        let mut session = Session::default();
+        let clock = &mut NoClock;
+        let ack = session.handle(&configure(controller), clock);
+        assert_eq!(ack, Up::Ack { index: u16::MAX });
+        let segment = quad_guidance::Segment::Hover { duration: 1.0 };
+        let ack = session.handle(&Down::Segment { index: 0, segment }, clock);
+        assert_eq!(ack, Up::Ack { index: 0 });
+        assert_eq!(session.handle(&Down::Start, clock), Up::Started);
+        let mut last = None;
+        for tick in 0..ticks {
+            let sensor = Sensor {
+                tick,
+                outer_time: (tick % 5 == 0).then_some(tick as f32 * 0.001),
+                measurement: hover(),
+            };
+            match session.handle(&Down::Sensor(sensor), clock) {
+                Up::Reply(r) => last = Some(r),
+                other => panic!("tick {tick}: {other:?}"),
+            }
+        }
+        last.expect("at least one tick")
+    }
+
+    #[test]
+    fn each_controller_flies_and_replies_with_its_own_telemetry() {
+        let cases = [
+            (
+                ControllerSetup::Smc(quad_smc::Config::tuned()),
+                quad_smc::TELEMETRY.len(),
+            ),
+            (
+                ControllerSetup::Pid(quad_pid::Config::tuned()),
+                quad_pid::TELEMETRY.len(),
+            ),
+            (
+                ControllerSetup::Se3(quad_se3::Config::tuned()),
+                quad_se3::TELEMETRY.len(),
+            ),
+        ];
+        for (setup, channels) in cases {
+            let name = match setup {
+                ControllerSetup::Smc(_) => "smc",
+                ControllerSetup::Pid(_) => "pid",
+                ControllerSetup::Se3(_) => "se3",
+            };
+            let reply = fly(setup, 20);
+            assert_eq!(reply.telemetry.len(), channels, "{name}");
+            assert!(channels <= TELEMETRY_MAX, "{name}");
+            // At hover on the reference, the thrust holds the weight of
+            // the model (0.65 kg, Table 1) within a few per cent.
+            let weight = 0.65 * 9.81;
+            assert!(
+                (reply.u[0] - weight).abs() < 0.05 * weight,
+                "{name}: thrust {} N",
+                reply.u[0]
+            );
+            assert!(reply.rotor_speed.iter().all(|w| w.is_finite() && *w > 0.0));
+        }
+    }
+
+    #[test]
+    fn a_configuration_the_controller_refuses_is_a_fault() {
+        let mut pid = quad_pid::Config::<f32>::tuned();
+        pid.min_thrust_ratio = 1.0;
+        let mut session = Session::default();
+        let up = session.handle(&configure(ControllerSetup::Pid(pid)), &mut NoClock);
+        assert_eq!(up, Up::Fault(Fault::Controller));
+        assert!(matches!(session, Session::Over));
     }
 }

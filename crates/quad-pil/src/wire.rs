@@ -15,8 +15,9 @@ use quad_guidance::Segment;
 use serde::{Deserialize, Serialize};
 
 /// Version of the protocol; [`Down::Configure`] and [`Up::Hello`] carry it
-/// and a board refuses another.
-pub const VERSION: u16 = 2;
+/// and a board refuses another. Version 3 added the baseline controllers
+/// to [`ControllerSetup`].
+pub const VERSION: u16 = 3;
 
 /// Most mission segments a board holds.
 pub const MISSION_CAPACITY: usize = 32;
@@ -65,11 +66,16 @@ pub struct Configure {
     pub outer_dt: f32,
 }
 
-/// Which controller the board flies, with its configuration.
+/// Which controller the board flies, with its configuration (a scenario's
+/// `controller.kind`), every value in f32.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ControllerSetup {
-    /// The paper's sliding-mode controller (quad-smc).
+    /// The paper's sliding-mode controller (quad-smc), `"smc"`.
     Smc(quad_smc::Config<f32>),
+    /// PX4's multicopter cascade (quad-pid), `"pid"`.
+    Pid(quad_pid::Config<f32>),
+    /// Lee et al.'s geometric controller on SE(3) (quad-se3), `"se3"`.
+    Se3(quad_se3::Config<f32>),
 }
 
 /// One inner tick's sample, the state estimate the controller flies on.

@@ -24,6 +24,7 @@ pub const MAX_TIME_CONSTANT: f64 = 1.0e3;
 ///
 /// Positive, finite, at most [`MAX_GAIN`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gains<T> {
     /// Horizontal (x, y) position gain `k_x / m`, 1/s² (default 7: 2.65
     /// rad/s, set so that the Fig. 5 step settles as the tuned SMC's,
@@ -100,6 +101,7 @@ impl<T: Real> Default for Gains<T> {
 
 /// Everything [`crate::Controller::new`] needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Config<T> {
     /// The controller's model of the vehicle (mass, inertia, rotor
     /// coefficients and limits); default [`ModelParams::paper`].

@@ -1,5 +1,6 @@
 //! The processor-in-the-loop board image for an STM32F405: quad-pil's
-//! flight software (quad-guidance and the quad-smc controller, f32) behind
+//! flight software (quad-guidance and the scenario's controller, quad-smc,
+//! quad-pid or quad-se3, f32) behind
 //! the TIM2 interrupt at the inner rate, fed by the host's simulator over
 //! USART1 (PA9 TX, PA10 RX) in lockstep.
 //!
@@ -21,7 +22,6 @@ use core::cell::{RefCell, UnsafeCell};
 use core::sync::atomic::{AtomicUsize, Ordering};
 
 use cortex_m::interrupt::Mutex;
-use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m::peripheral::{NVIC, SYST};
 use cortex_m_rt::entry;
 use embedded_hal_nb::serial::{Read, Write};
@@ -39,11 +39,6 @@ use stm32f4xx_hal::timer::{CounterHz, Event};
 /// A lockstep run only waits longer on a slower link.
 const BAUD: u32 = 1_000_000;
 
-/// The calibration loop: `subs; bne` iterations (2 instructions each), the
-/// difference of two runs so that the call and the reads cancel.
-const CALIBRATION_SHORT: u32 = 10_000;
-const CALIBRATION_LONG: u32 = 510_000;
-
 /// The core clock: the reset oscillator, which needs no ready bit.
 #[cfg(not(feature = "hse-168mhz"))]
 fn clock_config() -> Config {
@@ -58,15 +53,13 @@ fn clock_config() -> Config {
 }
 
 /// SysTick, free-running at the core clock with the largest reload: the
-/// counter that times the updates.
+/// counter that times the updates (firmware/support's, as the mps2-an386
+/// images').
 struct SysTick;
 
 impl SysTick {
     fn start(mut syst: SYST) -> Self {
-        syst.set_clock_source(SystClkSource::Core);
-        syst.set_reload(0x00FF_FFFF);
-        syst.clear_current();
-        syst.enable_counter();
+        quadsim_fw_support::start_systick(&mut syst);
         // NOTE: the counter keeps running; `SYST::get_current` reads it
         // without the peripheral's handle.
         let _ = syst;
@@ -79,40 +72,20 @@ impl Clock for SysTick {
         SYST::get_current()
     }
     fn since(&self, start: u32, end: u32) -> u32 {
-        // A down-counter of 24 bits.
-        start.wrapping_sub(end) & 0x00FF_FFFF
+        quadsim_fw_support::counts(start, end)
     }
 }
 
-/// `n` iterations of `subs; bne`: exactly 2 n instructions.
-#[inline(never)]
-fn loop2(n: u32) {
-    // SAFETY: a register-only loop.
-    unsafe {
-        core::arch::asm!(
-            "2:",
-            "subs {0}, {0}, #1",
-            "bne 2b",
-            inout(reg) n => _,
-            options(nomem, nostack),
-        );
-    }
-}
-
-/// Counts of the counter over 2 (LONG - SHORT) instructions.
+/// The boot calibration: instructions of the loops' difference and the
+/// counts they took (firmware/support's loops and lengths).
 fn calibrate(clock: &mut SysTick) -> (u32, u32) {
-    let mut time = |n| {
+    let counts = quadsim_fw_support::calibration_counts(|n| {
         let start = clock.now();
-        loop2(n);
+        quadsim_fw_support::loop2(n);
         let end = clock.now();
         clock.since(start, end)
-    };
-    let short = time(CALIBRATION_SHORT);
-    let long = time(CALIBRATION_LONG);
-    (
-        2 * (CALIBRATION_LONG - CALIBRATION_SHORT),
-        long.wrapping_sub(short),
-    )
+    });
+    (quadsim_fw_support::CALIBRATION_INSTRUCTIONS, counts)
 }
 
 /// Bytes received by the USART1 interrupt, waiting for the code that reads

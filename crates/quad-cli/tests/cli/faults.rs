@@ -353,7 +353,8 @@ fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones()
 
 /// A processor-in-the-loop run without its board image or QEMU exits 3,
 /// naming what is missing and how to get it, and writes nothing; a
-/// controller the board cannot fly is bad input (2).
+/// controller configuration the board cannot fly (valid in f64, out of
+/// range once rounded to the board's f32) is bad input (2).
 #[test]
 fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
     let dir = folder_with(&[("hover.toml", HOVER)]);
@@ -404,16 +405,20 @@ fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
             "--pil-host",
             "--set",
             "controller.kind=\"se3\"",
+            "--set",
+            "controller.min_thrust_ratio=0.99999999999",
             "--out",
             "o",
         ],
     );
     assert_eq!(code(&out), 2, "{}", stderr(&out));
     assert!(
-        stderr(&out).contains("controller.kind = \"se3\" cannot fly processor-in-the-loop"),
+        stderr(&out).contains("(kind \"se3\") rounded to f32")
+            && stderr(&out).contains("`min_thrust_ratio` must be in [0, 1), got 1"),
         "{}",
         stderr(&out)
     );
+    assert!(!dir.path().join("o").join("run.csv").exists());
 }
 
 /// Sends SIGINT to `child` once `ready()` (polled every 2 ms, at most

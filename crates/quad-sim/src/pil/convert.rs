@@ -1,12 +1,14 @@
 //! The scenario's controller configuration and mission, f64 on the host,
 //! as the board's f32 messages.
 
+use quad_control::ModelParams;
 use quad_guidance::Segment;
-use quad_pil::wire::{Configure, ControllerSetup, Down, MISSION_CAPACITY, VERSION};
+use quad_pil::wire::{Configure, ControllerSetup, Down, MISSION_CAPACITY, TELEMETRY_MAX, VERSION};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::PilError;
+use crate::controller::ControllerConfig;
 use crate::setup::{RunMission, Timing};
 
 /// `value` with every f64 rounded to the nearest f32: through a TOML value,
@@ -20,10 +22,67 @@ fn to_f32<A: Serialize, B: DeserializeOwned>(what: &str, value: &A) -> Result<B,
         .map_err(|e| fail(&e))
 }
 
+/// The controller's model of the vehicle (what the host flies after a
+/// failure: its minimum rotor speed).
+pub(super) fn model(config: &ControllerConfig) -> ModelParams<f64> {
+    match config {
+        ControllerConfig::Smc(c) => c.model,
+        ControllerConfig::Pid(c) => c.model,
+        ControllerConfig::Se3(c) => c.model,
+    }
+}
+
+/// The scenario's controller as the board builds it: its configuration
+/// rounded to f32, checked here by the same constructor the board calls,
+/// so that a value that is valid in f64 but not once rounded (a
+/// `min_thrust_ratio` of 1 - 1e-12 becomes 1) is refused before the board
+/// starts, by name.
+fn controller(config: &ControllerConfig) -> Result<ControllerSetup, PilError> {
+    fn check<C, E: std::fmt::Display>(
+        kind: &str,
+        built: Result<C, E>,
+    ) -> Result<(), PilError> {
+        built.map(drop).map_err(|e| {
+            PilError::Config(format!(
+                "the [controller] (kind \"{kind}\") rounded to f32, the board's precision, is refused: {e}; choose values that stay in range once rounded to f32"
+            ))
+        })
+    }
+    let kind = config.kind();
+    let channels = config.telemetry_channels().len();
+    if channels > TELEMETRY_MAX {
+        return Err(PilError::Config(format!(
+            "controller.kind = \"{kind}\" has {channels} telemetry channels, a reply carries {TELEMETRY_MAX}"
+        )));
+    }
+    Ok(match config {
+        ControllerConfig::Smc(c) => {
+            let c: quad_smc::Config<f32> = to_f32("controller", c)?;
+            check(kind, quad_smc::Controller::new(c))?;
+            ControllerSetup::Smc(c)
+        }
+        ControllerConfig::Pid(c) => {
+            let c: quad_pid::Config<f32> = to_f32("controller", c)?;
+            check(kind, quad_pid::Controller::new(c))?;
+            ControllerSetup::Pid(c)
+        }
+        ControllerConfig::Se3(c) => {
+            let c: quad_se3::Config<f32> = to_f32("controller", c)?;
+            check(kind, quad_se3::Controller::new(c))?;
+            ControllerSetup::Se3(c)
+        }
+    })
+}
+
 /// The messages that configure the board, in order: the configuration,
 /// one per segment, `Start`.
+///
+/// # Errors
+///
+/// [`PilError::Config`]: the mission is longer than the board holds, or
+/// the controller refuses its f32 configuration.
 pub(super) fn session(
-    config: &quad_smc::Config<f64>,
+    config: &ControllerConfig,
     mission: &RunMission,
     timing: &Timing,
 ) -> Result<Vec<Down>, PilError> {
@@ -35,7 +94,7 @@ pub(super) fn session(
     }
     let mut messages = vec![Down::Configure(Configure {
         version: VERSION,
-        controller: ControllerSetup::Smc(to_f32("controller", config)?),
+        controller: controller(config)?,
         segments: mission.len() as u16,
         outer_every: timing.outer_every,
         inner_dt: timing.inner_dt() as f32,
@@ -68,5 +127,45 @@ mod tests {
         odd.model.rotor_speed_max = f64::INFINITY;
         let c32: quad_smc::Config<f32> = to_f32("controller", &odd).unwrap();
         assert_eq!(c32.model.rotor_speed_max, f32::INFINITY);
+    }
+
+    /// Each kind crosses as its own configuration, every value the f64
+    /// one rounded: the PID's integral limits and the SE(3)'s gains.
+    #[test]
+    fn every_kind_crosses_as_its_own_setup() {
+        let pid = quad_pid::Config::<f64>::tuned();
+        let ControllerSetup::Pid(c) = controller(&ControllerConfig::Pid(pid)).unwrap() else {
+            panic!("not the PID's setup")
+        };
+        assert_eq!(c.gains.roll_rate.integral_limit, pid.gains.roll_rate.integral_limit as f32);
+        assert_eq!(c.tilt_max, pid.tilt_max as f32);
+        assert_eq!(c.feedforward, pid.feedforward);
+        let se3 = quad_se3::Config::<f64>::tuned();
+        let ControllerSetup::Se3(c) = controller(&ControllerConfig::Se3(se3)).unwrap() else {
+            panic!("not the SE(3)'s setup")
+        };
+        assert_eq!(c.gains.attitude_roll_pitch, se3.gains.attitude_roll_pitch as f32);
+        assert_eq!(c.integral_limit, se3.integral_limit as f32);
+        let smc = quad_smc::Config::<f64>::tuned();
+        assert!(matches!(
+            controller(&ControllerConfig::Smc(smc)).unwrap(),
+            ControllerSetup::Smc(_)
+        ));
+    }
+
+    /// A value valid in f64 that rounds out of range in f32 is refused on
+    /// the host, naming the field, before a board is started.
+    #[test]
+    fn a_configuration_invalid_in_f32_is_refused_by_name() {
+        let mut pid = quad_pid::Config::<f64>::tuned();
+        pid.min_thrust_ratio = 1.0 - 1e-12;
+        pid.validate().unwrap();
+        let e = controller(&ControllerConfig::Pid(pid)).unwrap_err();
+        let text = e.to_string();
+        assert!(matches!(e, PilError::Config(_)), "{text}");
+        assert!(
+            text.contains("kind \"pid\"") && text.contains("`min_thrust_ratio` must be in [0, 1), got 1"),
+            "{text}"
+        );
     }
 }

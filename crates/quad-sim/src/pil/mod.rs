@@ -35,7 +35,7 @@ use quad_control::{Channel, Command, FlightController, Measurement, ModelParams,
 use quad_pil::wire::{Down, Fault, Reply, Sensor, TELEMETRY_MAX, Up};
 
 use crate::Plan;
-use crate::controller::{ControllerConfig, DynController};
+use crate::controller::DynController;
 use crate::flight::{self, Flight};
 use crate::simulation::SetupError;
 
@@ -71,12 +71,8 @@ pub const DEFAULT_IMAGE: &str = "firmware/pil/target/thumbv7em-none-eabihf/relea
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PilError {
-    /// The scenario's controller has no board implementation.
-    #[error(
-        "controller.kind = \"{0}\" cannot fly processor-in-the-loop: the board image flies the sliding-mode controller (\"smc\") only"
-    )]
-    Unsupported(&'static str),
-    /// The scenario does not fit the board (mission too long, ...).
+    /// The scenario does not fit the board (mission too long, a controller
+    /// configuration that its f32 build refuses, ...).
     #[error("the scenario does not fit the board: {0}")]
     Config(String),
     /// QEMU could not be started.
@@ -299,10 +295,7 @@ pub fn fly(
     progress: impl FnMut(f64),
 ) -> Result<(Flight, PilReport), PilError> {
     let setup = &plan.setup;
-    let ControllerConfig::Smc(config) = &setup.controller else {
-        return Err(PilError::Unsupported(setup.controller.kind()));
-    };
-    let messages = convert::session(config, &setup.mission, &setup.timing)?;
+    let messages = convert::session(&setup.controller, &setup.mission, &setup.timing)?;
     let (link, board): (Box<dyn Link>, _) = match target {
         Target::Host => (Box::new(LocalLink::new()), report::Board::host()),
         Target::Qemu(options) => {
@@ -311,13 +304,12 @@ pub fn fly(
             (Box::new(link), board)
         }
     };
-    fly_on(plan, config, &messages, link, board, progress)
+    fly_on(plan, &messages, link, board, progress)
 }
 
 /// Configures the board behind `link` with `messages` and flies `plan`.
 fn fly_on(
     plan: &Plan,
-    config: &quad_smc::Config<f64>,
     messages: &[Down],
     mut link: Box<dyn Link>,
     board: report::Board,
@@ -349,7 +341,7 @@ fn fly_on(
     }
     let controller = PilController {
         link,
-        model: config.model,
+        model: convert::model(&setup.controller),
         channels: setup.controller.telemetry_channels(),
         telemetry: [0.0; TELEMETRY_MAX],
         telemetry_len: 0,
@@ -393,163 +385,4 @@ const _: () = {
 };
 
 #[cfg(test)]
-mod tests {
-    //! The host's reference run against the f64 controller, and the link's
-    //! failures: each ends the run with its error, nothing flown on.
-
-    use super::*;
-    use crate::scenario::testing::plan;
-
-    fn hover() -> Plan {
-        plan(&["sim.duration=3.0"])
-    }
-
-    fn host_run(plan: &Plan) -> Result<(Flight, PilReport), PilError> {
-        fly(plan, &Target::Host, |_| {})
-    }
-
-    #[test]
-    fn the_f32_flight_software_flies_the_f64_controllers_trajectory_to_rounding() {
-        let plan = hover();
-        let (pil, report) = host_run(&plan).unwrap();
-        let reference = flight::fly(&plan, |_| {}).unwrap();
-        assert_eq!(pil.log.len(), reference.log.len());
-        assert_eq!(
-            report.ticks,
-            plan.setup.timing.steps() / u64::from(plan.setup.timing.inner_every) + 1
-        );
-        assert!(report.timing.is_none(), "the host's run is untimed");
-        let x = crate::channels::X;
-        let mut worst = 0.0f64;
-        for (a, b) in pil.log.rows().zip(reference.log.rows()) {
-            for axis in 0..3 {
-                worst = worst.max((a[x + axis] - b[x + axis]).abs());
-            }
-        }
-        // f32 rounding (about 1e-7 relative) through a stable closed loop.
-        assert!(worst < 1e-3, "positions differ by {worst} m");
-        assert!(
-            worst > 0.0,
-            "an f32 controller rounds differently from the f64 one"
-        );
-        assert!(pil.pil.is_some());
-    }
-
-    /// A link that tampers with the board's answer to one tick.
-    struct Tamper {
-        inner: LocalLink,
-        at: u32,
-        how: fn(&mut Up),
-    }
-
-    impl Link for Tamper {
-        fn exchange(&mut self, down: &Down) -> Result<Up, PilError> {
-            let mut up = self.inner.exchange(down)?;
-            if matches!(down, Down::Sensor(s) if s.tick == self.at) {
-                (self.how)(&mut up);
-            }
-            Ok(up)
-        }
-    }
-
-    fn tampered(how: fn(&mut Up)) -> PilError {
-        let plan = hover();
-        let ControllerConfig::Smc(config) = &plan.setup.controller else {
-            unreachable!()
-        };
-        let messages = convert::session(config, &plan.setup.mission, &plan.setup.timing).unwrap();
-        let link = Box::new(Tamper {
-            inner: LocalLink::new(),
-            at: 500,
-            how,
-        });
-        fly_on(
-            &plan,
-            config,
-            &messages,
-            link,
-            report::Board::host(),
-            |_| {},
-        )
-        .unwrap_err()
-    }
-
-    #[test]
-    fn a_late_or_repeated_reply_ends_the_run() {
-        let e = tampered(|up| {
-            if let Up::Reply(r) = up {
-                r.tick -= 1;
-            }
-        });
-        assert!(matches!(e, PilError::Unexpected { .. }), "{e}");
-        assert!(e.to_string().contains("tick 500"), "{e}");
-    }
-
-    #[test]
-    fn a_board_fault_ends_the_run() {
-        let e = tampered(|up| {
-            *up = Up::Fault(Fault::Frame(quad_pil::wire::FrameFault::Crc));
-        });
-        assert!(matches!(e, PilError::Board { .. }), "{e}");
-    }
-
-    #[test]
-    fn a_board_sees_a_lost_sensor_frame() {
-        // The board's own check: tick 3 after tick 1.
-        let plan = hover();
-        let ControllerConfig::Smc(config) = &plan.setup.controller else {
-            unreachable!()
-        };
-        let mut link = LocalLink::new();
-        for m in convert::session(config, &plan.setup.mission, &plan.setup.timing).unwrap() {
-            link.exchange(&m).unwrap();
-        }
-        let sensor = |tick| {
-            Down::Sensor(Sensor {
-                tick,
-                outer_time: (tick % plan.setup.timing.outer_every == 0).then_some(0.0),
-                measurement: Measurement::default(),
-            })
-        };
-        assert!(matches!(link.exchange(&sensor(0)).unwrap(), Up::Reply(_)));
-        assert_eq!(
-            link.exchange(&sensor(2)).unwrap(),
-            Up::Fault(Fault::Tick {
-                expected: 1,
-                got: 2
-            })
-        );
-        // The session is over: the next frame is refused too.
-        assert_eq!(
-            link.exchange(&sensor(1)).unwrap(),
-            Up::Fault(Fault::Unexpected)
-        );
-    }
-
-    #[test]
-    fn other_controllers_are_refused_by_kind() {
-        let plan = plan(&["controller.kind=\"pid\""]);
-        let e = host_run(&plan).unwrap_err();
-        assert!(matches!(e, PilError::Unsupported("pid")), "{e}");
-    }
-
-    #[test]
-    fn a_missing_image_or_qemu_is_named() {
-        let plan = hover();
-        let options = QemuOptions {
-            qemu: "qemu-system-arm".into(),
-            image: "/nonexistent/pil-board".into(),
-            timeout: Duration::from_secs(1),
-        };
-        let e = fly(&plan, &Target::Qemu(options.clone()), |_| {}).unwrap_err();
-        assert!(matches!(e, PilError::ImageMissing(_)), "{e}");
-        let this = std::env::current_exe().unwrap();
-        let options = QemuOptions {
-            qemu: "/nonexistent/qemu-system-arm".into(),
-            image: this,
-            ..options
-        };
-        let e = fly(&plan, &Target::Qemu(options), |_| {}).unwrap_err();
-        assert!(matches!(e, PilError::QemuMissing { .. }), "{e}");
-    }
-}
+mod tests;
