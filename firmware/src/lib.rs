@@ -119,8 +119,8 @@ pub mod count {
 
     // NOTE: the counter, its calibration loops and SysTick's set-up are
     // firmware/support's, shared with the PIL board (firmware/pil).
-    pub use quadsim_fw_support::{RELOAD, loop2, loop4};
     use quadsim_fw_support::CALIBRATION_INSTRUCTIONS;
+    pub use quadsim_fw_support::{RELOAD, loop2, loop4};
 
     /// A free-running SysTick (no interrupt).
     pub struct Counter {
@@ -205,7 +205,6 @@ pub mod count {
             }
         }
     }
-
 }
 
 /// Running statistics of a cost in SysTick counts.

@@ -38,10 +38,7 @@ pub(super) fn model(config: &ControllerConfig) -> ModelParams<f64> {
 /// `min_thrust_ratio` of 1 - 1e-12 becomes 1) is refused before the board
 /// starts, by name.
 fn controller(config: &ControllerConfig) -> Result<ControllerSetup, PilError> {
-    fn check<C, E: std::fmt::Display>(
-        kind: &str,
-        built: Result<C, E>,
-    ) -> Result<(), PilError> {
+    fn check<C, E: std::fmt::Display>(kind: &str, built: Result<C, E>) -> Result<(), PilError> {
         built.map(drop).map_err(|e| {
             PilError::Config(format!(
                 "the [controller] (kind \"{kind}\") rounded to f32, the board's precision, is refused: {e}; choose values that stay in range once rounded to f32"
@@ -137,14 +134,20 @@ mod tests {
         let ControllerSetup::Pid(c) = controller(&ControllerConfig::Pid(pid)).unwrap() else {
             panic!("not the PID's setup")
         };
-        assert_eq!(c.gains.roll_rate.integral_limit, pid.gains.roll_rate.integral_limit as f32);
+        assert_eq!(
+            c.gains.roll_rate.integral_limit,
+            pid.gains.roll_rate.integral_limit as f32
+        );
         assert_eq!(c.tilt_max, pid.tilt_max as f32);
         assert_eq!(c.feedforward, pid.feedforward);
         let se3 = quad_se3::Config::<f64>::tuned();
         let ControllerSetup::Se3(c) = controller(&ControllerConfig::Se3(se3)).unwrap() else {
             panic!("not the SE(3)'s setup")
         };
-        assert_eq!(c.gains.attitude_roll_pitch, se3.gains.attitude_roll_pitch as f32);
+        assert_eq!(
+            c.gains.attitude_roll_pitch,
+            se3.gains.attitude_roll_pitch as f32
+        );
         assert_eq!(c.integral_limit, se3.integral_limit as f32);
         let smc = quad_smc::Config::<f64>::tuned();
         assert!(matches!(
@@ -164,7 +167,8 @@ mod tests {
         let text = e.to_string();
         assert!(matches!(e, PilError::Config(_)), "{text}");
         assert!(
-            text.contains("kind \"pid\"") && text.contains("`min_thrust_ratio` must be in [0, 1), got 1"),
+            text.contains("kind \"pid\"")
+                && text.contains("`min_thrust_ratio` must be in [0, 1), got 1"),
             "{text}"
         );
     }
