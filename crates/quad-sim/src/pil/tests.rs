@@ -68,7 +68,7 @@ fn the_f32_flight_software_flies_each_f64_controllers_trajectory_to_rounding() {
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             assert!(board.iter().all(|v| v.is_finite()), "{kind} {name}");
             assert!(
-                diff <= 1e-2 * range.max(1e-6),
+                diff <= 1e-3 * range.max(1e-4),
                 "{kind} {name}: {diff} of {range}"
             );
         }
