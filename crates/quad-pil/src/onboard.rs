@@ -37,7 +37,7 @@ impl Clock for NoClock {
 /// The controllers a board flies, one per [`ControllerSetup`] variant.
 ///
 /// NOTE: a value, not a `Box` (no heap on the board): the enum is as large
-/// as the largest controller (the SMC's, 548 bytes in f32).
+/// as the largest controller.
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]
 enum Controller {
