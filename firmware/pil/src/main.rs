@@ -1,8 +1,7 @@
 //! The processor-in-the-loop board image for an STM32F405: quad-pil's
 //! flight software (quad-guidance and the scenario's controller, quad-smc,
-//! quad-pid or quad-se3, f32) behind
-//! the TIM2 interrupt at the inner rate, fed by the host's simulator over
-//! USART1 (PA9 TX, PA10 RX) in lockstep.
+//! quad-pid or quad-se3, f32) behind the TIM2 interrupt at the inner rate,
+//! fed by the host's simulator over USART1 (PA9 TX, PA10 RX) in lockstep.
 //!
 //! Boot: clocks (HSI 16 MHz; `hse-168mhz`: 8 MHz crystal and PLL), USART1,
 //! SysTick free-running at the core clock as the update counter, a
