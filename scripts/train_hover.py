@@ -226,20 +226,19 @@ def main() -> int:
     torch.set_num_threads(1)
     # Observations and rewards normalised by running statistics (SB3's
     # VecNormalize; the episode returns SB3 logs are VecMonitor's, raw).
-    reward = dict(REWARD)
-    for kv in a.reward:
-        key, _, value = kv.partition("=")
-        try:
-            reward[key] = float(value)
-        except ValueError:
-            p.error(f"--reward {kv!r}: expected KEY=NUMBER, e.g. velocity=0.5")
-    train_env = {}
-    for kv in a.train_env:
-        key, _, value = kv.partition("=")
-        try:
-            train_env[key] = float(value)
-        except ValueError:
-            p.error(f"--train-env {kv!r}: expected KEY=NUMBER, e.g. init_yaw=0.2")
+    def pairs(items, flag, example):
+        """`KEY=NUMBER` options as a dict, or a usage error naming `flag`."""
+        out = {}
+        for kv in items:
+            key, _, value = kv.partition("=")
+            try:
+                out[key] = float(value)
+            except ValueError:
+                p.error(f"{flag} {kv!r}: expected KEY=NUMBER, e.g. {example}")
+        return out
+
+    reward = dict(REWARD) | pairs(a.reward, "--reward", "velocity=0.5")
+    train_env = pairs(a.train_env, "--train-env", "init_yaw=0.2")
     env = make_sb3_vec("quadsim/Hover-v0", num_envs=a.num_envs, action_mode=a.action_mode, reward=reward, **train_env)
     offset = np.zeros(4, dtype=np.float32)
     if a.hover_offset:
