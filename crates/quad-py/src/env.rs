@@ -382,6 +382,13 @@ fn slice_mut<'a, T: numpy::Element, D: numpy::ndarray::Dimension>(
         .map_err(|_| errors::scenario(format!("{what}: expected a contiguous array")))
 }
 
+/// The actions (num_envs, 4) as one slice, or the error `slice_mut` gives.
+fn actions_slice<'a>(actions: &'a PyReadonlyArray2<'_, f32>) -> PyResult<&'a [f32]> {
+    actions
+        .as_slice()
+        .map_err(|_| errors::scenario("actions: expected a contiguous array"))
+}
+
 #[pymethods]
 impl NativeVecEnv {
     #[new]
@@ -446,9 +453,7 @@ impl NativeVecEnv {
         mut terminated: PyReadwriteArray1<'_, bool>,
         mut truncated: PyReadwriteArray1<'_, bool>,
     ) -> PyResult<()> {
-        let a = actions
-            .as_slice()
-            .map_err(|_| errors::scenario("actions: expected a contiguous array"))?;
+        let a = actions_slice(&actions)?;
         let o = slice_mut(&mut obs, "obs")?;
         let r = slice_mut(&mut rewards, "rewards")?;
         let te = slice_mut(&mut terminated, "terminated")?;
@@ -473,9 +478,7 @@ impl NativeVecEnv {
         mut terminated: PyReadwriteArray1<'_, bool>,
         mut truncated: PyReadwriteArray1<'_, bool>,
     ) -> PyResult<()> {
-        let a = actions
-            .as_slice()
-            .map_err(|_| errors::scenario("actions: expected a contiguous array"))?;
+        let a = actions_slice(&actions)?;
         let o = slice_mut(&mut obs, "obs")?;
         let f = slice_mut(&mut final_obs, "final_obs")?;
         let r = slice_mut(&mut rewards, "rewards")?;

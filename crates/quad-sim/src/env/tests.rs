@@ -184,12 +184,18 @@ fn bad_settings_are_refused_by_keyword() {
 /// One vector step: observations, rewards, terminated, truncated.
 type Batch = (Vec<f32>, Vec<f64>, Vec<bool>, Vec<bool>);
 
+/// `n` single envs of `c`, env `i` seeded `seed + i`, as a `VecEnv` seeds
+/// its sub-environments.
+fn sub_envs(c: &EnvConfig, n: usize, seed: u64) -> Vec<Env> {
+    let c = Arc::new(c.clone());
+    (0..n)
+        .map(|i| Env::new(Arc::clone(&c), seed + i as u64).unwrap())
+        .collect()
+}
+
 /// N single envs with Gymnasium's next-step autoreset by hand.
 fn singles(c: &EnvConfig, n: usize, seed: u64, actions: &[Vec<f32>]) -> Vec<Batch> {
-    let c = Arc::new(c.clone());
-    let mut envs: Vec<Env> = (0..n)
-        .map(|i| Env::new(Arc::clone(&c), seed + i as u64).unwrap())
-        .collect();
+    let mut envs = sub_envs(c, n, seed);
     let mut pending = vec![false; n];
     let mut out = Vec::new();
     for a in actions {
@@ -267,10 +273,7 @@ fn singles_same_step(
     seed: u64,
     actions: &[Vec<f32>],
 ) -> Vec<(Batch, Vec<Option<Vec<f32>>>)> {
-    let c = Arc::new(c.clone());
-    let mut envs: Vec<Env> = (0..n)
-        .map(|i| Env::new(Arc::clone(&c), seed + i as u64).unwrap())
-        .collect();
+    let mut envs = sub_envs(c, n, seed);
     let mut out = Vec::new();
     for a in actions {
         let (mut o, mut r, mut te, mut tr) = (
