@@ -19,13 +19,11 @@ pub fn clamp_command(params: &Params, rotor_command: &[f64; 4]) -> [f64; 4] {
 #[inline]
 pub fn clamp_speed(params: &Params, speed: f64) -> f64 {
     let (lo, hi) = (params.rotor_speed_min, params.rotor_speed_max);
-    if speed.is_nan() || speed < lo {
-        lo
-    } else if speed > hi {
-        hi
-    } else {
-        speed
-    }
+    // NOTE: written as a min then a max that maps NaN to `lo` (each a
+    // single instruction, no branch) rather than three tests; the same
+    // value for every input, as `lo ≤ hi`.
+    let below_hi = if speed > hi { hi } else { speed };
+    if below_hi >= lo { below_hi } else { lo }
 }
 
 /// Rotor accelerations of the lag, rad/s²: `(clamp(ω_cmd) − ω) / τ_m`, or
@@ -66,5 +64,49 @@ pub(crate) fn lag_step(
     let p = 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0))));
     for (w, &c) in rotor_speed.iter_mut().zip(rotor_command) {
         *w = clamp_speed(params, c + (*w - c) * p);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The limits by their definition: NaN and anything below the minimum
+    /// give the minimum, anything above the maximum the maximum, the rest
+    /// itself, bit for bit (−0.0 included).
+    #[test]
+    fn clamp_speed_is_the_limits_with_nan_at_the_minimum() {
+        let p = Params::paper();
+        let (lo, hi) = (p.rotor_speed_min, p.rotor_speed_max);
+        let want = |x: f64| {
+            if x.is_nan() || x < lo {
+                lo
+            } else if x > hi {
+                hi
+            } else {
+                x
+            }
+        };
+        let mid = 0.5 * (lo + hi);
+        for x in [
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            -0.0,
+            0.0,
+            lo,
+            hi,
+            lo.next_down(),
+            lo.next_up(),
+            hi.next_down(),
+            hi.next_up(),
+            mid,
+            -mid,
+        ] {
+            assert_eq!(clamp_speed(&p, x).to_bits(), want(x).to_bits(), "{x}");
+        }
     }
 }
