@@ -3,6 +3,7 @@
 
     .venv/bin/python scripts/bench_gym.py [--seconds 3] [--num-envs 4096]
         [--crazyflow PATH/TO/crazyflow-venv/bin/python]
+        [--baseline PATH/TO/other-venv/bin/python [--rounds 7]]
 
 1. single env ``step()`` from Python (``QuadEnv`` itself, and through
    ``gymnasium.make``'s default wrappers), rotor-speed actions;
@@ -13,7 +14,13 @@
 3. with ``--crazyflow``, Crazyflow's ``ReachPosEnv`` (its JAX vector env,
    attitude actions, its fitted ``so_rpy`` dynamics) stepped in that
    interpreter on the CPU with the same number of worlds, observations and
-   rewards copied to numpy, and the ratios.
+   rewards copied to numpy, and the ratios;
+4. with ``--baseline``, the vector env's rotor-speed figures of this
+   interpreter's quadsim and of another interpreter's (another build, e.g.
+   main's, installed in a second venv), alternated ``--rounds`` times in
+   fresh processes, the order flipping each round: each side's median and
+   the median of the rounds' own ratios (a pair runs back to back, so a
+   change of the host's speed between rounds cancels out).
 
 Each figure is the best of three timed runs of about ``--seconds`` s. The
 host may be shared: compare figures of one run, not across runs.
@@ -24,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -127,12 +135,54 @@ def crazyflow(python: str, num_envs: int, seconds: float) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def vector_figures(python: str, seconds: float, num_envs: int) -> dict:
+    """The rotor-speed vector figures (copy=True, copy=False) of `python`'s
+    quadsim, measured in a fresh process running this script."""
+    proc = subprocess.run(
+        [python, __file__, "--vector-only", "--seconds", str(seconds), "--num-envs", str(num_envs)],
+        capture_output=True, text=True,
+    )
+    if proc.returncode != 0:
+        raise SystemExit(f"{python}: vector benchmark failed:\n{proc.stderr[-3000:]}")
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def against(baseline: str, rounds: int, seconds: float, num_envs: int) -> None:
+    """This interpreter's vector figures beside `baseline`'s, alternated."""
+    sides = {"this": sys.executable, "baseline": baseline}
+    got: dict = {side: {"copy": [], "nocopy": []} for side in sides}
+    for r in range(rounds):
+        order = ["this", "baseline"] if r % 2 == 0 else ["baseline", "this"]
+        for side in order:
+            f = vector_figures(sides[side], seconds, num_envs)
+            for k in ("copy", "nocopy"):
+                got[side][k].append(f[k])
+    print(f"against {baseline}, {rounds} rounds, load average now {os.getloadavg()[0]:.1f}:")
+    for k, label in (("copy", "copy=True"), ("nocopy", "copy=False")):
+        this, base = got["this"][k], got["baseline"][k]
+        ratios = sorted(t / b for t, b in zip(this, base))
+        q1, med, q3 = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else (ratios[0],) * 3
+        print(
+            f"  vector env, {num_envs} envs, rotor speeds, {label}: this {statistics.median(this):12,.0f}, "
+            f"baseline {statistics.median(base):12,.0f} env-steps/s (medians); "
+            f"this / baseline per round: median {med:.2f} [{q1:.2f}, {q3:.2f}]"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=3.0, help="timing per figure, s")
     ap.add_argument("--num-envs", type=int, default=4096)
     ap.add_argument("--crazyflow", metavar="PYTHON", help="an interpreter with crazyflow installed")
+    ap.add_argument("--baseline", metavar="PYTHON", help="an interpreter with another quadsim build")
+    ap.add_argument("--rounds", type=int, default=7, help="alternations with --baseline")
+    ap.add_argument("--vector-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.vector_only:
+        n = args.num_envs
+        out = {"copy": vector(args.seconds, n, copy=True), "nocopy": vector(args.seconds, n, copy=False)}
+        print(json.dumps(out))
+        return
     print(f"host: {os.cpu_count()} logical cores, load average {os.getloadavg()[0]:.1f} (shared hosts vary)")
     s = single(args.seconds, wrapped=False)
     print(f"single env step (QuadEnv.step), rotor speeds:          {s:12,.0f} steps/s")
@@ -154,6 +204,8 @@ def main() -> None:
         )
         print(f"ratio quadsim rotor speeds (copy=True) / crazyflow:    {v / rate:12.2f}")
         print(f"ratio quadsim attitude via SMC, 10 RK4 steps / crazyflow: {va / rate:12.2f}")
+    if args.baseline:
+        against(args.baseline, args.rounds, args.seconds, n)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use super::ACTION_DIM;
 use super::config::{EnvConfig, EnvError};
 use super::observation::OBS_DIM;
+use super::pool;
 use super::single::Env;
 
 /// Sub-environments per rayon task: enough work to amortise the task.
@@ -75,16 +76,18 @@ impl VecEnv {
     /// with `seed + i`; `None` continues each one's stream.
     pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<(), EnvError> {
         check_len("observations", obs.len(), self.len() * OBS_DIM)?;
-        self.envs
-            .par_iter_mut()
-            .zip(self.pending.par_iter_mut())
-            .zip(obs.par_chunks_mut(OBS_DIM))
-            .enumerate()
-            .with_min_len(MIN_ENVS_PER_TASK)
-            .for_each(|(i, ((env, pending), o))| {
-                env.reset(seed.map(|s| s.wrapping_add(i as u64)), o);
-                *pending = false;
-            });
+        let (envs, pending) = (&mut self.envs, &mut self.pending);
+        pool::run(|| {
+            envs.par_iter_mut()
+                .zip(pending.par_iter_mut())
+                .zip(obs.par_chunks_mut(OBS_DIM))
+                .enumerate()
+                .with_min_len(MIN_ENVS_PER_TASK)
+                .for_each(|(i, ((env, pending), o))| {
+                    env.reset(seed.map(|s| s.wrapping_add(i as u64)), o);
+                    *pending = false;
+                })
+        });
         Ok(())
     }
 
@@ -120,31 +123,33 @@ impl VecEnv {
         truncated: &mut [bool],
     ) -> Result<(), EnvError> {
         self.check_step(actions, obs, rewards, terminated, truncated)?;
-        self.envs
-            .par_iter_mut()
-            .zip(self.pending.par_iter_mut())
-            .zip(actions.par_chunks(ACTION_DIM))
-            .zip(obs.par_chunks_mut(OBS_DIM))
-            .zip(rewards.par_iter_mut())
-            .zip(terminated.par_iter_mut())
-            .zip(truncated.par_iter_mut())
-            .with_min_len(MIN_ENVS_PER_TASK)
-            .for_each(|((((((env, pending), a), o), r), term), trunc)| {
-                if *pending {
-                    env.reset(None, o);
-                    *pending = false;
-                    *r = 0.0;
-                    *term = false;
-                    *trunc = false;
-                } else {
-                    let a = [a[0] as f64, a[1] as f64, a[2] as f64, a[3] as f64];
-                    let s = env.step(&a, o);
-                    *r = s.reward;
-                    *term = s.terminated;
-                    *trunc = s.truncated;
-                    *pending = s.terminated || s.truncated;
-                }
-            });
+        let (envs, pending) = (&mut self.envs, &mut self.pending);
+        pool::run(|| {
+            envs.par_iter_mut()
+                .zip(pending.par_iter_mut())
+                .zip(actions.par_chunks(ACTION_DIM))
+                .zip(obs.par_chunks_mut(OBS_DIM))
+                .zip(rewards.par_iter_mut())
+                .zip(terminated.par_iter_mut())
+                .zip(truncated.par_iter_mut())
+                .with_min_len(MIN_ENVS_PER_TASK)
+                .for_each(|((((((env, pending), a), o), r), term), trunc)| {
+                    if *pending {
+                        env.reset(None, o);
+                        *pending = false;
+                        *r = 0.0;
+                        *term = false;
+                        *trunc = false;
+                    } else {
+                        let a = [a[0] as f64, a[1] as f64, a[2] as f64, a[3] as f64];
+                        let s = env.step(&a, o);
+                        *r = s.reward;
+                        *term = s.terminated;
+                        *trunc = s.truncated;
+                        *pending = s.terminated || s.truncated;
+                    }
+                })
+        });
         Ok(())
     }
 
@@ -170,31 +175,33 @@ impl VecEnv {
     ) -> Result<(), EnvError> {
         self.check_step(actions, obs, rewards, terminated, truncated)?;
         check_len("final observations", final_obs.len(), self.len() * OBS_DIM)?;
-        self.envs
-            .par_iter_mut()
-            .zip(self.pending.par_iter_mut())
-            .zip(actions.par_chunks(ACTION_DIM))
-            .zip(obs.par_chunks_mut(OBS_DIM))
-            .zip(final_obs.par_chunks_mut(OBS_DIM))
-            .zip(rewards.par_iter_mut())
-            .zip(terminated.par_iter_mut())
-            .zip(truncated.par_iter_mut())
-            .with_min_len(MIN_ENVS_PER_TASK)
-            .for_each(|(((((((env, pending), a), o), f), r), term), trunc)| {
-                if *pending {
-                    env.reset(None, o);
-                    *pending = false;
-                }
-                let a = [a[0] as f64, a[1] as f64, a[2] as f64, a[3] as f64];
-                let s = env.step(&a, o);
-                *r = s.reward;
-                *term = s.terminated;
-                *trunc = s.truncated;
-                if s.terminated || s.truncated {
-                    f.copy_from_slice(o);
-                    env.reset(None, o);
-                }
-            });
+        let (envs, pending) = (&mut self.envs, &mut self.pending);
+        pool::run(|| {
+            envs.par_iter_mut()
+                .zip(pending.par_iter_mut())
+                .zip(actions.par_chunks(ACTION_DIM))
+                .zip(obs.par_chunks_mut(OBS_DIM))
+                .zip(final_obs.par_chunks_mut(OBS_DIM))
+                .zip(rewards.par_iter_mut())
+                .zip(terminated.par_iter_mut())
+                .zip(truncated.par_iter_mut())
+                .with_min_len(MIN_ENVS_PER_TASK)
+                .for_each(|(((((((env, pending), a), o), f), r), term), trunc)| {
+                    if *pending {
+                        env.reset(None, o);
+                        *pending = false;
+                    }
+                    let a = [a[0] as f64, a[1] as f64, a[2] as f64, a[3] as f64];
+                    let s = env.step(&a, o);
+                    *r = s.reward;
+                    *term = s.terminated;
+                    *trunc = s.truncated;
+                    if s.terminated || s.truncated {
+                        f.copy_from_slice(o);
+                        env.reset(None, o);
+                    }
+                })
+        });
         Ok(())
     }
 }

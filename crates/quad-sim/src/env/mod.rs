@@ -16,6 +16,7 @@ mod action;
 mod batch;
 mod config;
 mod observation;
+mod pool;
 mod randomize;
 mod reward;
 mod single;

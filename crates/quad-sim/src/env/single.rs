@@ -49,14 +49,16 @@ pub struct Env {
     config: Arc<EnvConfig>,
     actuator: Actuator,
     plant: Plant,
-    sensors: Sensors,
+    // NOTE: boxed: 512 B (its random generator's buffer) read only with
+    // noise; inline, it made an env 1.5 KB and 4,096 of them overflow the
+    // cores' L2 caches further (docs/rl.md, "Speed").
+    sensors: Box<Sensors>,
     noisy: bool,
     environment: Environment,
     reference: Reference,
     stream: Stream,
     steps: usize,
     previous_action: [f64; 4],
-    high: [f32; OBS_DIM],
 }
 
 /// The seed of an env's stream: `seed` mixed as a sweep's run 0.
@@ -74,18 +76,16 @@ impl Env {
             .map_err(|e| EnvError::new("vehicle", "", e.to_string()))?;
         let sensors = Sensors::new(&config.noise, 0)
             .map_err(|e| EnvError::new("noise", "", e.to_string()))?;
-        let (_, high) = observation::observation_bounds(config.max_distance);
         let mut env = Self {
             actuator,
             plant,
-            sensors,
+            sensors: Box::new(sensors),
             noisy: false,
             environment: Environment::CALM,
             reference: Reference::Point(Vector3::from(config.target)),
             stream: stream_of(seed),
             steps: 0,
             previous_action: [0.0; 4],
-            high,
             config,
         };
         let mut obs = [0.0f32; OBS_DIM];
@@ -122,7 +122,7 @@ impl Env {
             .or_else(|_| Plant::new(c.vehicle, state))
             .unwrap_or_else(|_| self.plant.clone());
         if let Ok(s) = Sensors::new(&noise, sensor_seed) {
-            self.sensors = s;
+            *self.sensors = s;
         }
         self.noisy = noise != quad_model::sensors::SensorConfig::PERFECT;
         self.environment = Environment {
@@ -163,21 +163,16 @@ impl Env {
     fn observe(&mut self, obs: &mut [f32]) {
         let t = self.steps as f64 * self.config.dt;
         let (p_ref, v_ref) = self.reference.at(t);
-        let s = *self.plant.state();
-        self.observe_state(&s, &p_ref, &v_ref, obs);
+        self.observe_at(&p_ref, &v_ref, obs);
     }
 
-    /// Writes the observation of the plant's state `s` (the current one)
-    /// against the reference `p_ref` (m), `v_ref` (m/s) into `obs`: the
-    /// step has both at hand.
+    /// Writes the observation of the plant's current state against the
+    /// reference `p_ref` (m), `v_ref` (m/s) into `obs`: the step has both at
+    /// hand.
     #[inline]
-    fn observe_state(
-        &mut self,
-        s: &State,
-        p_ref: &Vector3<f64>,
-        v_ref: &Vector3<f64>,
-        obs: &mut [f32],
-    ) {
+    fn observe_at(&mut self, p_ref: &Vector3<f64>, v_ref: &Vector3<f64>, obs: &mut [f32]) {
+        // NOTE: the state by reference (no 136-byte copy of it per step).
+        let s = self.plant.state();
         let (position, velocity, rotation, body_rate) = if self.noisy {
             let m = self.sensors.measure(s);
             let q = UnitQuaternion::from_euler_angles(m.attitude.x, m.attitude.y, m.attitude.z);
@@ -198,7 +193,7 @@ impl Env {
                 body_rate,
                 previous_action: &self.previous_action,
             },
-            &self.high,
+            self.config.max_distance,
             obs,
         );
     }
@@ -214,7 +209,7 @@ impl Env {
         // several threads would contend on its counter.
         let c = &*self.config;
         let (substeps, dt, env_dt) = (c.substeps, c.plant_dt(), c.dt);
-        let (max_distance, max_steps, weights) = (c.max_distance, c.max_episode_steps, c.reward);
+        let (max_distance, max_steps) = (c.max_distance, c.max_episode_steps);
         let before = *self.plant.state();
         let mut diverged = false;
         let zero = Measurement::default();
@@ -243,7 +238,7 @@ impl Env {
             .sum();
         self.previous_action = a;
 
-        let s = *self.plant.state();
+        let s = self.plant.state();
         let (p_ref, v_ref) = self.reference.at(self.steps as f64 * env_dt);
         let position_error = (s.position - p_ref).norm();
         let outcome = if diverged {
@@ -264,7 +259,7 @@ impl Env {
         let q = s.attitude;
         // cos tilt = R[2][2] = 1 - 2 (i² + j²).
         let cos_tilt = 1.0 - 2.0 * (q.i * q.i + q.j * q.j);
-        let reward = weights.reward(&Terms {
+        let reward = self.config.reward.reward(&Terms {
             position_error,
             velocity_error: (s.velocity - v_ref).norm(),
             cos_tilt,
@@ -272,7 +267,7 @@ impl Env {
             action_change_sq: change,
             crashed: terminated,
         });
-        self.observe_state(&s, &p_ref, &v_ref, obs);
+        self.observe_at(&p_ref, &v_ref, obs);
         Step {
             reward,
             terminated,

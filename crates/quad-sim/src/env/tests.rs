@@ -245,23 +245,33 @@ fn the_vector_env_steps_exactly_like_single_envs_with_autoreset() {
             })
             .collect();
         let want = singles(&c, n, 100, &actions);
-        let mut v = VecEnv::new(c, n, 100).unwrap();
-        let (mut o, mut r, mut te, mut tr) = (
-            vec![0.0f32; n * OBS_DIM],
-            vec![0.0; n],
-            vec![false; n],
-            vec![false; n],
-        );
-        let mut ends = 0;
-        for (a, w) in actions.iter().zip(&want) {
-            v.step(a, &mut o, &mut r, &mut te, &mut tr).unwrap();
-            assert_eq!(&o, &w.0);
-            assert_eq!(&r, &w.1);
-            assert_eq!(&te, &w.2);
-            assert_eq!(&tr, &w.3);
-            ends += te.iter().chain(&tr).filter(|&&b| b).count();
-        }
-        assert!(ends > n, "{mode:?}: episodes ended and autoreset ({ends})");
+        let stepped = || {
+            let mut v = VecEnv::new(c.clone(), n, 100).unwrap();
+            let (mut o, mut r, mut te, mut tr) = (
+                vec![0.0f32; n * OBS_DIM],
+                vec![0.0; n],
+                vec![false; n],
+                vec![false; n],
+            );
+            let mut ends = 0;
+            for (a, w) in actions.iter().zip(&want) {
+                v.step(a, &mut o, &mut r, &mut te, &mut tr).unwrap();
+                assert_eq!(&o, &w.0);
+                assert_eq!(&r, &w.1);
+                assert_eq!(&te, &w.2);
+                assert_eq!(&tr, &w.3);
+                ends += te.iter().chain(&tr).filter(|&&b| b).count();
+            }
+            assert!(ends > n, "{mode:?}: episodes ended and autoreset ({ends})");
+        };
+        // On the calling thread's own pool, and from inside a rayon pool of
+        // one thread (its sub-environments then run in sequence).
+        stepped();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        one.install(stepped);
     }
 }
 
