@@ -9,8 +9,10 @@
    ``gymnasium.make``'s default wrappers), rotor-speed actions;
 2. the vector env (``gymnasium.make_vec``), rotor-speed actions, observations
    in numpy, returned as copies (``copy=True``, the default) and as the
-   preallocated buffers (``copy=False``), and with attitude actions (the
-   SMC at 1 kHz inside);
+   preallocated buffers (``copy=False``); the same with the steps 3 ms apart
+   (the caller busy in between, as a policy's inference keeps it; step time
+   only), where the pool's threads have gone to sleep between steps; and
+   with attitude actions (the SMC at 1 kHz inside);
 3. with ``--crazyflow``, Crazyflow's ``ReachPosEnv`` (its JAX vector env,
    attitude actions, its fitted ``so_rpy`` dynamics) stepped in that
    interpreter on the CPU with the same number of worlds, observations and
@@ -38,6 +40,11 @@ import tempfile
 import time
 
 import numpy as np
+
+
+# A policy's share of a rollout between two steps, s: 4,096 observations
+# through a small MLP take milliseconds on this host.
+GAP = 0.003
 
 
 def best_rate(fn, steps_per_call: int, seconds: float) -> float:
@@ -92,6 +99,35 @@ def vector(seconds: float, num_envs: int, copy: bool, mode: str = "rotor") -> fl
     actions = np.tile(QuadEnv("hover", mode).hover_action, (num_envs, 1))
     step = envs.step
     return best_rate(lambda: step(actions), num_envs, seconds)
+
+
+def vector_gapped(seconds: float, num_envs: int, gap: float) -> float:
+    """Rotor-speed vector env steps `gap` s apart (the caller busy between
+    them, as a policy's inference keeps it), `copy=False`: env steps per
+    second of step time, the gaps not counted; the median of blocks of 10
+    steps over about `seconds` s."""
+    import gymnasium as gym
+
+    import quadsim  # noqa: F401
+    from quadsim.gym import QuadEnv
+
+    envs = gym.make_vec("quadsim/Hover-v0", num_envs=num_envs, copy=False)
+    envs.reset(seed=0)
+    actions = np.tile(QuadEnv("hover").hover_action, (num_envs, 1))
+    step = envs.step
+    rates = []
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds or len(rates) < 3:
+        spent = 0.0
+        for _ in range(10):
+            busy = time.perf_counter()
+            while time.perf_counter() - busy < gap:
+                pass
+            t0 = time.perf_counter()
+            step(actions)
+            spent += time.perf_counter() - t0
+        rates.append(10 * num_envs / spent)
+    return statistics.median(rates)
 
 
 CRAZYFLOW = r"""
@@ -150,15 +186,16 @@ def vector_figures(python: str, seconds: float, num_envs: int) -> dict:
 def against(baseline: str, rounds: int, seconds: float, num_envs: int) -> None:
     """This interpreter's vector figures beside `baseline`'s, alternated."""
     sides = {"this": sys.executable, "baseline": baseline}
-    got: dict = {side: {"copy": [], "nocopy": []} for side in sides}
+    got: dict = {side: {"copy": [], "nocopy": [], "gap": []} for side in sides}
     for r in range(rounds):
         order = ["this", "baseline"] if r % 2 == 0 else ["baseline", "this"]
         for side in order:
             f = vector_figures(sides[side], seconds, num_envs)
-            for k in ("copy", "nocopy"):
+            for k in got[side]:
                 got[side][k].append(f[k])
     print(f"against {baseline}, {rounds} rounds, load average now {os.getloadavg()[0]:.1f}:")
-    for k, label in (("copy", "copy=True"), ("nocopy", "copy=False")):
+    gap = f"steps {GAP * 1e3:.0f} ms apart, step time only"
+    for k, label in (("copy", "copy=True"), ("nocopy", "copy=False"), ("gap", gap)):
         this, base = got["this"][k], got["baseline"][k]
         ratios = sorted(t / b for t, b in zip(this, base))
         q1, med, q3 = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else (ratios[0],) * 3
@@ -180,7 +217,11 @@ def main() -> None:
     args = ap.parse_args()
     if args.vector_only:
         n = args.num_envs
-        out = {"copy": vector(args.seconds, n, copy=True), "nocopy": vector(args.seconds, n, copy=False)}
+        out = {
+            "copy": vector(args.seconds, n, copy=True),
+            "nocopy": vector(args.seconds, n, copy=False),
+            "gap": vector_gapped(args.seconds, n, GAP),
+        }
         print(json.dumps(out))
         return
     print(f"host: {os.cpu_count()} logical cores, load average {os.getloadavg()[0]:.1f} (shared hosts vary)")
@@ -193,6 +234,8 @@ def main() -> None:
     print(f"vector env, {n} envs, rotor speeds, copy=True:       {v:12,.0f} env-steps/s")
     vb = vector(args.seconds, n, copy=False)
     print(f"vector env, {n} envs, rotor speeds, copy=False:      {vb:12,.0f} env-steps/s")
+    vg = vector_gapped(args.seconds, n, GAP)
+    print(f"vector env, {n} envs, rotor speeds, steps {GAP * 1e3:.0f} ms apart (step time only): {vg:12,.0f} env-steps/s")
     va = vector(args.seconds, n, copy=False, mode="attitude")
     print(f"vector env, {n} envs, attitude (SMC at 1 kHz), copy=False: {va:12,.0f} env-steps/s")
     if args.crazyflow:
