@@ -12,9 +12,9 @@
 //! `f32`, as on a flight controller. Calm air, no disturbance.
 
 use nalgebra::Vector3;
-use quad_model::{Environment, ParamError, Params, Plant, State};
 use quad_control::{FlightController, Measurement, PositionReference, Setpoint};
 use quad_guidance::{Guidance, Land, Mission, MissionError, Phase, Segment, TakeOff};
+use quad_model::{Environment, ParamError, Params, Plant, State};
 use quad_smc::{Config, ConfigError, Controller};
 
 /// Plant (RK4) step, s (1 kHz).
