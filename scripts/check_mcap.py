@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Check an MCAP file written by quad-sim (`quad_sim::output::mcap`).
+"""Check an MCAP file written by quad-sim (`quad_output::mcap`).
 
 Usage: check_mcap.py FILE.mcap [--allow-null] [--schemas DIR] [--quiet]
 
@@ -9,7 +9,7 @@ Reads FILE with the PyPI `mcap` reader and checks that:
   "jsonschema", and the topics /tf, /reference/pose, /path,
   /reference/path and /quadsim/state are all there with at least one message;
 - every foxglove.* schema in the file is byte for byte the published one
-  kept in DIR (default: crates/quad-sim/src/output/mcap/schemas/ of this repo,
+  kept in DIR (default: crates/quad-output/src/mcap/schemas/ of this repo,
   copied from the npm package @foxglove/schemas), and every message of a
   foxglove.* schema validates against it (`jsonschema`);
 - foxglove messages have timestamp == log_time, frame ids world /
@@ -37,7 +37,7 @@ from jsonschema import Draft202012Validator
 from mcap.reader import make_reader
 
 EXPECTED_TOPICS = ["/tf", "/reference/pose", "/path", "/reference/path", "/quadsim/state"]
-DEFAULT_SCHEMAS = Path(__file__).resolve().parent.parent / "crates/quad-sim/src/output/mcap/schemas"
+DEFAULT_SCHEMAS = Path(__file__).resolve().parent.parent / "crates/quad-output/src/mcap/schemas"
 MAX_REPORTED = 20
 
 

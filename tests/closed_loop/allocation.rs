@@ -9,10 +9,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use quad_sim::sweep::journal::JournalError;
-use quad_sim::sweep::output::{self, RunSource, SweepSummary};
-use quad_sim::sweep::{Adjustments, RunEnd, RunMetrics, RunOutcome, RunResult, Sweep};
-use quad_sim::{Evaluator, Log, Simulation, scenario};
+use quad_scenario as scenario;
+use quad_sim::{Evaluator, Log, Simulation};
+use quad_sweep::journal::JournalError;
+use quad_sweep::output::{self, RunSource, SweepSummary};
+use quad_sweep::{Adjustments, RunEnd, RunMetrics, RunOutcome, RunResult, Sweep};
 
 use crate::common::scenario_path;
 
@@ -193,8 +194,8 @@ fn a_sweeps_files_take_memory_that_does_not_grow_with_its_runs() {
 
 #[test]
 fn stepping_and_resetting_an_rl_env_allocates_nothing() {
-    use quad_sim::env::{ActionMode, Env, EnvConfig, OBS_DIM, Task};
-    use quad_sim::sweep::Law;
+    use quad_env::{ActionMode, Env, EnvConfig, OBS_DIM, Task};
+    use quad_sim::sampling::Law;
     use std::sync::Arc;
 
     for task in [Task::Hover, Task::Track, Task::Recover] {

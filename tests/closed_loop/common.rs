@@ -1,7 +1,8 @@
 //! Running shipped scenarios with overrides, and reading their metrics.
 
+use quad_scenario as scenario;
+use quad_sim::Flight;
 use quad_sim::metrics::{AxisMetrics, Metrics};
-use quad_sim::{Flight, flight, scenario};
 use std::path::PathBuf;
 
 /// The shipped scenario `scenarios/<name>.toml`.
@@ -17,7 +18,7 @@ pub fn run(name: &str, overrides: &[&str]) -> (Flight, Metrics) {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let plan =
         scenario::plan_file(&scenario_path(name), &overrides).unwrap_or_else(|e| panic!("{e}"));
-    let flight = flight::fly(&plan, |_| {}).unwrap();
+    let flight = plan.fly(|_| {}).unwrap();
     let e = &flight.evaluation;
     assert!(
         !e.termination.is_diverged(),

@@ -3,7 +3,7 @@
 //! them), with the scenario's own `[controller.model]` kept.
 
 use crate::common::scenario_path;
-use quad_sim::{flight, scenario};
+use quad_scenario as scenario;
 
 #[test]
 fn every_shipped_scenario_passes_with_every_controller_kind() {
@@ -23,7 +23,7 @@ fn every_shipped_scenario_passes_with_every_controller_kind() {
             let sets = vec![format!("controller.kind=\"{kind}\"")];
             let plan =
                 scenario::plan_file(&scenario_path(name), &sets).unwrap_or_else(|e| panic!("{e}"));
-            let e = flight::fly(&plan, |_| {}).unwrap().evaluation;
+            let e = plan.fly(|_| {}).unwrap().evaluation;
             assert!(
                 e.passed,
                 "{name} with {kind}: {} {:?}",

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use quad_sim::scenario::{self, Plan, Scenario};
+use quad_scenario::{Plan, Scenario};
 use quad_sim::{Setup, Simulation};
 
 use crate::Verdict;
@@ -28,7 +28,7 @@ pub struct Loaded {
 /// [`CliError::Scenario`] or [`CliError::Setup`].
 pub fn load(path: &Path, sets: &[String]) -> Result<Loaded, CliError> {
     let origin = path.display().to_string();
-    let doc = scenario::document(path, sets)?;
+    let doc = quad_scenario::document(path, sets)?;
     let scenario = doc.scenario()?;
     let plan = doc.plan_of(&scenario)?;
     Simulation::new(plan.setup.clone()).map_err(|source| CliError::Setup { origin, source })?;

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use clap::builder::PossibleValue;
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
+use quad_output::Format;
 use quad_sim::controller::ControllerKind;
-use quad_sim::output::Format;
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -171,7 +171,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub pil_host: bool,
     /// The board image for --pil (relative to the current folder)
-    #[arg(long, value_name = "ELF", default_value = quad_sim::pil::DEFAULT_IMAGE)]
+    #[arg(long, value_name = "ELF", default_value = quad_pil_host::DEFAULT_IMAGE)]
     pub pil_image: PathBuf,
     /// The QEMU executable for --pil
     #[arg(long, value_name = "PATH", default_value = "qemu-system-arm")]

@@ -4,9 +4,10 @@
 use std::io;
 use std::path::PathBuf;
 
+use quad_output::OutputError;
+use quad_scenario::ScenarioError;
+use quad_sim::SetupError;
 use quad_sim::metrics::MetricsError;
-use quad_sim::output::OutputError;
-use quad_sim::{ScenarioError, SetupError};
 
 /// A command could not do its job. Every variant exits with code 2 but a
 /// failed processor-in-the-loop link (3, [`CliError::exit_code`]).
@@ -64,7 +65,7 @@ pub enum CliError {
     Stdout(#[source] io::Error),
     /// A processor-in-the-loop run failed.
     #[error("processor in the loop: {0}")]
-    Pil(#[from] quad_sim::pil::PilError),
+    Pil(#[from] quad_pil_host::PilError),
     /// `--pil-timeout` is not a positive number of seconds.
     #[error("--pil-timeout {0}: must be a positive number of seconds")]
     PilTimeout(f64),
@@ -82,7 +83,7 @@ impl CliError {
     /// The process exit code: 3 for a failed processor-in-the-loop link, 2
     /// for everything else (a scenario the board cannot fly is bad input).
     pub fn exit_code(&self) -> u8 {
-        use quad_sim::pil::PilError;
+        use quad_pil_host::PilError;
         match self {
             Self::Pil(PilError::Config(_) | PilError::Setup(_)) => 2,
             Self::Pil(_) => 3,

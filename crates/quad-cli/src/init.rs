@@ -173,7 +173,7 @@ mod tests {
 
     #[test]
     fn the_commented_values_of_each_controller_section_are_its_defaults() {
-        use quad_sim::scenario::Document;
+        use quad_scenario::Document;
         for kind in [ControllerKind::Pid, ControllerKind::Se3] {
             let text = starter_for("x", kind);
             let on = uncommented(&text);

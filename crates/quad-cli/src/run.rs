@@ -4,9 +4,8 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use quad_sim::flight;
-use quad_sim::output::{self, Format};
-use quad_sim::pil::{self, PilReport, QemuOptions, Target};
+use quad_output::Format;
+use quad_pil_host::{PilReport, QemuOptions, Target};
 
 use crate::Verdict;
 use crate::check::{self, Loaded};
@@ -41,15 +40,16 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     let pil = pil_target(args)?;
     let (flight, pil_report) = match &pil {
         None => {
-            let flight =
-                flight::fly(&plan, |f| progress.update(f)).map_err(|source| CliError::Setup {
+            let flight = plan
+                .fly(|f| progress.update(f))
+                .map_err(|source| CliError::Setup {
                     origin: args.scenario.display().to_string(),
                     source,
                 })?;
             (flight, None)
         }
         Some(target) => {
-            let (flight, report) = pil::fly(&plan, target, |f| progress.update(f))?;
+            let (flight, report) = quad_pil_host::fly(&plan, target, |f| progress.update(f))?;
             (flight, Some(report))
         }
     };
@@ -61,7 +61,7 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         .as_ref()
         .map_err(|e| CliError::Metrics(e.clone()))?;
 
-    let written = output::write_all(&dir, formats, &plan, &flight)?;
+    let written = quad_output::write_all(&dir, formats, &plan, &flight)?;
     for w in &written {
         if w.format != Format::Summary {
             timings.record(w.format.file_name(), w.elapsed);

@@ -13,8 +13,8 @@ pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// Removes what this process was writing, says so, exits 130.
 fn stop_now() -> ! {
-    quad_sim::pil::stop_emulators();
-    let removed = quad_sim::output::remove_temporaries();
+    quad_pil_host::stop_emulators();
+    let removed = quad_output::remove_temporaries();
     eprintln!(
         "quad: interrupted{}; the output folder keeps its previous files",
         if removed > 0 {

@@ -10,11 +10,11 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use quad_sim::sweep::boundary::{BoundaryResult, Status};
-use quad_sim::sweep::journal::{Journal, JournalError};
-use quad_sim::sweep::output::{self, SweepSummary};
-use quad_sim::sweep::schema::BoundarySpec;
-use quad_sim::sweep::{Adjustments, Sweep};
+use quad_sweep::boundary::{BoundaryResult, Status};
+use quad_sweep::journal::{Journal, JournalError};
+use quad_sweep::output::{self, SweepSummary};
+use quad_sweep::schema::BoundarySpec;
+use quad_sweep::{Adjustments, Sweep};
 
 use crate::Verdict;
 use crate::cli::SweepArgs;
@@ -44,11 +44,11 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
         _ => anyhow::bail!("--boundary KEY needs --from A and --to B (and the other way round)"),
     };
     if let Some(n) = args.threads
-        && !(1..=quad_sim::sweep::MAX_THREADS).contains(&n)
+        && !(1..=quad_sweep::MAX_THREADS).contains(&n)
     {
         anyhow::bail!(
             "--threads {n}: must be 1 to {} (runs are CPU-bound; one per core is the default)",
-            quad_sim::sweep::MAX_THREADS
+            quad_sweep::MAX_THREADS
         );
     }
     let only_boundary = boundary.is_some();

@@ -5,7 +5,7 @@ use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use quad_sim::scenario::Override;
+use quad_scenario::Override;
 
 /// A Python value as a TOML value: bool, int, float, str, a sequence (list,
 /// tuple, numpy array) or a mapping with str keys (entries whose value is
@@ -190,7 +190,7 @@ pub fn args(overrides: &[Override]) -> Vec<String> {
 /// The value at dotted `key` in `root`, or `None` when it is not there
 /// (quad-sim's `--set` key syntax; a malformed key is a `KeyError`).
 pub fn lookup<'a>(root: &'a toml::Value, key: &str) -> PyResult<Option<&'a toml::Value>> {
-    quad_sim::scenario::lookup(root, key).map_err(|e| {
+    quad_scenario::lookup(root, key).map_err(|e| {
         PyKeyError::new_err(format!(
             "{e} (expected a dotted key such as vehicle.mass or mission[1].altitude)"
         ))
@@ -222,7 +222,7 @@ pub fn floats<const N: usize>(value: &Bound<'_, PyAny>, what: &str) -> PyResult<
 pub fn partial_plan(
     origin: &str,
     tables: &[(&str, Option<&Bound<'_, PyAny>>)],
-) -> PyResult<quad_sim::Plan> {
+) -> PyResult<quad_scenario::Plan> {
     let mut root = toml::Table::new();
     root.insert("name".into(), toml::Value::String("python".into()));
     for (name, value) in tables {
@@ -238,7 +238,7 @@ pub fn partial_plan(
             );
         }
     }
-    quad_sim::scenario::Document::from_table(root, origin)
+    quad_scenario::Document::from_table(root, origin)
         .plan()
         .map_err(|e| crate::errors::from_scenario(&e))
 }

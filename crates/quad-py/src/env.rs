@@ -1,5 +1,5 @@
 //! `quadsim._quadsim.NativeEnv` and `NativeVecEnv`: quad-sim's
-//! reinforcement-learning environments (`quad_sim::env`), converted. The
+//! reinforcement-learning environments (`quad_env`), converted. The
 //! Gymnasium classes of `quadsim.gym` wrap these.
 
 use std::sync::Arc;
@@ -10,11 +10,11 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use quad_sim::env::{
+use quad_env::{
     ActionMode, Env, EnvConfig, EnvError, OBS_DIM, Randomization, Task, Trajectory, VecEnv,
     observation_bounds,
 };
-use quad_sim::sweep::Law;
+use quad_sim::sampling::Law;
 
 use crate::convert;
 use crate::errors;

@@ -116,7 +116,7 @@ pub fn output(message: impl Into<String>) -> PyErr {
 }
 
 /// quad-sim's scenario error, with its `Display` (the CLI's message).
-pub fn from_scenario(e: &quad_sim::ScenarioError) -> PyErr {
+pub fn from_scenario(e: &quad_scenario::ScenarioError) -> PyErr {
     scenario(e.to_string())
 }
 
@@ -126,6 +126,6 @@ pub fn from_setup(origin: &str, e: &quad_sim::SetupError) -> PyErr {
 }
 
 /// An output file that could not be written.
-pub fn from_output(e: &quad_sim::output::OutputError) -> PyErr {
+pub fn from_output(e: &quad_output::OutputError) -> PyErr {
     output(e.to_string())
 }

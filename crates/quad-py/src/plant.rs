@@ -115,7 +115,7 @@ impl Plant {
         torque: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
         let command = convert::floats::<4>(rotor_commands, "rotor_commands")?;
-        let max = quad_sim::scenario::MAX_PLANT_DT;
+        let max = quad_scenario::MAX_PLANT_DT;
         if !(dt > 0.0 && dt <= max) {
             return Err(errors::scenario(format!(
                 "dt = {dt}: must be in (0, {max}] s (a scenario's sim.plant_dt bound)"

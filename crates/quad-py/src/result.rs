@@ -10,11 +10,12 @@ use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
+use quad_output::Format;
+use quad_output::summary::{Summary, TerminationRecord};
+use quad_scenario::Plan;
 use quad_sim::channels as ch;
 use quad_sim::metrics::wrap_angle;
-use quad_sim::output::Format;
-use quad_sim::output::summary::{Summary, TerminationRecord};
-use quad_sim::{Flight, Log, Plan, Termination, flight};
+use quad_sim::{Flight, Log, Termination};
 
 use crate::convert;
 use crate::errors;
@@ -62,7 +63,8 @@ pub fn run(
         py,
         |stop| {
             let start = Instant::now();
-            flight::fly_until(&plan, |_| {}, stop).map(|f| (f, start.elapsed().as_secs_f64()))
+            plan.fly_until(|_| {}, stop)
+                .map(|f| (f, start.elapsed().as_secs_f64()))
         },
         |_| Ok(()),
     )?
@@ -121,7 +123,7 @@ impl RunResult {
 
     /// Writes one of the run's files, as `quad run` does.
     fn write(&self, py: Python<'_>, format: Format, path: PathBuf) -> PyResult<()> {
-        py.detach(|| format.write(&path, &self.plan, &self.flight))
+        py.detach(|| quad_output::write(format, &path, &self.plan, &self.flight))
             .map_err(|e| errors::from_output(&e))
     }
 
@@ -499,7 +501,7 @@ pub fn restore_result(py: Python<'_>, data: &[u8], meta: &str) -> PyResult<RunRe
     let overrides: Vec<String> = serde_json::from_value(meta["overrides"].clone())
         .map_err(|e| bad(&format!("overrides: {e}")))?;
     Ok(RunResult {
-        flight: flight::replay(&plan, log, termination),
+        flight: plan.replay(log, termination),
         plan,
         scenario,
         overrides,

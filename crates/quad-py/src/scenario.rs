@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
-use quad_sim::scenario::{self as sc, Override, Plan};
+use quad_scenario::{self as sc, Override, Plan};
 
 use crate::convert;
 use crate::errors;

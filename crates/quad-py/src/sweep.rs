@@ -13,8 +13,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
-use quad_sim::sweep::schema::BoundarySpec;
-use quad_sim::sweep::{self as qs, Adjustments, SweepError};
+use quad_sweep::schema::BoundarySpec;
+use quad_sweep::{self as qs, Adjustments, SweepError};
 
 use crate::sweep_result::SweepResult;
 use crate::{convert, errors, interrupt};
@@ -32,11 +32,11 @@ pub(crate) fn from_sweep(e: SweepError) -> PyErr {
 
 pub(crate) fn threads_arg(threads: Option<usize>) -> PyResult<Option<usize>> {
     if let Some(n) = threads
-        && !(1..=quad_sim::sweep::MAX_THREADS).contains(&n)
+        && !(1..=quad_sweep::MAX_THREADS).contains(&n)
     {
         return Err(PyValueError::new_err(format!(
             "threads must be 1 to {}, got {n} (None: every core)",
-            quad_sim::sweep::MAX_THREADS
+            quad_sweep::MAX_THREADS
         )));
     }
     Ok(threads)

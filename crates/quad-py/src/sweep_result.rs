@@ -9,8 +9,8 @@ use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use quad_sim::sweep::output::{self, SweepSummary};
-use quad_sim::sweep::{self as qs, Law, RunMetrics, RunResult, journal};
+use quad_sweep::output::{self, SweepSummary};
+use quad_sweep::{self as qs, Law, RunMetrics, RunResult, journal};
 
 use crate::errors;
 use crate::sweep::{Sweep, json};

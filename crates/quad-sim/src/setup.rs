@@ -9,6 +9,10 @@ use crate::controller::ControllerConfig;
 use crate::disturbance::Disturbance;
 use crate::termination::DivergenceLimits;
 
+/// Largest plant step, s (20 Hz): RK4 on the attitude dynamics needs small
+/// steps. Scenarios, the RL envs and `quadsim.Plant.step` keep to it.
+pub const MAX_PLANT_DT: f64 = 0.05;
+
 /// Most segments a mission may have.
 pub const MISSION_CAPACITY: usize = 64;
 

@@ -243,7 +243,9 @@ impl Simulation {
         if control_tick {
             self.control(t, &euler);
         }
-        self.wind_now = self.wind.sample(t, timing.plant_dt);
+        self.wind_now = self
+            .wind
+            .sample(t, &self.plant.state().position, timing.plant_dt);
         let finished = if self.step >= self.steps {
             Some(Termination::Completed)
         } else if self.landed && self.setup.stop_when_landed {

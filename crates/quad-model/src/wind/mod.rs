@@ -1,8 +1,10 @@
 //! Wind: constant wind, discrete 1 - cos gusts and Dryden turbulence.
 //!
 //! Everything is a velocity of the air in the world frame (z up), m/s, and
-//! the three parts add. [`Wind::sample`] is called once per plant step and
-//! its value is held over the step ([`crate::Environment::wind`]).
+//! the three parts add. [`Wind::sample`] is called once per plant step,
+//! with the time and the vehicle's position (RotorPy's wind models take the
+//! same two), and its value is held over the step
+//! ([`crate::Environment::wind`]).
 //!
 //! Randomness: the turbulence draws from stream [`RNG_STREAM`] of
 //! `ChaCha8Rng::seed_from_u64(seed)`; the sensor noise uses another stream
@@ -128,11 +130,16 @@ impl Wind {
         })
     }
 
-    /// The wind at time `t`, s, world frame, m/s, then advances the
-    /// turbulence by `dt`, s. Call once per plant step with the step's start
-    /// time and length; the plant holds the value over the step. A `dt` that
-    /// is not finite and positive does not advance the turbulence.
-    pub fn sample(&mut self, t: f64, dt: f64) -> Vector3<f64> {
+    /// The wind at time `t`, s, at `position` (world frame, m), world
+    /// frame, m/s, then advances the turbulence by `dt`, s. Call once per
+    /// plant step with the step's start time, the vehicle's position then
+    /// and the step's length; the plant holds the value over the step. A
+    /// `dt` that is not finite and positive does not advance the
+    /// turbulence. (None of today's parts varies with the position: a wind
+    /// that does, a shear, reads it here.)
+    #[inline]
+    pub fn sample(&mut self, t: f64, position: &Vector3<f64>, dt: f64) -> Vector3<f64> {
+        let _ = position;
         let mut v = self.mean + self.gusts.velocity(t);
         if let Some(turbulence) = &mut self.turbulence {
             v += turbulence.velocity();
@@ -179,6 +186,9 @@ fn check_positive(field: &'static str, value: f64) -> Result<(), WindError> {
 mod tests {
     use super::*;
 
+    /// Where the vehicle is: no part of today's wind depends on it.
+    const P: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+
     fn config() -> WindConfig {
         let mut gusts = Gusts::EMPTY;
         gusts
@@ -209,7 +219,7 @@ mod tests {
             let t = f64::from(k) * dt;
             let expected = cfg.mean + cfg.gusts.velocity(t) + dryden.velocity();
             dryden.step(dt);
-            assert_eq!(wind.sample(t, dt), expected);
+            assert_eq!(wind.sample(t, &P, dt), expected);
         }
     }
 
@@ -218,13 +228,13 @@ mod tests {
         let mut cfg = config();
         cfg.turbulence = None;
         let mut wind = Wind::new(&cfg, 0).unwrap();
-        assert_eq!(wind.sample(0.0, 0.01), cfg.mean);
+        assert_eq!(wind.sample(0.0, &P, 0.01), cfg.mean);
         assert_eq!(
-            wind.sample(2.0, 0.01),
+            wind.sample(2.0, &P, 0.01),
             cfg.mean + Vector3::new(0.0, 4.0, 0.0)
         );
         let mut calm = Wind::new(&WindConfig::CALM, 0).unwrap();
-        assert_eq!(calm.sample(1.0, 0.01), Vector3::zeros());
+        assert_eq!(calm.sample(1.0, &P, 0.01), Vector3::zeros());
     }
 
     #[test]
@@ -236,7 +246,11 @@ mod tests {
         let mut differs = false;
         for k in 0..1000 {
             let t = f64::from(k) * 0.002;
-            let (va, vb, vc) = (a.sample(t, 0.002), b.sample(t, 0.002), c.sample(t, 0.002));
+            let (va, vb, vc) = (
+                a.sample(t, &P, 0.002),
+                b.sample(t, &P, 0.002),
+                c.sample(t, &P, 0.002),
+            );
             assert!(
                 va.iter()
                     .zip(vb.iter())

@@ -1,4 +1,4 @@
-"""Gymnasium environments on quadsim's Rust environments (``quad_sim::env``).
+"""Gymnasium environments on quadsim's Rust environments (``quad_env``).
 
 ``QuadEnv`` is a :class:`gymnasium.Env`, ``QuadVectorEnv`` a
 :class:`gymnasium.vector.VectorEnv` that steps every sub-environment in one

@@ -4,8 +4,12 @@
 //! [`Evaluator`] that watched the run's rows go by, so they give the same
 //! answers; a sweep row is a projection of an [`Evaluation`].
 
+pub mod pil;
+mod summary;
+
+pub use summary::{Summary, TerminationRecord};
+
 use crate::metrics::{Metrics, MetricsConfig, MetricsError, Scope, Window};
-use crate::output::summary::{Summary, TerminationRecord};
 use crate::pass::{Failure, PassCheck, PassCriteria};
 use crate::record::Recorder;
 use crate::setup::Setup;

@@ -1,0 +1,147 @@
+//! A run's files as one set: written into a staging folder beside them,
+//! then moved into place together, so that an output folder holds one
+//! run's files or the previous run's, never a mix (a full disk used to
+//! leave a new `run.csv` beside the previous run's `summary.json`).
+//!
+//! The staging folder is `.quad-staging-<pid>-<n>` in the output folder
+//! (the same file system, so each move is a rename); it is removed however
+//! the write ends, and one left by a process that was killed is removed by
+//! the next write into that folder, as are the temporary files
+//! (`.<name>.tmp-<pid>-<n>`) of [`atomic`](super::atomic) writes that a
+//! killed process left.
+
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The prefix of a staging folder's name.
+const PREFIX: &str = ".quad-staging-";
+
+/// A staging folder, removed with what it still holds when dropped.
+pub struct Staging {
+    path: PathBuf,
+}
+
+impl Staging {
+    /// Creates a fresh staging folder in `dir`.
+    pub fn create(dir: &Path) -> io::Result<Self> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let path = dir.join(format!("{PREFIX}{}-{n}", std::process::id()));
+        fs::create_dir(&path)?;
+        super::temporaries::register(&path);
+        Ok(Self { path })
+    }
+
+    /// Where the file `name` is staged.
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        // NOTE: best effort; after a commit the folder is empty.
+        let _ = fs::remove_dir_all(&self.path);
+        super::temporaries::forget(&self.path);
+    }
+}
+
+/// Moves each staged file onto its target. Every target is checked first
+/// (it must be absent or a file: a folder in the way would stop the moves
+/// half done); the moves are renames within one file system.
+///
+/// # Errors
+///
+/// The target and the error, before anything moved (a target in the way)
+/// or at the move that failed.
+pub fn commit(moves: &[(PathBuf, PathBuf)]) -> Result<(), (PathBuf, io::Error)> {
+    for (_, target) in moves {
+        if fs::symlink_metadata(target).is_ok_and(|m| m.is_dir()) {
+            let e = io::Error::new(io::ErrorKind::IsADirectory, "a folder is in the way");
+            return Err((target.clone(), e));
+        }
+    }
+    // A signal handler removing the temporaries waits for the whole set.
+    let _moving = super::temporaries::hold();
+    for (staged, target) in moves {
+        fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
+    }
+    Ok(())
+}
+
+/// Removes from `dir` the staging folders and temporary files of processes
+/// that are no longer running (where the platform tells: `/proc`).
+pub fn remove_stale(dir: &Path) {
+    let proc = Path::new("/proc");
+    if !proc.is_dir() {
+        return;
+    }
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Some(pid) = owner(name) else { continue };
+        if pid != std::process::id() && !proc.join(pid.to_string()).exists() {
+            let path = entry.path();
+            let _ = if path.is_dir() {
+                fs::remove_dir_all(&path)
+            } else {
+                fs::remove_file(&path)
+            };
+        }
+    }
+}
+
+/// The process id in a staging folder's or a temporary file's name.
+fn owner(name: &str) -> Option<u32> {
+    let rest = if let Some(rest) = name.strip_prefix(PREFIX) {
+        rest
+    } else if name.starts_with('.') {
+        name.rsplit_once(".tmp-")?.1
+    } else {
+        return None;
+    };
+    let (pid, n) = rest.split_once('-')?;
+    n.parse::<u64>().ok()?;
+    pid.parse().ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn owners_are_read_from_the_names() {
+        assert_eq!(owner(".quad-staging-123-4"), Some(123));
+        assert_eq!(owner(".run.csv.tmp-77-0"), Some(77));
+        assert_eq!(owner("run.csv"), None);
+        assert_eq!(owner(".hidden"), None);
+        assert_eq!(owner(".x.tmp-abc-1"), None);
+    }
+
+    #[test]
+    fn stale_leftovers_go_and_live_ones_stay() {
+        if !Path::new("/proc").is_dir() {
+            return; // the platform cannot tell which processes are running
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let dead = u32::MAX - 1; // no such process
+        fs::create_dir(dir.path().join(format!("{PREFIX}{dead}-0"))).unwrap();
+        fs::write(dir.path().join(format!("{PREFIX}{dead}-0/run.csv")), "x").unwrap();
+        fs::write(dir.path().join(format!(".run.csv.tmp-{dead}-3")), "x").unwrap();
+        let mine = format!(".run.mcap.tmp-{}-0", std::process::id());
+        fs::write(dir.path().join(&mine), "x").unwrap();
+        fs::write(dir.path().join("run.csv"), "keep").unwrap();
+        remove_stale(dir.path());
+        let mut left: Vec<String> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        assert_eq!(left, [mine, "run.csv".to_string()]);
+    }
+}
