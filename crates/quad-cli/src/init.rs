@@ -15,18 +15,16 @@ use crate::error::CliError;
 /// `[controller]` section (up to `[initial]`) for another `--controller`.
 pub const TEMPLATE: &str = include_str!("../../../scenarios/starter.toml");
 
-/// The `[controller]` section of each kind but `"smc"` (the starter's own):
-/// every key, commented out, at its default value.
-const CONTROLLER_SECTIONS: [(ControllerKind, &str); 2] = [
-    (
-        ControllerKind::Pid,
-        include_str!("templates/controller-pid.toml"),
-    ),
-    (
-        ControllerKind::Se3,
-        include_str!("templates/controller-se3.toml"),
-    ),
-];
+/// The `[controller]` section of `kind`: every key, commented out, at its
+/// default value; `None` for `"smc"`, whose section the starter holds. An
+/// exhaustive match: a new kind does not compile until it has its section.
+fn controller_section(kind: ControllerKind) -> Option<&'static str> {
+    match kind {
+        ControllerKind::Smc => None,
+        ControllerKind::Pid => Some(include_str!("templates/controller-pid.toml")),
+        ControllerKind::Se3 => Some(include_str!("templates/controller-se3.toml")),
+    }
+}
 
 /// Where the starter's `[controller]` section begins and ends.
 const CONTROLLER_START: &str = "[controller]\n";
@@ -98,7 +96,7 @@ fn target(arg: &str) -> Result<(PathBuf, String), CliError> {
 pub fn starter_for(name: &str, kind: ControllerKind) -> String {
     let quoted = toml::Value::String(name.to_string()).to_string();
     let text = TEMPLATE.replacen(NAME_LINE, &format!("name = {quoted}"), 1);
-    let Some((_, section)) = CONTROLLER_SECTIONS.iter().find(|(k, _)| *k == kind) else {
+    let Some(section) = controller_section(kind) else {
         return text;
     };
     let start = text

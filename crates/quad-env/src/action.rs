@@ -124,7 +124,10 @@ impl Actuator {
                     yaw_braking: 0.0,
                     ..quad_smc::Config::tuned()
                 };
-                Low::Attitude(ControllerConfig::Smc(smc).build().map_err(|e| bad(&e))?)
+                Low::Attitude(
+                    quad_sim::controller::build(&ControllerConfig::Smc(smc))
+                        .map_err(|e| bad(&e))?,
+                )
             }
         };
         Ok(Self {

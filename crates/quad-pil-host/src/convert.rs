@@ -25,26 +25,16 @@ fn to_f32<A: Serialize, B: DeserializeOwned>(what: &str, value: &A) -> Result<B,
 /// The controller's model of the vehicle (what the host flies after a
 /// failure: its minimum rotor speed).
 pub(super) fn model(config: &ControllerConfig) -> ModelParams<f64> {
-    match config {
-        ControllerConfig::Smc(c) => c.model,
-        ControllerConfig::Pid(c) => c.model,
-        ControllerConfig::Se3(c) => c.model,
-    }
+    *config.model()
 }
 
 /// The scenario's controller as the board builds it: its configuration
 /// rounded to f32, checked here by the same constructor the board calls,
 /// so that a value that is valid in f64 but not once rounded (a
 /// `min_thrust_ratio` of 1 - 1e-12 becomes 1) is refused before the board
-/// starts, by name.
+/// starts, by name. Any kind of quad-controllers' list: the configuration
+/// crosses as the list's enum.
 fn controller(config: &ControllerConfig) -> Result<ControllerSetup, PilError> {
-    fn check<C, E: std::fmt::Display>(kind: &str, built: Result<C, E>) -> Result<(), PilError> {
-        built.map(drop).map_err(|e| {
-            PilError::Config(format!(
-                "the [controller] (kind \"{kind}\") rounded to f32, the board's precision, is refused: {e}; choose values that stay in range once rounded to f32"
-            ))
-        })
-    }
     let kind = config.kind();
     let channels = config.telemetry_channels().len();
     if channels > TELEMETRY_MAX {
@@ -52,23 +42,13 @@ fn controller(config: &ControllerConfig) -> Result<ControllerSetup, PilError> {
             "controller.kind = \"{kind}\" has {channels} telemetry channels, a reply carries {TELEMETRY_MAX}"
         )));
     }
-    Ok(match config {
-        ControllerConfig::Smc(c) => {
-            let c: quad_smc::Config<f32> = to_f32("controller", c)?;
-            check(kind, quad_smc::Controller::new(c))?;
-            ControllerSetup::Smc(c)
-        }
-        ControllerConfig::Pid(c) => {
-            let c: quad_pid::Config<f32> = to_f32("controller", c)?;
-            check(kind, quad_pid::Controller::new(c))?;
-            ControllerSetup::Pid(c)
-        }
-        ControllerConfig::Se3(c) => {
-            let c: quad_se3::Config<f32> = to_f32("controller", c)?;
-            check(kind, quad_se3::Controller::new(c))?;
-            ControllerSetup::Se3(c)
-        }
-    })
+    let setup: ControllerSetup = to_f32("controller", config)?;
+    setup.build().map_err(|e| {
+        PilError::Config(format!(
+            "the [controller] (kind \"{kind}\") rounded to f32, the board's precision, is refused: {e}; choose values that stay in range once rounded to f32"
+        ))
+    })?;
+    Ok(setup)
 }
 
 /// The messages that configure the board, in order: the configuration,

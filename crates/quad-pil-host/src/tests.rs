@@ -35,7 +35,7 @@ fn the_f32_flight_software_flies_each_f64_controllers_trajectory_to_rounding() {
             "wind.mean=[2.0, -1.0, 0.0]",
             &format!("controller.kind=\"{kind}\""),
         ]);
-        assert_eq!(plan.setup.controller.kind(), kind);
+        assert_eq!(plan.setup.controller.kind().name(), kind);
         let (pil, report) = host_run(&plan).unwrap_or_else(|e| panic!("{kind}: {e}"));
         let reference = plan.fly(|_| {}).unwrap();
         assert_eq!(pil.log.len(), reference.log.len(), "{kind}");

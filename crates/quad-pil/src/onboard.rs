@@ -5,12 +5,11 @@
 //! timer's interrupt) and on the host (quad-sim's reference run of a
 //! `--pil` flight), so the two differ only by the CPU and the math library.
 
-use quad_control::{FlightController, Measurement};
+use quad_control::Measurement;
 use quad_guidance::{Guidance, Mission, Phase};
 
 use crate::wire::{
-    Configure, ControllerSetup, Down, Fault, MISSION_CAPACITY, Reply, Sensor, TELEMETRY_MAX,
-    TickTiming, Up, VERSION,
+    Configure, Down, Fault, MISSION_CAPACITY, Reply, Sensor, TELEMETRY_MAX, TickTiming, Up, VERSION,
 };
 
 /// A counter that times the updates (SysTick on a board).
@@ -34,38 +33,12 @@ impl Clock for NoClock {
     }
 }
 
-/// The controllers a board flies, one per [`ControllerSetup`] variant.
+/// The controller a board flies: any of quad-controllers' list, one per
+/// [`ControllerSetup`](crate::wire::ControllerSetup) variant.
 ///
 /// NOTE: a value, not a `Box` (no heap on the board): the enum is as large
 /// as the largest controller.
-#[derive(Clone, Debug)]
-#[allow(clippy::large_enum_variant)]
-enum Controller {
-    Smc(quad_smc::Controller<f32>),
-    Pid(quad_pid::Controller<f32>),
-    Se3(quad_se3::Controller<f32>),
-}
-
-impl Controller {
-    /// Builds the controller `setup` names; [`Fault::Controller`] when it
-    /// refuses its configuration.
-    fn new(setup: &ControllerSetup) -> Result<Self, Fault> {
-        let built = match setup {
-            ControllerSetup::Smc(c) => quad_smc::Controller::new(*c).map(Self::Smc).ok(),
-            ControllerSetup::Pid(c) => quad_pid::Controller::new(*c).map(Self::Pid).ok(),
-            ControllerSetup::Se3(c) => quad_se3::Controller::new(*c).map(Self::Se3).ok(),
-        };
-        built.ok_or(Fault::Controller)
-    }
-
-    fn as_dyn(&mut self) -> &mut dyn FlightController<f32> {
-        match self {
-            Self::Smc(c) => c,
-            Self::Pid(c) => c,
-            Self::Se3(c) => c,
-        }
-    }
-}
+type Controller = quad_controllers::Controller<f32>;
 
 /// A configuration being received: [`Down::Configure`], then the segments.
 #[derive(Clone, Debug)]
@@ -99,7 +72,10 @@ impl Loader {
                 index: configure.segments,
             });
         }
-        let controller = Controller::new(&configure.controller)?;
+        let controller = configure
+            .controller
+            .build()
+            .map_err(|_| Fault::Controller)?;
         Ok(Self {
             configure: configure.clone(),
             controller,
@@ -293,7 +269,7 @@ mod tests {
     //! setup, and its replies carry its own telemetry.
 
     use super::*;
-    use crate::wire::Sensor;
+    use crate::wire::{ControllerSetup, Sensor};
     use quad_control::Measurement;
 
     fn configure(controller: ControllerSetup) -> Down {

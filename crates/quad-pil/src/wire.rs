@@ -67,16 +67,9 @@ pub struct Configure {
 }
 
 /// Which controller the board flies, with its configuration (a scenario's
-/// `controller.kind`), every value in f32.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum ControllerSetup {
-    /// The paper's sliding-mode controller (quad-smc), `"smc"`.
-    Smc(quad_smc::Config<f32>),
-    /// PX4's multicopter cascade (quad-pid), `"pid"`.
-    Pid(quad_pid::Config<f32>),
-    /// Lee et al.'s geometric controller on SE(3) (quad-se3), `"se3"`.
-    Se3(quad_se3::Config<f32>),
-}
+/// `controller.kind`), every value in f32: quad-controllers' one list, so
+/// every built-in controller crosses the link (its variant index is its tag).
+pub type ControllerSetup = quad_controllers::Config<f32>;
 
 /// One inner tick's sample, the state estimate the controller flies on.
 ///

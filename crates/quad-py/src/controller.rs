@@ -197,10 +197,7 @@ impl Controller {
             &origin,
             &[("vehicle", vehicle), ("controller", Some(table.as_any()))],
         )?;
-        let controller = plan
-            .setup
-            .controller
-            .build()
+        let controller = quad_sim::controller::build(&plan.setup.controller)
             .map_err(|e| errors::simulation(format!("{origin}: {e}")))?;
         let min = controller.model().rotor_speed_min;
         Ok(Self {

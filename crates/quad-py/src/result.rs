@@ -385,7 +385,7 @@ impl RunResult {
     /// The flight controller that flew (`controller.kind`: `"smc"`).
     #[getter]
     fn controller(&self) -> &'static str {
-        self.plan.setup.controller.kind()
+        self.plan.setup.controller.kind().name()
     }
 
     /// Wall time of the flight itself (building and running the simulation

@@ -80,7 +80,8 @@ impl Simulation {
     /// [`SetupError`] naming the part that refused its configuration (a
     /// validated scenario's setup builds).
     pub fn new(setup: Setup) -> Result<Self, SetupError> {
-        let controller = setup.controller.build().map_err(SetupError::Controller)?;
+        let controller = crate::controller::build(&setup.controller)
+            .map_err(|e| SetupError::Controller(Box::new(e)))?;
         Self::with_controller(setup, controller)
     }
 

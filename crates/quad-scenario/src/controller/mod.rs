@@ -25,63 +25,68 @@ pub use smc::{
 
 use crate::{Context, ScenarioError};
 
-/// Deserializes the `[controller]` table of `kind` (its keys but `kind`).
-///
-/// # Errors
-///
-/// The deserializer's: an unknown key (for this kind), a mistyped value.
-pub fn deserialize_spec<'de, D: Deserializer<'de>>(
-    kind: ControllerKind,
-    d: D,
-) -> Result<ControllerSpec, D::Error> {
-    Ok(match kind {
-        ControllerKind::Smc => ControllerSpec::Smc(SmcSpec::deserialize(d)?),
-        ControllerKind::Pid => ControllerSpec::Pid(PidSpec::deserialize(d)?),
-        ControllerKind::Se3 => ControllerSpec::Se3(Se3Spec::deserialize(d)?),
-    })
+// NOTE: the spec of each kind of quad-controllers' one list: the list
+// names the spec type (`SmcSpec`, declared beside this file), and every
+// match below is generated from it.
+macro_rules! specs {
+    ($( $(#[$doc:meta])* $variant:ident, $name:literal, $krate:ident, $spec:ident; )+) => {
+        /// Deserializes the `[controller]` table of `kind` (its keys but
+        /// `kind`).
+        ///
+        /// # Errors
+        ///
+        /// The deserializer's: an unknown key (for this kind), a mistyped
+        /// value.
+        pub fn deserialize_spec<'de, D: Deserializer<'de>>(
+            kind: ControllerKind,
+            d: D,
+        ) -> Result<ControllerSpec, D::Error> {
+            Ok(match kind {
+                $(ControllerKind::$variant => ControllerSpec::$variant($spec::deserialize(d)?),)+
+            })
+        }
+
+        /// `[controller]`: the controller's kind and settings, as written.
+        #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+        #[serde(tag = "kind")]
+        #[schemars(transform = crate::json_schema::smc_kind_is_optional)]
+        pub enum ControllerSpec {
+            $(
+                #[doc = concat!("`kind = \"", $name, "\"`.")]
+                #[serde(rename = $name)]
+                $variant($spec),
+            )+
+        }
+
+        impl ControllerSpec {
+            /// The kind.
+            pub fn kind(&self) -> ControllerKind {
+                match self {
+                    $(Self::$variant(_) => ControllerKind::$variant,)+
+                }
+            }
+
+            /// The validated configuration, with the controller's model of
+            /// the vehicle taken from `plant` where `[controller.model]` is
+            /// silent.
+            pub(crate) fn config(
+                &self,
+                cx: &Context,
+                plant: &Params,
+            ) -> Result<ControllerConfig, ScenarioError> {
+                Ok(match self {
+                    $(Self::$variant(spec) => ControllerConfig::$variant(spec.config(cx, plant)?),)+
+                })
+            }
+        }
+    };
 }
 
-/// `[controller]`: the controller's kind and settings, as written.
-#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-#[schemars(transform = crate::json_schema::smc_kind_is_optional)]
-pub enum ControllerSpec {
-    /// `kind = "smc"`.
-    Smc(SmcSpec),
-    /// `kind = "pid"`.
-    Pid(PidSpec),
-    /// `kind = "se3"`.
-    Se3(Se3Spec),
-}
+quad_controllers::for_each_controller!(specs);
 
 impl Default for ControllerSpec {
     fn default() -> Self {
         Self::Smc(SmcSpec::default())
-    }
-}
-
-impl ControllerSpec {
-    /// The kind.
-    pub fn kind(&self) -> ControllerKind {
-        match self {
-            Self::Smc(_) => ControllerKind::Smc,
-            Self::Pid(_) => ControllerKind::Pid,
-            Self::Se3(_) => ControllerKind::Se3,
-        }
-    }
-
-    /// The validated configuration, with the controller's model of the
-    /// vehicle taken from `plant` where `[controller.model]` is silent.
-    pub(crate) fn config(
-        &self,
-        cx: &Context,
-        plant: &Params,
-    ) -> Result<ControllerConfig, ScenarioError> {
-        Ok(match self {
-            Self::Smc(spec) => ControllerConfig::Smc(spec.config(cx, plant)?),
-            Self::Pid(spec) => ControllerConfig::Pid(spec.config(cx, plant)?),
-            Self::Se3(spec) => ControllerConfig::Se3(spec.config(cx, plant)?),
-        })
     }
 }
 
@@ -119,9 +124,9 @@ mod tests {
             ("se3", "se3_e_r_x"),
         ] {
             let p = plan(&[&format!("controller.kind=\"{kind}\"")]);
-            assert_eq!(p.setup.controller.kind(), kind);
+            assert_eq!(p.setup.controller.kind().name(), kind);
             assert_eq!(p.setup.controller.telemetry_channels()[0].name, first);
-            let c = p.setup.controller.build().unwrap();
+            let c = quad_sim::controller::build(&p.setup.controller).unwrap();
             assert_eq!(c.telemetry().len(), c.telemetry_channels().len());
         }
     }
