@@ -14,12 +14,12 @@ fn root() -> PathBuf {
 }
 
 /// The layers of ARCHITECTURE.md, lowest first: the numbered lines between
-/// its `<!-- layers: begin -->` and `<!-- layers: end -->` markers, each
+/// its `<!-- layers: begin ... -->` and `<!-- layers: end -->` markers, each
 /// `N. crate, crate, ...` (crate names in backticks).
 fn documented_layers() -> Vec<Vec<String>> {
     let text = std::fs::read_to_string(root().join("ARCHITECTURE.md")).unwrap();
     let begin = text
-        .find("<!-- layers: begin -->")
+        .find("<!-- layers: begin")
         .expect("ARCHITECTURE.md has the layers");
     let end = text.find("<!-- layers: end -->").expect("the layers end");
     text[begin..end]
