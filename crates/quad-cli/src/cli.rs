@@ -294,12 +294,40 @@ impl ValueEnum for FormatArg {
     }
 }
 
-/// Parses the process arguments (exits with clap's message, and code 2 for a
-/// usage error, on failure). A first argument that is not a subcommand but
-/// names a scenario (ends in `.toml` or is an existing file) gets `run`
-/// inserted before it.
-pub fn parse(args: impl IntoIterator<Item = OsString>) -> Cli {
-    Cli::parse_from(with_run_shortcut(args.into_iter().collect()))
+/// Parses the process arguments (on failure, prints clap's message and
+/// returns the exit code: 2 for a usage error). A first argument that is
+/// not a subcommand but names a scenario (ends in `.toml` or is an
+/// existing file) gets `run` inserted before it.
+///
+/// # Errors
+///
+/// The exit code, once the usage error, the help or the version has been
+/// printed: clap's own `exit` would ignore a failed write of `--help` or
+/// `--version` to stdout (`>/dev/full` exiting 0), so such a write is
+/// exit 2 with a message like any other stdout write, and a closed pipe
+/// ends quietly.
+pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Cli, u8> {
+    use std::io::Write;
+
+    let err = match Cli::try_parse_from(with_run_shortcut(args.into_iter().collect())) {
+        Ok(cli) => return Ok(cli),
+        Err(err) => err,
+    };
+    // NOTE: clap's `print` writes (colour where the stream takes it) and
+    // returns the write error instead of panicking; it does not flush.
+    let printed = err.print();
+    if err.use_stderr() {
+        let _ = std::io::stderr().flush();
+        // A usage error that cannot be shown is still exit 2.
+        return Err(u8::try_from(err.exit_code()).unwrap_or(crate::EXIT_BAD_INPUT));
+    }
+    match printed.and_then(|()| std::io::stdout().flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            crate::stdout::eprint(&format!("error: {}\n", crate::error::CliError::Stdout(e)));
+            Err(crate::EXIT_BAD_INPUT)
+        }
+        _ => Err(0),
+    }
 }
 
 fn with_run_shortcut(mut args: Vec<OsString>) -> Vec<OsString> {

@@ -6,6 +6,11 @@
 //! to an exit code. The commands return typed errors ([`error::CliError`]);
 //! anyhow appears only here, at the top.
 
+// NOTE: `eprintln!` panics when stderr cannot be written and `println!`
+// when stdout cannot: every write goes through `stdout::print` or
+// `stdout::eprint` (issue 28).
+#![deny(clippy::print_stderr, clippy::print_stdout)]
+
 mod check;
 mod cli;
 mod error;
@@ -39,13 +44,16 @@ pub enum Verdict {
 pub const EXIT_BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
-    let cli = cli::parse(std::env::args_os());
+    let cli = match cli::parse(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(code) => return ExitCode::from(code),
+    };
     match dispatch(cli) {
         Ok(Verdict::Success) => ExitCode::SUCCESS,
         Ok(Verdict::Failed) => ExitCode::from(1),
         Ok(Verdict::Interrupted) => ExitCode::from(signals::EXIT_INTERRUPTED as u8),
         Err(err) => {
-            eprintln!("error: {err}");
+            stdout::eprint(&format!("error: {err}\n"));
             let code = err
                 .downcast_ref::<error::CliError>()
                 .map_or(EXIT_BAD_INPUT, error::CliError::exit_code);

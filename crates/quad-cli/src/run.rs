@@ -78,12 +78,16 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         files: &files,
     };
     if let Some(note) = &evaluation.metrics_note {
-        eprintln!("note: {note}");
+        crate::stdout::eprint(&format!("note: {note}\n"));
     }
     if args.quiet {
         if !evaluation.passed {
-            eprintln!("{}: {}", plan.setup.name, report.verdict());
-            eprint!("{}", report.failure_lines());
+            crate::stdout::eprint(&format!(
+                "{}: {}\n{}",
+                plan.setup.name,
+                report.verdict(),
+                report.failure_lines()
+            ));
         }
     } else {
         crate::stdout::print(&report.render())?;
@@ -183,12 +187,15 @@ impl Timings {
             return;
         }
         for (name, d) in &self.laps {
-            eprintln!("timing: {name:<28} {:>8.2} ms", d.as_secs_f64() * 1e3);
+            crate::stdout::eprint(&format!(
+                "timing: {name:<28} {:>8.2} ms\n",
+                d.as_secs_f64() * 1e3
+            ));
         }
-        eprintln!(
-            "timing: {:<28} {:>8.2} ms",
+        crate::stdout::eprint(&format!(
+            "timing: {:<28} {:>8.2} ms\n",
             "total (after process start)",
             self.start.elapsed().as_secs_f64() * 1e3
-        );
+        ));
     }
 }

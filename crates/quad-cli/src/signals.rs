@@ -15,14 +15,14 @@ pub const EXIT_INTERRUPTED: i32 = 130;
 fn stop_now() -> ! {
     quad_sim::pil::stop_emulators();
     let removed = quad_sim::output::remove_temporaries();
-    eprintln!(
-        "quad: interrupted{}; the output folder keeps its previous files",
+    crate::stdout::eprint(&format!(
+        "quad: interrupted{}; the output folder keeps its previous files\n",
         if removed > 0 {
             " (its unfinished files removed)"
         } else {
             ""
         }
-    );
+    ));
     std::process::exit(EXIT_INTERRUPTED)
 }
 

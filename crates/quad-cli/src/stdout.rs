@@ -2,6 +2,11 @@
 //! (`quad sweep ... | head`) is not an error, the command ends quietly with
 //! its own exit code; any other write error (`>/dev/full`) is one, exit 2
 //! with a message. `println!` would panic on either.
+//!
+//! Standard error goes through [`eprint`] only: `eprintln!` panics ("failed
+//! printing to stderr", exit 101) when stderr is full or a closed pipe, and
+//! a message that cannot be shown must not change the exit code (the lint
+//! `clippy::print_stderr` in `main.rs` keeps it so).
 
 use std::io::{self, Write};
 
@@ -18,4 +23,12 @@ pub fn print(text: &str) -> Result<(), CliError> {
         Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(CliError::Stdout(e)),
         _ => Ok(()),
     }
+}
+
+/// Writes `text` to stderr, ignoring a write error: stderr is where errors
+/// are reported, so one writing there has nowhere to go, and the command's
+/// exit code already says how it ended.
+pub fn eprint(text: &str) {
+    let mut err = io::stderr().lock();
+    let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
 }

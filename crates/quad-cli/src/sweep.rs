@@ -155,13 +155,13 @@ fn monte_carlo(
         if let Some(bar) = bar {
             bar.abandon();
         }
-        eprintln!(
+        crate::stdout::eprint(&format!(
             "{}: interrupted after {} of {n} runs; they are kept in {}\n\
-             finish the sweep with the same command and --resume",
+             finish the sweep with the same command and --resume\n",
             sweep.name,
             done,
             journal.path().display()
-        );
+        ));
         return Ok(None);
     }
     if let Some(bar) = bar {

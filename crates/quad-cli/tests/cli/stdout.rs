@@ -60,3 +60,92 @@ fn a_full_stdout_is_an_error_with_exit_code_2_and_a_message() {
         assert!(!stderr.contains("panicked"), "quad {args:?}: {stderr}");
     }
 }
+
+/// Commands that write to stderr, each with the exit code it must keep
+/// when stderr cannot be written (run in the folder of [`COMMANDS`]).
+const STDERR_COMMANDS: [(&[&str], i32); 9] = [
+    (&["run", "nonexist.toml"], 2),
+    (&["check", "nonexist.toml"], 2),
+    (&["sweep", "nonexist.toml"], 2),
+    (&["init", "hover"], 2),
+    (&["run", "hover.toml", "--no-such-flag"], 2),
+    (&["run"], 2),
+    (
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "out/fail",
+            "--quiet",
+            "--set",
+            "pass.max_position_error=1e-9",
+        ],
+        1,
+    ),
+    (
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "out/timed",
+            "--timings",
+            "--quiet",
+        ],
+        0,
+    ),
+    (
+        &["sweep", "sweep.toml", "--out", "out/sweep-err", "--quiet"],
+        0,
+    ),
+];
+
+#[test]
+fn a_full_or_closed_stderr_keeps_every_commands_exit_code_without_a_panic() {
+    let dir = folder_with(&[("hover.toml", HOVER), ("sweep.toml", HOVER_SWEEP)]);
+    for (args, code) in STDERR_COMMANDS {
+        let full = quad_in(dir.path(), args)
+            .stderr(File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(full.status.code(), Some(code), "quad {args:?} 2>/dev/full");
+        // A pipe whose reader is gone: every write to stderr is EPIPE (a
+        // panic's message would be lost too, but not its exit code 101).
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let closed = quad_in(dir.path(), args).stderr(writer).output().unwrap();
+        assert_eq!(
+            closed.status.code(),
+            Some(code),
+            "quad {args:?} 2>&1 | true"
+        );
+    }
+}
+
+#[test]
+fn help_and_version_fail_on_a_full_stdout_and_end_quietly_on_a_closed_pipe() {
+    let dir = folder_with(&[]);
+    for args in [
+        &["--help"][..],
+        &["--version"],
+        &["-V"],
+        &["run", "--help"],
+        &["help", "sweep"],
+    ] {
+        let full = quad_in(dir.path(), args)
+            .stdout(File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&full.stderr);
+        assert_eq!(full.status.code(), Some(2), "quad {args:?}: {stderr}");
+        assert!(
+            stderr.contains("error: cannot write to standard output: No space left on device"),
+            "quad {args:?}: {stderr}"
+        );
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let closed = quad_in(dir.path(), args).stdout(writer).output().unwrap();
+        let stderr = String::from_utf8_lossy(&closed.stderr);
+        assert_eq!(closed.status.code(), Some(0), "quad {args:?}: {stderr}");
+        assert!(stderr.is_empty(), "quad {args:?}: {stderr}");
+    }
+}
