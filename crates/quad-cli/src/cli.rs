@@ -3,6 +3,7 @@
 
 use std::ffi::{OsStr, OsString};
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use clap::builder::PossibleValue;
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
@@ -176,9 +177,33 @@ pub struct RunArgs {
     /// The QEMU executable for --pil
     #[arg(long, value_name = "PATH", default_value = "qemu-system-arm")]
     pub qemu: PathBuf,
-    /// Longest wait for one frame from the board with --pil, s (wall clock)
-    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
-    pub pil_timeout: f64,
+    /// Longest wait for one frame from the board with --pil, s (wall clock; 0.001 to 86400)
+    #[arg(long, value_name = "SECONDS", default_value = "10", value_parser = seconds)]
+    pub pil_timeout: Duration,
+}
+
+/// The shortest and the longest duration an argument may give, s: 1 ms
+/// (below it a wait times out "within 0ns") to 1 day.
+pub const SECONDS_RANGE: (f64, f64) = (1e-3, 86_400.0);
+
+/// A duration given in seconds on the command line. Every `Duration` made
+/// from a user's number goes through here: `Duration::from_secs_f64` panics
+/// on a number too large (1e308) and makes nothing of a tiny one (5e-324).
+///
+/// # Errors
+///
+/// What is allowed, for clap to print after the argument and its value.
+pub fn seconds(text: &str) -> Result<Duration, String> {
+    let (low, high) = SECONDS_RANGE;
+    let allowed = format!("must be a number of seconds from {low} (1 ms) to {high} (1 day)");
+    let secs: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a number; {allowed}"))?;
+    if !(low..=high).contains(&secs) {
+        return Err(allowed);
+    }
+    Duration::try_from_secs_f64(secs).map_err(|_| allowed)
 }
 
 /// Arguments of `quad check`.

@@ -65,9 +65,6 @@ pub enum CliError {
     /// A processor-in-the-loop run failed.
     #[error("processor in the loop: {0}")]
     Pil(#[from] quad_sim::pil::PilError),
-    /// `--pil-timeout` is not a positive number of seconds.
-    #[error("--pil-timeout {0}: must be a positive number of seconds")]
-    PilTimeout(f64),
     /// `quad init` was given a name that cannot name a scenario.
     #[error("`{name}` cannot name a scenario: {reason}")]
     InitName {

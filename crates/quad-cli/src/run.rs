@@ -112,13 +112,10 @@ fn pil_target(args: &RunArgs) -> Result<Option<Target>, CliError> {
     if !args.pil {
         return Ok(None);
     }
-    if !(args.pil_timeout.is_finite() && args.pil_timeout > 0.0) {
-        return Err(CliError::PilTimeout(args.pil_timeout));
-    }
     Ok(Some(Target::Qemu(QemuOptions {
         qemu: args.qemu.clone(),
         image: args.pil_image.clone(),
-        timeout: Duration::from_secs_f64(args.pil_timeout),
+        timeout: args.pil_timeout,
     })))
 }
 

@@ -421,6 +421,40 @@ fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
     assert!(!dir.path().join("o").join("run.csv").exists());
 }
 
+#[test]
+fn a_pil_timeout_outside_1_ms_to_1_day_is_refused_with_the_range_not_a_panic() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    // Too large for a `Duration` (a panic once), too small to wait for
+    // (once "no frame within 0ns"), or not a duration at all.
+    for value in [
+        "1e308",
+        "18446744073709551616",
+        "1e-300",
+        "5e-324",
+        "0.0009",
+        "0",
+        "-1",
+        "nan",
+        "inf",
+        "ten",
+    ] {
+        let arg = format!("--pil-timeout={value}");
+        let out = run_in(
+            dir.path(),
+            &["run", "hover.toml", "--pil", &arg, "--out", "o"],
+        );
+        let err = stderr(&out);
+        assert_eq!(code(&out), 2, "{value}: {err}");
+        assert!(
+            err.contains(&format!("'{value}' for '--pil-timeout <SECONDS>'"))
+                && err.contains("from 0.001 (1 ms) to 86400 (1 day)"),
+            "{value}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{value}: {err}");
+        assert!(!dir.path().join("o").exists(), "{value}");
+    }
+}
+
 /// Sends SIGINT to `child` once `ready()` (polled every 2 ms, at most
 /// 300 s, `what` naming it in the failure), then waits for its output.
 fn interrupt_when(
