@@ -37,6 +37,16 @@ pub enum CliError {
         #[source]
         source: io::Error,
     },
+    /// Another `quad` is writing in the output folder (it holds its lock).
+    #[error(
+        "the output folder `{}` is in use by another quad run or sweep (it holds the folder's lock)\n\
+         help: wait for it to end, or choose another folder with --out DIR",
+        path.display()
+    )]
+    Busy {
+        /// The folder.
+        path: PathBuf,
+    },
     /// An output file could not be written (its message names the file).
     #[error("{0}\nhelp: check that the folder is writable, or choose another with --out DIR")]
     Output(#[from] OutputError),

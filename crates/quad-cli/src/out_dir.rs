@@ -25,3 +25,36 @@ pub fn prepare(dir: &Path) -> Result<(), CliError> {
         .map_err(err)?;
     Ok(())
 }
+
+/// The output folder, locked for one command's life (see [`lock`]).
+#[must_use = "the folder is unlocked when this is dropped"]
+#[derive(Debug)]
+pub struct Lock {
+    _dir: std::fs::File,
+}
+
+/// Locks `dir` (which must exist) for this process: an advisory lock
+/// (`flock`) on the folder itself, so no lock file is left behind, and the
+/// operating system releases it when the process ends however it ends (a
+/// `kill -9` leaves no stale lock). Two sweeps into one folder used to fly
+/// every run and then lose both (their journals mixed, no `runs.csv`); two
+/// runs could leave one's `run.csv` beside the other's `summary.json`.
+///
+/// # Errors
+///
+/// [`CliError::Busy`] at once when another `quad` holds the lock,
+/// [`CliError::CreateDir`] when the folder cannot be opened or locked.
+pub fn lock(dir: &Path) -> Result<Lock, CliError> {
+    let err = |source| CliError::CreateDir {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(dir).map_err(err)?;
+    match file.try_lock() {
+        Ok(()) => Ok(Lock { _dir: file }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(CliError::Busy {
+            path: dir.to_path_buf(),
+        }),
+        Err(std::fs::TryLockError::Error(e)) => Err(err(e)),
+    }
+}

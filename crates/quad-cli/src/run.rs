@@ -32,9 +32,13 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&plan.setup.name));
-    if !formats.is_empty() {
+    // The lock is held until the files are written (the end of `run`).
+    let _lock = if formats.is_empty() {
+        None
+    } else {
         crate::out_dir::prepare(&dir)?;
-    }
+        Some(crate::out_dir::lock(&dir)?)
+    };
 
     timings.lap("load and validate");
     let mut progress = Progress::new(args.quiet, plan.setup.timing.duration);

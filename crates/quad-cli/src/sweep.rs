@@ -64,6 +64,8 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&sweep.name));
     crate::out_dir::prepare(&dir)?;
+    // Held for the sweep's life: its journal and files are its own.
+    let _lock = crate::out_dir::lock(&dir)?;
     let base = replay_base(&sweep.scenario);
     let mut text = String::new();
     if args.resume && (only_boundary || sweep.runs() == 0) {

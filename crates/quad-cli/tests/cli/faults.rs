@@ -547,3 +547,66 @@ fn a_sweep_of_more_runs_than_memory_holds_starts_in_flat_memory_and_stops_on_a_s
         );
     }
 }
+
+#[test]
+fn a_folder_in_use_by_a_sweep_is_refused_at_once_and_a_kill_leaves_no_stale_lock() {
+    // Issue 28, item 5: two sweeps into one folder flew every run and lost
+    // both (journals mixed, no runs.csv). Now the first holds the folder's
+    // lock for its life; a second sweep or run into it is refused at once.
+    let sweep = crate::common::workspace().join("scenarios/sweeps/robustness.toml");
+    let sweep = sweep.display().to_string();
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let journal = dir.path().join("cc/.sweep-journal.jsonl");
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
+        .args([
+            "sweep",
+            &sweep,
+            "--runs",
+            "100000",
+            "--threads",
+            "1",
+            "--quiet",
+            "--out",
+            "cc",
+        ])
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !journal.exists() {
+        assert!(start.elapsed().as_secs() < 300, "no journal");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let header = std::fs::read_to_string(&journal).unwrap();
+    for args in [
+        &[
+            "sweep", &sweep, "--runs", "3000", "--seed", "7", "--out", "cc",
+        ][..],
+        &["sweep", &sweep, "--runs", "3000", "--out", "cc", "--resume"],
+        &["run", "hover.toml", "--out", "cc"],
+    ] {
+        let t = std::time::Instant::now();
+        let out = run_in(dir.path(), args);
+        let err = stderr(&out);
+        assert_eq!(code(&out), 2, "{args:?}: {err}");
+        assert!(
+            err.contains("the output folder `cc` is in use by another quad run or sweep")
+                && err.contains("--out DIR"),
+            "{args:?}: {err}"
+        );
+        assert!(t.elapsed().as_secs() < 20, "{args:?} not refused at once");
+    }
+    // The first sweep's journal was not touched by the refused ones.
+    assert!(
+        std::fs::read_to_string(&journal)
+            .unwrap()
+            .starts_with(&header)
+    );
+    assert!(!dir.path().join("cc/run.csv").exists());
+    // kill -9: the operating system releases the lock.
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let out = run_in(dir.path(), &["run", "hover.toml", "--out", "cc", "--quiet"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+}
