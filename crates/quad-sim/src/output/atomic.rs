@@ -6,6 +6,12 @@
 //! complete new one, never a truncated one. On any error, and on a panic in
 //! the writer, the temporary file is removed and the previous file is left
 //! untouched.
+//!
+//! A target that exists and is not a regular file (a device such as
+//! `/dev/null` or `/dev/full`, a FIFO, a socket, or a link to one) is
+//! written through instead: a rename would replace the device node with a
+//! regular file (`to_csv("/dev/full")` once replaced the machine's
+//! `/dev/full` and reported success). A folder is refused ([`target`]).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
@@ -35,6 +41,9 @@ pub fn write_atomically<T>(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> Result<T, OutputError>,
 ) -> Result<T, OutputError> {
+    if target(path).map_err(|e| OutputError::io(path, e))? == Target::WriteThrough {
+        return write_through(path, write);
+    }
     let tmp = temp_path(path).map_err(|e| OutputError::io(path, e))?;
     let file = OpenOptions::new()
         .write(true)
@@ -55,6 +64,63 @@ pub fn write_atomically<T>(
     drop(file);
     guard.persist(path).map_err(|e| OutputError::io(path, e))?;
     Ok(value)
+}
+
+/// What stands at an output path, for a writer about to rename onto it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Target {
+    /// Nothing, or a regular file (or a link to one): a rename replaces it.
+    Replace,
+    /// A device, FIFO or socket (or a link to one): written to in place,
+    /// never replaced.
+    WriteThrough,
+}
+
+/// What stands at `path` (links followed).
+///
+/// # Errors
+///
+/// `IsADirectory` when it is a folder (or a link to one): a file cannot
+/// be written there, and a rename would fail half-way through a set.
+pub(crate) fn target(path: &Path) -> io::Result<Target> {
+    match fs::metadata(path) {
+        Ok(m) if m.is_dir() => Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "it is a folder; name a file instead",
+        )),
+        Ok(m) if !m.is_file() => Ok(Target::WriteThrough),
+        // Absent, a regular file, a dangling link, or unreadable metadata
+        // (the rename then says what is wrong).
+        _ => Ok(Target::Replace),
+    }
+}
+
+/// Writes to the existing non-regular file at `path` in place (opening a
+/// FIFO waits for its reader, as a shell redirection does). Its write and
+/// flush errors (ENOSPC on `/dev/full`) are the caller's.
+fn write_through<T>(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<T, OutputError>,
+) -> Result<T, OutputError> {
+    let file = OpenOptions::new()
+        .write(true)
+        .open(path)
+        .map_err(|e| OutputError::io(path, e))?;
+    let mut writer = BufWriter::with_capacity(BUFFER_BYTES, file);
+    let value = write(&mut writer)?;
+    writer
+        .into_inner()
+        .map_err(|e| OutputError::io(path, e.into_error()))?;
+    Ok(value)
+}
+
+/// Copies the finished file `from` into the non-regular file `to` (see
+/// [`Target::WriteThrough`]).
+pub(crate) fn copy_through(from: &Path, to: &Path) -> io::Result<()> {
+    let mut source = File::open(from)?;
+    let mut sink = OpenOptions::new().write(true).open(to)?;
+    io::copy(&mut source, &mut sink)?;
+    sink.flush()
 }
 
 /// Writes the file at `path` atomically from a closure over a plain
@@ -186,6 +252,75 @@ mod tests {
         assert!(result.is_err());
         assert_eq!(fs::read_to_string(&path).unwrap(), "{}");
         assert_eq!(entries(dir.path()), ["summary.json"]);
+    }
+
+    #[test]
+    fn a_fifo_is_written_through_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("run.csv");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read(fifo).unwrap())
+        };
+        write_atomically_with(&fifo, |w| w.write_all(b"through the fifo")).unwrap();
+        // Checked before the join: a replaced FIFO would leave the reader
+        // waiting for ever.
+        assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        assert_eq!(reader.join().unwrap(), b"through the fifo");
+        assert_eq!(entries(dir.path()), ["run.csv"]);
+    }
+
+    /// A link in a temporary folder to `device`, written through.
+    fn write_through_a_link_to(device: &str) -> (tempfile::TempDir, Result<(), OutputError>) {
+        let dir = tempfile::tempdir().unwrap();
+        let link = dir.path().join("summary.json");
+        std::os::unix::fs::symlink(device, &link).unwrap();
+        let result = write_atomically_with(&link, |w| w.write_all(b"{}"));
+        // Without the fix the rename replaced the link (here, in the
+        // temporary folder: the device itself is never at risk).
+        assert!(
+            fs::symlink_metadata(&link).unwrap().is_symlink(),
+            "{device}"
+        );
+        assert_eq!(entries(dir.path()), ["summary.json"]);
+        (dir, result)
+    }
+
+    #[test]
+    fn a_link_to_a_device_is_written_through_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let (_dir, result) = write_through_a_link_to("/dev/null");
+        result.unwrap();
+        let (_dir, result) = write_through_a_link_to("/dev/full");
+        let err = result.unwrap_err();
+        let OutputError::Io { source, .. } = &err else {
+            panic!("{err}")
+        };
+        assert_eq!(source.raw_os_error(), Some(28), "ENOSPC: {err}");
+        assert!(err.to_string().contains("No space left on device"), "{err}");
+        // The fix is in (the link above was written through, not
+        // replaced), so the device itself can be named.
+        let err = write_atomically_with(Path::new("/dev/full"), |w| w.write_all(b"x")).unwrap_err();
+        assert!(err.to_string().contains("No space left on device"), "{err}");
+        let full = fs::symlink_metadata("/dev/full").unwrap();
+        assert!(full.file_type().is_char_device());
+    }
+
+    #[test]
+    fn a_folder_as_the_target_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = dir.path().join("run.csv");
+        fs::create_dir(&folder).unwrap();
+        let err = write_atomically_with(&folder, |w| w.write_all(b"x")).unwrap_err();
+        assert!(err.to_string().contains("it is a folder"), "{err}");
+        assert!(folder.is_dir());
+        assert_eq!(entries(dir.path()), ["run.csv"]);
     }
 
     #[test]

@@ -56,17 +56,28 @@ impl Drop for Staging {
 ///
 /// The target and the error, before anything moved (a target in the way)
 /// or at the move that failed.
+///
+/// A target that is a device, FIFO or socket (or a link to one) is not
+/// replaced: the staged file is copied into it, before any rename, so a
+/// failed copy (ENOSPC on `/dev/full`) leaves the previous files.
 pub(crate) fn commit(moves: &[(PathBuf, PathBuf)]) -> Result<(), (PathBuf, io::Error)> {
+    use super::atomic::Target;
+    let mut kinds = Vec::with_capacity(moves.len());
     for (_, target) in moves {
-        if fs::symlink_metadata(target).is_ok_and(|m| m.is_dir()) {
-            let e = io::Error::new(io::ErrorKind::IsADirectory, "a folder is in the way");
-            return Err((target.clone(), e));
+        let kind = super::atomic::target(target).map_err(|e| (target.clone(), e))?;
+        kinds.push(kind);
+    }
+    for ((staged, target), kind) in moves.iter().zip(&kinds) {
+        if *kind == Target::WriteThrough {
+            super::atomic::copy_through(staged, target).map_err(|e| (target.clone(), e))?;
         }
     }
     // A signal handler removing the temporaries waits for the whole set.
     let _moving = super::temporaries::hold();
-    for (staged, target) in moves {
-        fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
+    for ((staged, target), kind) in moves.iter().zip(&kinds) {
+        if *kind == Target::Replace {
+            fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
+        }
     }
     Ok(())
 }
