@@ -116,3 +116,50 @@ def test_seeds_out_of_range_raise_scenario_errors_that_name_them():
     # A scenario key takes TOML integers (i64): the error names the key.
     with pytest.raises(quadsim.ScenarioError, match=r"sim.seed: the integer 9223372036854775808 does not fit"):
         quadsim.run(ROOT / "scenarios" / "starter.toml", **{"sim.seed": 2**63})
+
+
+def _self_referential_dict() -> dict:
+    d: dict = {"name": "x", "wind": {}}
+    d["wind"]["x"] = d
+    return d
+
+
+def _self_referential_list() -> list:
+    items: list = [0.0]
+    items.append(items)
+    return items
+
+
+def _nested(depth: int) -> dict:
+    d: dict = {}
+    for _ in range(depth):
+        d = {"a": d}
+    return d
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        # A scenario dict that contains itself, through a dict or a list.
+        lambda: quadsim.run(_self_referential_dict()),
+        lambda: quadsim.run({"name": "x", "wind": {"mean": _self_referential_list()}}),
+        # A scenario dict nested 10,000 deep (once a stack overflow).
+        lambda: quadsim.run({"name": "x", "wind": _nested(10_000)}),
+        # The same as override values.
+        lambda: quadsim.run(str(FIG5), {"wind": _self_referential_dict()}),
+        lambda: quadsim.run(str(FIG5), {"wind.mean": _self_referential_list()}),
+        lambda: quadsim.run(str(FIG5), wind=_nested(10_000)),
+        lambda: quadsim.Scenario.load(str(FIG5)).replace({"wind": _nested(10_000)}),
+        lambda: quadsim.Scenario(_self_referential_dict()),
+    ],
+)
+def test_a_value_that_contains_itself_or_nests_too_deep_is_a_scenario_error(make):
+    with pytest.raises(quadsim.ScenarioError, match="max recursion depth met"):
+        make()
+
+
+def test_a_dict_as_deep_as_toml_text_allows_is_read():
+    # 70 levels: within the limit; refused for its unknown key, not its depth.
+    with pytest.raises(quadsim.ScenarioError) as e:
+        quadsim.run({"name": "x", "wind": _nested(70)})
+    assert "max recursion depth" not in str(e.value)

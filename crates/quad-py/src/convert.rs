@@ -11,6 +11,35 @@ use quad_sim::scenario::Override;
 /// tuple, numpy array) or a mapping with str keys (entries whose value is
 /// `None` are left out). `what` names the value in errors.
 pub fn to_toml(value: &Bound<'_, PyAny>, what: &str) -> PyResult<toml::Value> {
+    to_toml_at(value, what, 0)
+}
+
+/// The deepest nesting of dicts and lists a Python value may have: the
+/// limit the TOML parser gives scenario text (`toml`'s recursion limit), so
+/// a dict and its TOML text are refused alike. Without it a dict that
+/// contains itself, or one nested 10,000 deep, overflowed the stack (a
+/// segfault of the interpreter).
+pub const MAX_DEPTH: usize = 80;
+
+/// The `ScenarioError` of a value nested deeper than [`MAX_DEPTH`] at `what`.
+fn too_deep(what: &str) -> PyErr {
+    // NOTE: the key of a self-referential dict repeats itself MAX_DEPTH
+    // times; its start says where it is.
+    let mut at: String = what.chars().take(60).collect();
+    if at.len() < what.len() {
+        at.push('…');
+    }
+    crate::errors::scenario(format!(
+        "{at}: nested more than {MAX_DEPTH} dicts or lists deep (a dict or list that contains \
+         itself?): cannot recurse further; max recursion depth met"
+    ))
+}
+
+/// [`to_toml`] of a value `depth` dicts or lists down.
+fn to_toml_at(value: &Bound<'_, PyAny>, what: &str, depth: usize) -> PyResult<toml::Value> {
+    if depth > MAX_DEPTH {
+        return Err(too_deep(what));
+    }
     if value.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(value.extract()?));
     }
@@ -29,13 +58,13 @@ pub fn to_toml(value: &Bound<'_, PyAny>, what: &str) -> PyResult<toml::Value> {
         return Ok(toml::Value::String(value.extract()?));
     }
     if let Ok(dict) = value.cast::<PyDict>() {
-        return Ok(toml::Value::Table(dict_to_table(dict, what)?));
+        return Ok(toml::Value::Table(dict_to_table_at(dict, what, depth)?));
     }
     if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         let items = value
             .try_iter()?
             .enumerate()
-            .map(|(i, item)| to_toml(&item?, &format!("{what}[{i}]")))
+            .map(|(i, item)| to_toml_at(&item?, &format!("{what}[{i}]"), depth + 1))
             .collect::<PyResult<Vec<_>>>()?;
         return Ok(toml::Value::Array(items));
     }
@@ -43,7 +72,7 @@ pub fn to_toml(value: &Bound<'_, PyAny>, what: &str) -> PyResult<toml::Value> {
     if value.hasattr("tolist")? {
         let plain = value.call_method0("tolist")?;
         if !plain.is(value) {
-            return to_toml(&plain, what);
+            return to_toml_at(&plain, what, depth + 1);
         }
     }
     if value.is_none() {
@@ -59,6 +88,14 @@ pub fn to_toml(value: &Bound<'_, PyAny>, what: &str) -> PyResult<toml::Value> {
 
 /// A Python dict with str keys as a TOML table; `None` values are left out.
 pub fn dict_to_table(dict: &Bound<'_, PyDict>, what: &str) -> PyResult<toml::Table> {
+    dict_to_table_at(dict, what, 0)
+}
+
+/// [`dict_to_table`] of a dict `depth` dicts or lists down.
+fn dict_to_table_at(dict: &Bound<'_, PyDict>, what: &str, depth: usize) -> PyResult<toml::Table> {
+    if depth > MAX_DEPTH {
+        return Err(too_deep(what));
+    }
     let mut table = toml::Table::new();
     for (k, v) in dict.iter() {
         let key: String = k.extract().map_err(|_| {
@@ -75,7 +112,7 @@ pub fn dict_to_table(dict: &Bound<'_, PyDict>, what: &str) -> PyResult<toml::Tab
         } else {
             format!("{what}.{key}")
         };
-        table.insert(key, to_toml(&v, &path)?);
+        table.insert(key, to_toml_at(&v, &path, depth + 1)?);
     }
     Ok(table)
 }
