@@ -557,22 +557,33 @@ fn a_folder_in_use_by_a_sweep_is_refused_at_once_and_a_kill_leaves_no_stale_lock
     let sweep = sweep.display().to_string();
     let dir = folder_with(&[("hover.toml", HOVER)]);
     let journal = dir.path().join("cc/.sweep-journal.jsonl");
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
-        .args([
-            "sweep",
-            &sweep,
-            "--runs",
-            "100000",
-            "--threads",
-            "1",
-            "--quiet",
-            "--out",
-            "cc",
-        ])
-        .current_dir(dir.path())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
+    /// Kills the sweep when dropped, so that a failed assertion does not
+    /// leave it flying 100,000 runs.
+    struct Killed(std::process::Child);
+    impl Drop for Killed {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+    let mut child = Killed(
+        std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
+            .args([
+                "sweep",
+                &sweep,
+                "--runs",
+                "100000",
+                "--threads",
+                "1",
+                "--quiet",
+                "--out",
+                "cc",
+            ])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
     let start = std::time::Instant::now();
     while !journal.exists() {
         assert!(start.elapsed().as_secs() < 300, "no journal");
@@ -605,8 +616,8 @@ fn a_folder_in_use_by_a_sweep_is_refused_at_once_and_a_kill_leaves_no_stale_lock
     );
     assert!(!dir.path().join("cc/run.csv").exists());
     // kill -9: the operating system releases the lock.
-    child.kill().unwrap();
-    child.wait().unwrap();
+    child.0.kill().unwrap();
+    child.0.wait().unwrap();
     let out = run_in(dir.path(), &["run", "hover.toml", "--out", "cc", "--quiet"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
 }
