@@ -263,6 +263,11 @@ pub struct SweepArgs {
     /// file, --runs, --seed, --set and --out)
     #[arg(long)]
     pub resume: bool,
+    /// Start the sweep again over the journal of an interrupted one in its
+    /// output folder, throwing its kept runs away (without it, such a sweep
+    /// is refused: finish it with --resume)
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
 }
 
 /// Arguments of `quad init`.

@@ -118,6 +118,16 @@ fn monte_carlo(
             e => anyhow::anyhow!("--resume: {e}"),
         })?
     } else {
+        // The runs an interrupted sweep kept are not thrown away unasked.
+        let kept = dir.join(quad_sim::sweep::journal::FILE);
+        if !args.force && std::fs::symlink_metadata(&kept).is_ok() {
+            anyhow::bail!(
+                "`{}` holds the runs of a sweep that did not finish\n\
+                 help: finish it with the same command and --resume, or pass --force to throw \
+                 its runs away and start again",
+                kept.display()
+            );
+        }
         (Journal::create(dir, sweep)?, 0)
     };
     let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {

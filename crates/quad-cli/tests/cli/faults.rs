@@ -621,3 +621,38 @@ fn a_folder_in_use_by_a_sweep_is_refused_at_once_and_a_kill_leaves_no_stale_lock
     let out = run_in(dir.path(), &["run", "hover.toml", "--out", "cc", "--quiet"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
 }
+
+#[test]
+fn a_sweep_over_an_interrupted_ones_journal_is_refused_unless_resumed_or_forced() {
+    // Issue 28, item 15: a sweep without --resume silently threw away the
+    // runs an interrupted one had kept.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[("hover.toml", HOVER), ("sweep.toml", HOVER_SWEEP)]);
+    std::fs::create_dir(dir.path().join("o")).unwrap();
+    let journal = dir.path().join("o/.sweep-journal.jsonl");
+    std::fs::write(&journal, "kept runs\n").unwrap();
+    let out = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "o", "--quiet"],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("o/.sweep-journal.jsonl` holds the runs of a sweep that did not finish")
+            && err.contains("--resume")
+            && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&journal).unwrap(), "kept runs\n");
+    let both = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "o", "--force", "--resume"],
+    );
+    assert_eq!(code(&both), 2, "{}", stderr(&both));
+    let forced = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "o", "--quiet", "--force"],
+    );
+    assert_eq!(code(&forced), 0, "{}", stderr(&forced));
+    assert_eq!(entries(&dir.path().join("o")), ["runs.csv", "sweep.json"]);
+}
