@@ -7,7 +7,12 @@
 //!
 //! A journal file is a header line naming the sweep (its texts, run count,
 //! seed and overrides: a resumed sweep must be the same sweep), then one
-//! line per run, in index order from 0.
+//! line per run, in index order from 0. Each line is its JSON text, a tab
+//! and the CRC-32 of the text (8 hex digits): `--resume` refuses a line
+//! whose checksum, index, seed, parameter values or overrides are not the
+//! sweep's, naming the line (version 1 journals had no checksum: a flipped
+//! bit in a metric gave a wrong row with exit 0). A last line cut by a kill
+//! (no `\n`) is dropped and its runs flown again.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, BufRead, BufReader, Write};
@@ -20,6 +25,30 @@ use super::{RunEnd, RunMetrics, RunOutcome, RunResult, Sweep};
 
 /// The journal's file name in the output folder.
 pub const FILE: &str = ".sweep-journal.jsonl";
+
+/// The version of the journal's format, in its header.
+pub const VERSION: u64 = 2;
+
+/// The line of a journal holding `json`: the text, a tab, its CRC-32.
+pub(crate) fn frame(json: &str) -> String {
+    let crc = quad_pil::frame::CRC.checksum(json.as_bytes());
+    format!("{json}\t{crc:08x}\n")
+}
+
+/// The JSON text of a journal line (without its `\n`), once its checksum
+/// is checked.
+fn unframe(line: &str) -> Result<&str, String> {
+    let (json, crc) = line
+        .rsplit_once('\t')
+        .ok_or("no checksum (the line was cut or changed)")?;
+    let expected = quad_pil::frame::CRC.checksum(json.as_bytes());
+    if crc.len() != 8 || u32::from_str_radix(crc, 16) != Ok(expected) {
+        return Err(format!(
+            "checksum {crc:?} does not match the line's ({expected:08x}): the line was changed or damaged"
+        ));
+    }
+    Ok(json)
+}
 
 /// `run` as one JSON object (floats as bits).
 pub fn encode(run: &RunResult) -> Value {
@@ -63,7 +92,7 @@ pub fn decode(v: &Value) -> Result<RunResult, String> {
 /// and overrides give the same runs.
 fn header(sweep: &Sweep) -> Value {
     json!({
-        "quadsim_sweep_journal": 1,
+        "quadsim_sweep_journal": VERSION,
         "sweep": sweep.text(), "scenario": sweep.scenario_source(),
         "runs": sweep.runs(), "seed": sweep.seed, "overrides": sweep.overrides,
     })
@@ -110,7 +139,7 @@ impl Journal {
             source,
         };
         let mut file = File::create(&path).map_err(io)?;
-        writeln!(file, "{}", header(sweep))
+        file.write_all(frame(&header(sweep).to_string()).as_bytes())
             .and_then(|()| file.flush())
             .map_err(io)?;
         Ok(Self { path, file })
@@ -163,8 +192,7 @@ impl Journal {
     pub fn append(&mut self, runs: &[RunResult]) -> Result<(), JournalError> {
         let mut text = String::new();
         for r in runs {
-            text.push_str(&encode(r).to_string());
-            text.push('\n');
+            text.push_str(&frame(&encode(r).to_string()));
         }
         self.file
             .write_all(text.as_bytes())
@@ -196,6 +224,8 @@ impl Journal {
 
 /// Reads the journal at `path` of `sweep`, calling `f` with each complete
 /// run in order; returns how many and the length of the complete lines.
+/// Every line is checked (its checksum, and a run against the sweep: see
+/// [`check`]); an error names the line.
 fn read(
     path: &Path,
     sweep: &Sweep,
@@ -209,41 +239,57 @@ fn read(
         path: path.to_owned(),
         message,
     };
+    let again = "start the sweep again with --force instead of --resume";
     let mut reader = BufReader::new(File::open(path).map_err(io)?);
-    let mut line = String::new();
+    let mut bytes = Vec::new();
     let mut good = 0u64;
     let mut runs = 0usize;
+    let mut number = 0usize;
     loop {
-        line.clear();
-        let read = reader.read_line(&mut line).map_err(io)?;
+        bytes.clear();
+        let read = reader.read_until(b'\n', &mut bytes).map_err(io)?;
         // Only lines with their `\n` are complete: a batch cut by a kill
         // leaves a last line without one, which is dropped.
-        if read == 0 || !line.ends_with('\n') {
+        if read == 0 || bytes.last() != Some(&b'\n') {
             break;
         }
-        let value: Value = serde_json::from_str(&line).map_err(|e| {
-            invalid(if good == 0 {
+        number += 1;
+        let at = |what: String| invalid(format!("line {number}: {what}; {again}"));
+        let line = std::str::from_utf8(&bytes[..read - 1])
+            .map_err(|e| at(format!("not UTF-8 text ({e})")))?;
+        let json = match unframe(line) {
+            Ok(json) => json,
+            Err(e) if number == 1 => {
+                return Err(match serde_json::from_str::<Value>(line) {
+                    Ok(old) if old.get("quadsim_sweep_journal").is_some() => invalid(format!(
+                        "line 1: a journal of version {} (this quad reads version {VERSION}, \
+                         whose lines carry checksums); {again}",
+                        old["quadsim_sweep_journal"]
+                    )),
+                    _ => at(format!("header: {e}")),
+                });
+            }
+            Err(e) => return Err(at(format!("run {runs}: {e}"))),
+        };
+        let value: Value = serde_json::from_str(json).map_err(|e| {
+            at(if number == 1 {
                 format!("header: {e}")
             } else {
                 format!("run {runs}: {e}")
             })
         })?;
-        if good == 0 {
+        if number == 1 {
             if value != header(sweep) {
                 return Err(invalid(
                     "belongs to another sweep (its file, base scenario, runs, seed or overrides differ): \
-                     run it without --resume to start again"
+                     give the same sweep, --runs, --seed and --set to finish it, or start this one \
+                     with --force instead of --resume"
                         .into(),
                 ));
             }
         } else {
-            let run = decode(&value).map_err(|e| invalid(format!("run {runs}: {e}")))?;
-            if run.index != runs {
-                return Err(invalid(format!(
-                    "run {} where run {runs} was expected",
-                    run.index
-                )));
-            }
+            let run = decode(&value).map_err(|e| at(format!("run {runs}: {e}")))?;
+            check(sweep, &run, runs).map_err(at)?;
             f(&run);
             runs += 1;
         }
@@ -253,6 +299,50 @@ fn read(
         return Err(invalid("empty".into()));
     }
     Ok((runs, good))
+}
+
+/// Checks that `run`, read as the run `expected` of `sweep`, is that run:
+/// its index, its seed and parameter values (a pure function of the
+/// sweep's seed and the index), its replay overrides.
+fn check(sweep: &Sweep, run: &RunResult, expected: usize) -> Result<(), String> {
+    if run.index != expected {
+        return Err(format!(
+            "run {} where run {expected} was expected",
+            run.index
+        ));
+    }
+    let n = sweep.runs();
+    if expected >= n {
+        return Err(format!("run {expected}, but the sweep has {n} runs"));
+    }
+    let (seed, values, overrides) = sweep.run_overrides(expected);
+    if run.values.len() != values.len() {
+        return Err(format!(
+            "run {expected}: {} parameter values, but the sweep has {} parameters",
+            run.values.len(),
+            values.len()
+        ));
+    }
+    if run.seed != seed {
+        return Err(format!(
+            "run {expected}: seed {}, but the sweep derives {seed} for it",
+            run.seed
+        ));
+    }
+    if let Some(i) = (0..values.len()).find(|&i| run.values[i].to_bits() != values[i].to_bits()) {
+        return Err(format!(
+            "run {expected}: `{}` = {}, but the sweep draws {} for it",
+            sweep.parameters[i].key,
+            super::literal(run.values[i]),
+            super::literal(values[i])
+        ));
+    }
+    if run.overrides != overrides {
+        return Err(format!(
+            "run {expected}: its replay overrides are not the sweep's"
+        ));
+    }
+    Ok(())
 }
 
 /// The runs of a journal on disk, read again at each visit: a sweep's

@@ -507,6 +507,120 @@ fn a_journal_keeps_runs_exactly_drops_a_cut_line_and_knows_its_sweep() {
 }
 
 #[test]
+fn a_journal_line_changed_cut_or_not_the_sweeps_is_refused_naming_its_line() {
+    // Issue 28, item 6: a run line with 2 values where the sweep has more,
+    // a flipped bit, a NaN bit pattern or another seed gave wrong rows
+    // with exit 0.
+    use super::journal::{FILE, Journal, encode, frame};
+    let s = sweep(&RANDOM.replace("runs = 6", "runs = 4")).unwrap();
+    let whole = s.run(Some(1), &|| {}).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let mut j = Journal::create(dir.path(), &s).unwrap();
+    j.append(&whole).unwrap();
+    drop(j);
+    let path = dir.path().join(FILE);
+    let good = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    assert_eq!(lines.len(), 5);
+    // Each mutation replaces line 3 (run 1), or appends a line; the
+    // message must name the line and say why.
+    let reframed = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = encode(&whole[1]);
+        edit(&mut v);
+        frame(&v.to_string()).trim_end().to_string()
+    };
+    let flipped = {
+        // One bit of one metric flipped, the checksum left as it was.
+        let mut line = lines[2].to_string();
+        let at = line.find("\"metrics\":[").unwrap() + 11;
+        let digit = line[at..].find(|c: char| c.is_ascii_digit()).unwrap() + at;
+        let d = line.as_bytes()[digit];
+        line.replace_range(
+            digit..=digit,
+            &char::from(if d == b'9' { b'8' } else { d + 1 }).to_string(),
+        );
+        line
+    };
+    let cases: Vec<(String, usize, &str)> = vec![
+        (flipped, 3, "checksum"),
+        (lines[2].replace('\t', " "), 3, "no checksum"),
+        (
+            reframed(&|v| v["values"] = serde_json::json!([v["values"][0]])),
+            3,
+            "1 parameter values, but the sweep has 2 parameters",
+        ),
+        (
+            reframed(&|v| v["values"][1] = serde_json::json!(f64::NAN.to_bits())),
+            3,
+            "`wind.mean[0]` = nan, but the sweep draws",
+        ),
+        (
+            reframed(&|v| v["seed"] = serde_json::json!(7)),
+            3,
+            "seed 7, but the sweep derives",
+        ),
+        (
+            reframed(&|v| v["index"] = serde_json::json!(2)),
+            3,
+            "run 2 where run 1 was expected",
+        ),
+        (
+            reframed(&|v| v["overrides"][0] = serde_json::json!("vehicle.mass=9")),
+            3,
+            "replay overrides",
+        ),
+        (
+            reframed(&|v| v["metrics"] = serde_json::json!([1])),
+            3,
+            "run 1",
+        ),
+    ];
+    for (line, number, why) in cases {
+        let mut text: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+        text[number - 1] = line;
+        std::fs::write(&path, text.join("\n") + "\n").unwrap();
+        let err = Journal::resume(dir.path(), &s)
+            .err()
+            .expect(why)
+            .to_string();
+        assert!(err.contains(&format!("line {number}: ")), "{why}: {err}");
+        assert!(err.contains(why), "{why}: {err}");
+        assert!(
+            err.contains("with --force instead of --resume"),
+            "{why}: {err}"
+        );
+    }
+    // A run beyond the sweep's, with a good checksum.
+    let mut extra = encode(&whole[3]);
+    extra["index"] = serde_json::json!(4);
+    std::fs::write(&path, good.clone() + &frame(&extra.to_string())).unwrap();
+    let err = Journal::resume(dir.path(), &s).err().unwrap().to_string();
+    assert!(
+        err.contains("line 6: run 4, but the sweep has 4 runs"),
+        "{err}"
+    );
+    // A journal of version 1 (no checksums) is refused as such.
+    let old: String = lines
+        .iter()
+        .map(|l| {
+            l.rsplit_once('\t')
+                .unwrap()
+                .0
+                .replace("\"quadsim_sweep_journal\":2", "\"quadsim_sweep_journal\":1")
+                + "\n"
+        })
+        .collect();
+    std::fs::write(&path, old).unwrap();
+    let err = Journal::resume(dir.path(), &s).err().unwrap().to_string();
+    assert!(err.contains("line 1: a journal of version 1"), "{err}");
+    // A last line cut by a kill (no `\n`) is dropped, whatever it holds.
+    std::fs::write(&path, good.clone() + "{\"index\":4,\"seed").unwrap();
+    let (_, kept) = Journal::resume(dir.path(), &s).unwrap();
+    assert_eq!(kept, 4);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), good);
+}
+
+#[test]
 fn sixty_four_grid_parameters_of_two_values_are_refused_not_wrapped_to_no_runs() {
     // Issue "Reliability", item 1: 2^64 grid points wrapped the run count
     // to 0, and the sweep wrote nothing with exit 0.
