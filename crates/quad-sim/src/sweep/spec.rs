@@ -89,6 +89,20 @@ impl Parts {
                 ),
             )
         })?;
+        // A key swept twice made two runs.csv columns of one name and a
+        // replay line that set it twice (the second value winning).
+        for (i, p) in parameters.iter().enumerate() {
+            if let Some(first) = parameters[..i].iter().position(|q| q.path == p.path) {
+                return Err(cx.invalid(
+                    format!("sweep.parameter[{i}].key"),
+                    format!("{:?}", p.key),
+                    format!(
+                        "is already swept by sweep.parameter[{first}]; list each key once \
+                         (a grid takes all its values in one `values`)"
+                    ),
+                ));
+            }
+        }
         let any_grid = parameters.iter().any(|p| matches!(p.law, Law::Grid(_)));
         let any_random = parameters.iter().any(|p| !matches!(p.law, Law::Grid(_)));
         let samples = match (any_grid, any_random, spec.runs) {

@@ -621,6 +621,25 @@ fn a_journal_line_changed_cut_or_not_the_sweeps_is_refused_naming_its_line() {
 }
 
 #[test]
+fn a_parameter_key_listed_twice_is_refused_naming_both() {
+    // Issue 28, item 16: runs.csv had two columns of one name and the
+    // replay line set the key twice.
+    let twice = format!(
+        "{RANDOM}\n[[sweep.parameter]]\nkey = \"vehicle.mass\"\ndistribution = \"grid\"\nvalues = [0.6, 0.7]\n"
+    );
+    let Err(err) = sweep(&twice.replace("runs = 6", "runs = 4")) else {
+        panic!("a key swept twice accepted");
+    };
+    let message = err.to_string();
+    assert!(
+        message.contains("sweep.parameter[2].key")
+            && message.contains("\"vehicle.mass\"")
+            && message.contains("is already swept by sweep.parameter[0]"),
+        "{message}"
+    );
+}
+
+#[test]
 fn sixty_four_grid_parameters_of_two_values_are_refused_not_wrapped_to_no_runs() {
     // Issue "Reliability", item 1: 2^64 grid points wrapped the run count
     // to 0, and the sweep wrote nothing with exit 0.
