@@ -53,6 +53,13 @@ pub enum CliError {
     /// The run logged too few rows for metrics, so no summary can be written.
     #[error("no metrics: {0}\nhelp: lengthen sim.duration (at least two logged rows are needed)")]
     Metrics(#[from] MetricsError),
+    /// The run diverged before two rows were logged: no metrics.
+    #[error(
+        "the run {0}, before two rows were logged (no metrics, no files)\n\
+         help: look for an extreme value in the scenario or --set (a wind, force, \
+         initial state or vehicle parameter far out of range)"
+    )]
+    DivergedAtOnce(String),
     /// `quad init` would overwrite a file.
     #[error("`{}` already exists; pass --force to overwrite it", path.display())]
     InitExists {

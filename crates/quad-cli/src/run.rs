@@ -60,10 +60,15 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     progress.finish();
     timings.lap("simulate, with metrics and pass criteria");
     let evaluation = &flight.evaluation;
-    let metrics = evaluation
-        .metrics
-        .as_ref()
-        .map_err(|e| CliError::Metrics(e.clone()))?;
+    let metrics = evaluation.metrics.as_ref().map_err(|e| {
+        if evaluation.termination.is_diverged() {
+            // Too few rows because the run diverged at once (a state that
+            // overflowed in its first steps), not because it was short.
+            CliError::DivergedAtOnce(evaluation.termination.to_string())
+        } else {
+            CliError::Metrics(e.clone())
+        }
+    })?;
 
     let written = output::write_all(&dir, formats, &plan, &flight)?;
     for w in &written {

@@ -201,16 +201,27 @@ impl Simulation {
     /// Advances one plant step (running the controller on its ticks),
     /// handing the step's row to `recorder` when it is logged. Returns why
     /// the run stopped once it has.
+    ///
+    /// A row with a non-finite value is never handed over: a state that
+    /// overflows in one step (a wind or a force of 1e308) ends the run as
+    /// diverged (non-finite) without that row, so no log, file or metric
+    /// holds a NaN or an infinity.
     pub fn step(&mut self, recorder: &mut impl Recorder) -> Option<Termination> {
         let (logged, finished) = self.before_plant();
         if logged {
+            if !self.row().iter().all(|v| v.is_finite()) {
+                return Some(Termination::Diverged {
+                    time: self.time(),
+                    divergence: Divergence::NonFinite,
+                });
+            }
             recorder.record(self.row());
         }
         if finished.is_some() {
             return finished;
         }
         let diverged = self.plant_step();
-        if diverged.is_some() {
+        if diverged.is_some() && self.row().iter().all(|v| v.is_finite()) {
             recorder.record(self.row());
         }
         diverged

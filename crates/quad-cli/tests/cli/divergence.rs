@@ -88,3 +88,48 @@ fn quiet_failure_still_says_why_on_stderr() {
         stderr(&out)
     );
 }
+
+#[test]
+fn a_state_that_overflows_in_one_step_never_writes_a_non_finite_row() {
+    // Issue 28, item 9: each of these overflowed the state in one step and
+    // run.csv ended with NaN rows. Now the run stops as diverged before
+    // the non-finite row (or the value is refused up front, exit 2).
+    let force =
+        format!("{HOVER}\n[[disturbance]]\nstart = 0.5\nend = 1.0\nforce = [1e308, 0.0, 0.0]\n");
+    let cases: [(&str, &[&str]); 5] = [
+        (HOVER, &["--set", "wind.mean=[1e308, 1e308, 1e308]"]),
+        (HOVER, &["--set", "initial.velocity=[1e308, 1e308, 1e308]"]),
+        (HOVER, &["--set", "vehicle.air_density=1e308"]),
+        (HOVER, &["--set", "vehicle.motor_time_constant=1e-308"]),
+        (&force, &[]),
+    ];
+    for (text, set) in cases {
+        let dir = folder_with(&[("s.toml", text)]);
+        let mut args = vec!["run", "s.toml", "--out", "out", "--format", "csv,summary"];
+        args.extend_from_slice(set);
+        let out = run_in(dir.path(), &args);
+        let err = stderr(&out);
+        assert!(matches!(code(&out), 0..=2), "{set:?}: {err}");
+        assert!(!err.contains("panicked"), "{set:?}: {err}");
+        let out_dir = dir.path().join("out");
+        if code(&out) == 2 {
+            assert!(!out_dir.join("run.csv").exists(), "{set:?}");
+            // Not "lengthen sim.duration": the run diverged at once.
+            assert!(
+                err.contains("the run diverged at t = ")
+                    && err.contains("the state became non-finite"),
+                "{set:?}: {err}"
+            );
+            continue;
+        }
+        // A run that overflowed stopped as diverged; one that did not
+        // (a motor lag of 1e-308 s is a lag of none) completed.
+        let reason = summary(&out_dir)["termination"]["reason"].clone();
+        assert_eq!(reason == "diverged", code(&out) == 1, "{set:?}: {reason}");
+        let (_, rows) = csv(&out_dir);
+        assert!(
+            rows.iter().flatten().all(|v| v.is_finite()),
+            "{set:?}: run.csv has a non-finite value"
+        );
+    }
+}
