@@ -44,6 +44,7 @@ pub enum Verdict {
 pub const EXIT_BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
+    ignore_file_size_signal();
     let cli = match cli::parse(std::env::args_os()) {
         Ok(cli) => cli,
         Err(code) => return ExitCode::from(code),
@@ -59,6 +60,19 @@ fn main() -> ExitCode {
                 .map_or(EXIT_BAD_INPUT, error::CliError::exit_code);
             ExitCode::from(code)
         }
+    }
+}
+
+/// Ignores SIGXFSZ: past `ulimit -f` the kernel's default kills the
+/// process (exit 153, no message, its temporary files left); ignored, the
+/// write fails with EFBIG, which is reported as any other write error
+/// (exit 2, the unfinished files removed).
+fn ignore_file_size_signal() {
+    // SAFETY: setting a signal's disposition to SIG_IGN, before any other
+    // thread exists, installs no handler and touches no memory of ours.
+    #[allow(unsafe_code)]
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
 }
 

@@ -623,6 +623,27 @@ fn a_folder_in_use_by_a_sweep_is_refused_at_once_and_a_kill_leaves_no_stale_lock
 }
 
 #[test]
+fn a_file_larger_than_ulimit_f_is_exit_2_with_a_message_not_a_kill() {
+    // Issue 28, item 14: SIGXFSZ killed quad (exit 153, no message, its
+    // staging files left). Now it is ignored and EFBIG is a write error.
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -f 64 && exec \"$0\" run hover.toml --out o --quiet")
+        .arg(assert_cmd::cargo::cargo_bin!("quad"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("cannot write") && err.contains("File too large"),
+        "{err}"
+    );
+    assert!(entries(&dir.path().join("o")).is_empty(), "files left");
+}
+
+#[test]
 fn a_sweep_over_an_interrupted_ones_journal_is_refused_unless_resumed_or_forced() {
     // Issue 28, item 15: a sweep without --resume silently threw away the
     // runs an interrupted one had kept.
