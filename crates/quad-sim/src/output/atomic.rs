@@ -45,13 +45,17 @@ pub fn write_atomically<T>(
         return write_through(path, write);
     }
     let tmp = temp_path(path).map_err(|e| OutputError::io(path, e))?;
+    // Created and listed under the lock a signal handler takes, so that
+    // the handler never misses it (see `staging::Staging::create`).
+    let mut live = super::temporaries::hold();
     let file = OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(&tmp)
         .map_err(|e| OutputError::io(path, e))?;
+    live.push(tmp.clone());
+    drop(live);
     // From here on, the guard removes the temporary file unless it was renamed.
-    super::temporaries::register(&tmp);
     let guard = TempGuard(Some(tmp));
     let mut writer = BufWriter::with_capacity(BUFFER_BYTES, file);
     let value = write(&mut writer)?;

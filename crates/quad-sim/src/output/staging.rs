@@ -29,8 +29,14 @@ impl Staging {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let path = dir.join(format!("{PREFIX}{}-{n}", std::process::id()));
+        // Created and listed under the lock: a signal handler's removal
+        // (which takes the lock and keeps it) either comes first, and the
+        // folder is never made, or finds it listed. Made before being
+        // listed, the folder was left when the signal fell in between.
+        let mut live = super::temporaries::hold();
         fs::create_dir(&path)?;
-        super::temporaries::register(&path);
+        live.push(path.clone());
+        drop(live);
         Ok(Self { path })
     }
 
@@ -123,6 +129,27 @@ fn owner(name: &str) -> Option<u32> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_staging_folder_is_made_under_the_lock_a_signal_handler_takes() {
+        // Issue 28, item 13: the folder was made, then listed; a signal in
+        // between left it. Here the test holds the lock as the handler
+        // would: the folder must not appear until it is released.
+        let dir = tempfile::tempdir().unwrap();
+        let held = super::super::temporaries::hold();
+        let maker = {
+            let dir = dir.path().to_owned();
+            std::thread::spawn(move || super::Staging::create(&dir).map(drop))
+        };
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        let made = std::fs::read_dir(dir.path()).unwrap().count();
+        drop(held);
+        maker.join().unwrap().unwrap();
+        assert_eq!(
+            made, 0,
+            "the staging folder was made while the lock was held"
+        );
+    }
+
     use super::*;
 
     #[test]

@@ -21,11 +21,6 @@ pub(crate) fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-/// Records `path` (a temporary file or a staging folder) as being written.
-pub(crate) fn register(path: &Path) {
-    hold().push(path.to_owned());
-}
-
 /// `path` is no longer a temporary (moved into place or removed); `list` is
 /// the held lock's.
 pub(crate) fn forget_in(list: &mut Vec<PathBuf>, path: &Path) {
