@@ -252,3 +252,66 @@ fn a_run_with_fewer_formats_removes_the_previous_runs_other_files_and_stale_temp
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     assert_eq!(entries(&out_dir), ["run.csv"], "one run's files only");
 }
+
+#[test]
+fn an_output_file_that_is_a_link_to_a_device_is_written_through_not_replaced() {
+    // Issue 28, item 4: the staged files were renamed over whatever stood
+    // at their paths, a device node or a FIFO included.
+    use std::os::unix::fs::FileTypeExt;
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out_dir = dir.path().join("o");
+    std::fs::create_dir(&out_dir).unwrap();
+    std::os::unix::fs::symlink("/dev/null", out_dir.join("summary.json")).unwrap();
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "o",
+            "--format",
+            "csv,summary",
+            "--quiet",
+        ],
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(
+        std::fs::symlink_metadata(out_dir.join("summary.json"))
+            .unwrap()
+            .is_symlink()
+    );
+    assert!(out_dir.join("run.csv").is_file());
+    // A full device: ENOSPC, exit 2, and the previous files kept.
+    std::os::unix::fs::symlink("/dev/full", out_dir.join("run.mcap")).unwrap();
+    let previous = std::fs::read(out_dir.join("run.csv")).unwrap();
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "o",
+            "--set",
+            "sim.duration=2.0",
+            "--quiet",
+        ],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("run.mcap") && err.contains("No space left on device"),
+        "{err}"
+    );
+    assert!(
+        std::fs::symlink_metadata(out_dir.join("run.mcap"))
+            .unwrap()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::metadata("/dev/full")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    assert_eq!(std::fs::read(out_dir.join("run.csv")).unwrap(), previous);
+}
