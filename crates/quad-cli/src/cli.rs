@@ -249,7 +249,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "B", allow_negative_numbers = true)]
     pub to: Option<f64>,
     /// Boundary search: width of the final bracket [default: |B - A| / 1000]
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub tolerance: Option<f64>,
     /// Boundary search: repeat it with this KEY=VALUE override (repeatable),
     /// e.g. 'controller.switching.attitude={kind="sat"}'

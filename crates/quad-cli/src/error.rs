@@ -53,6 +53,16 @@ pub enum CliError {
     /// The run logged too few rows for metrics, so no summary can be written.
     #[error("no metrics: {0}\nhelp: lengthen sim.duration (at least two logged rows are needed)")]
     Metrics(#[from] MetricsError),
+    /// A folder stands where the run writes one of its files.
+    #[error(
+        "cannot write `{}`: it is a folder, where the run writes a file (found before the run)\n\
+         help: remove it, or choose another folder with --out DIR",
+        path.display()
+    )]
+    FolderInTheWay {
+        /// The folder.
+        path: PathBuf,
+    },
     /// The run diverged before two rows were logged: no metrics.
     #[error(
         "the run {0}, before two rows were logged (no metrics, no files)\n\

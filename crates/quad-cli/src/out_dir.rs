@@ -17,6 +17,13 @@ pub fn prepare(dir: &Path) -> Result<(), CliError> {
         path: dir.to_path_buf(),
         source,
     };
+    if std::fs::metadata(dir).is_ok_and(|m| !m.is_dir()) {
+        // Not "File exists (os error 17)".
+        return Err(err(std::io::Error::new(
+            std::io::ErrorKind::AlreadyExists,
+            "it is a file, not a folder",
+        )));
+    }
     std::fs::create_dir_all(dir).map_err(err)?;
     // NOTE: tempfile removes the probe when it is dropped.
     tempfile::Builder::new()

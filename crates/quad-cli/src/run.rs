@@ -37,7 +37,15 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         None
     } else {
         crate::out_dir::prepare(&dir)?;
-        Some(crate::out_dir::lock(&dir)?)
+        let lock = crate::out_dir::lock(&dir)?;
+        // A folder where a file goes would only be found after the flight.
+        for format in formats.iter() {
+            let path = dir.join(format.file_name());
+            if std::fs::metadata(&path).is_ok_and(|m| m.is_dir()) {
+                return Err(CliError::FolderInTheWay { path });
+            }
+        }
+        Some(lock)
     };
 
     timings.lap("load and validate");

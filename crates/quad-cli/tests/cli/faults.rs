@@ -677,3 +677,61 @@ fn a_sweep_over_an_interrupted_ones_journal_is_refused_unless_resumed_or_forced(
     assert_eq!(code(&forced), 0, "{}", stderr(&forced));
     assert_eq!(entries(&dir.path().join("o")), ["runs.csv", "sweep.json"]);
 }
+
+#[test]
+fn an_output_in_the_way_or_a_negative_tolerance_gets_a_message_that_says_what_is_wrong() {
+    // Issue 28, item 17: an output folder that is a file said "File exists
+    // (os error 17)"; a run.csv that is a folder was found after the
+    // flight; `--tolerance -1` was read as a flag.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[
+        ("hover.toml", HOVER),
+        ("sweep.toml", HOVER_SWEEP),
+        ("file", "x"),
+    ]);
+    let out = run_in(dir.path(), &["run", "hover.toml", "--out", "file"]);
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(err.contains("`file`: it is a file, not a folder"), "{err}");
+    std::fs::create_dir_all(dir.path().join("o/run.csv")).unwrap();
+    let t = std::time::Instant::now();
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "o",
+            "--set",
+            "sim.duration=300",
+        ],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("cannot write `o/run.csv`: it is a folder, where the run writes a file"),
+        "{err}"
+    );
+    assert!(t.elapsed().as_secs() < 20, "found after the flight");
+    let out = run_in(
+        dir.path(),
+        &[
+            "sweep",
+            "sweep.toml",
+            "--boundary",
+            "vehicle.mass",
+            "--from",
+            "0.5",
+            "--to",
+            "0.9",
+            "--tolerance",
+            "-1",
+        ],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("tolerance") && !err.contains("unexpected argument"),
+        "{err}"
+    );
+}
