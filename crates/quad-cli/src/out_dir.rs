@@ -57,11 +57,14 @@ pub fn lock(dir: &Path) -> Result<Lock, CliError> {
         source,
     };
     let file = std::fs::File::open(dir).map_err(err)?;
-    match file.try_lock() {
+    // NOTE: rustix's flock, not std's `File::try_lock` (the same flock, but
+    // stable only since Rust 1.89; the workspace's MSRV is 1.85).
+    use rustix::fs::{FlockOperation, flock};
+    match flock(&file, FlockOperation::NonBlockingLockExclusive) {
         Ok(()) => Ok(Lock { _dir: file }),
-        Err(std::fs::TryLockError::WouldBlock) => Err(CliError::Busy {
+        Err(rustix::io::Errno::WOULDBLOCK) => Err(CliError::Busy {
             path: dir.to_path_buf(),
         }),
-        Err(std::fs::TryLockError::Error(e)) => Err(err(e)),
+        Err(e) => Err(err(e.into())),
     }
 }
