@@ -10,7 +10,11 @@
 //! Deterministic: case `i` is mutated by a ChaCha stream seeded with `i`,
 //! so a failure reproduces with `QUADSIM_FUZZ_FROM=i QUADSIM_FUZZ_CASES=1`.
 //! The number of cases is `QUADSIM_FUZZ_CASES` (default 3000).
+//!
+//! `journal.rs` mutates sweep journals the same way and resumes from them:
+//! each is refused or gives the uninterrupted sweep's runs.
 
+mod journal;
 mod mutate;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
