@@ -51,6 +51,11 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
             quad_sim::sweep::MAX_THREADS
         );
     }
+    if args.runs == Some(0) {
+        // Checked here: the sweep file's validation would blame its own
+        // `runs = ...` line for the argument's value.
+        anyhow::bail!("--runs 0: must be at least 1 (the number of Monte Carlo samples)");
+    }
     let only_boundary = boundary.is_some();
     let adjust = Adjustments {
         runs: args.runs,

@@ -735,3 +735,22 @@ fn an_output_in_the_way_or_a_negative_tolerance_gets_a_message_that_says_what_is
         "{err}"
     );
 }
+
+#[test]
+fn runs_0_is_blamed_on_the_argument_not_the_files_runs_line() {
+    // Issue 28, item 17: `--runs 0` pointed at the sweep file's `runs = 2`.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[("hover.toml", HOVER), ("sweep.toml", HOVER_SWEEP)]);
+    let out = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--runs", "0", "--out", "o"],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.starts_with("error: --runs 0: must be at least 1"),
+        "{err}"
+    );
+    assert!(!err.contains("sweep.toml:"), "{err}");
+    assert!(!dir.path().join("o").exists());
+}
