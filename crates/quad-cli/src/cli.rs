@@ -3,6 +3,7 @@
 
 use std::ffi::{OsStr, OsString};
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use clap::builder::PossibleValue;
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
@@ -176,9 +177,33 @@ pub struct RunArgs {
     /// The QEMU executable for --pil
     #[arg(long, value_name = "PATH", default_value = "qemu-system-arm")]
     pub qemu: PathBuf,
-    /// Longest wait for one frame from the board with --pil, s (wall clock)
-    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
-    pub pil_timeout: f64,
+    /// Longest wait for one frame from the board with --pil, s (wall clock; 0.001 to 86400)
+    #[arg(long, value_name = "SECONDS", default_value = "10", value_parser = seconds)]
+    pub pil_timeout: Duration,
+}
+
+/// The shortest and the longest duration an argument may give, s: 1 ms
+/// (below it a wait times out "within 0ns") to 1 day.
+pub const SECONDS_RANGE: (f64, f64) = (1e-3, 86_400.0);
+
+/// A duration given in seconds on the command line. Every `Duration` made
+/// from a user's number goes through here: `Duration::from_secs_f64` panics
+/// on a number too large (1e308) and makes nothing of a tiny one (5e-324).
+///
+/// # Errors
+///
+/// What is allowed, for clap to print after the argument and its value.
+pub fn seconds(text: &str) -> Result<Duration, String> {
+    let (low, high) = SECONDS_RANGE;
+    let allowed = format!("must be a number of seconds from {low} (1 ms) to {high} (1 day)");
+    let secs: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a number; {allowed}"))?;
+    if !(low..=high).contains(&secs) {
+        return Err(allowed);
+    }
+    Duration::try_from_secs_f64(secs).map_err(|_| allowed)
 }
 
 /// Arguments of `quad check`.
@@ -224,7 +249,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "B", allow_negative_numbers = true)]
     pub to: Option<f64>,
     /// Boundary search: width of the final bracket [default: |B - A| / 1000]
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     pub tolerance: Option<f64>,
     /// Boundary search: repeat it with this KEY=VALUE override (repeatable),
     /// e.g. 'controller.switching.attitude={kind="sat"}'
@@ -238,6 +263,11 @@ pub struct SweepArgs {
     /// file, --runs, --seed, --set and --out)
     #[arg(long)]
     pub resume: bool,
+    /// Start the sweep again over the journal of an interrupted one in its
+    /// output folder, throwing its kept runs away (without it, such a sweep
+    /// is refused: finish it with --resume)
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
 }
 
 /// Arguments of `quad init`.
@@ -294,12 +324,40 @@ impl ValueEnum for FormatArg {
     }
 }
 
-/// Parses the process arguments (exits with clap's message, and code 2 for a
-/// usage error, on failure). A first argument that is not a subcommand but
-/// names a scenario (ends in `.toml` or is an existing file) gets `run`
-/// inserted before it.
-pub fn parse(args: impl IntoIterator<Item = OsString>) -> Cli {
-    Cli::parse_from(with_run_shortcut(args.into_iter().collect()))
+/// Parses the process arguments (on failure, prints clap's message and
+/// returns the exit code: 2 for a usage error). A first argument that is
+/// not a subcommand but names a scenario (ends in `.toml` or is an
+/// existing file) gets `run` inserted before it.
+///
+/// # Errors
+///
+/// The exit code, once the usage error, the help or the version has been
+/// printed: clap's own `exit` would ignore a failed write of `--help` or
+/// `--version` to stdout (`>/dev/full` exiting 0), so such a write is
+/// exit 2 with a message like any other stdout write, and a closed pipe
+/// ends quietly.
+pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Cli, u8> {
+    use std::io::Write;
+
+    let err = match Cli::try_parse_from(with_run_shortcut(args.into_iter().collect())) {
+        Ok(cli) => return Ok(cli),
+        Err(err) => err,
+    };
+    // NOTE: clap's `print` writes (colour where the stream takes it) and
+    // returns the write error instead of panicking; it does not flush.
+    let printed = err.print();
+    if err.use_stderr() {
+        let _ = std::io::stderr().flush();
+        // A usage error that cannot be shown is still exit 2.
+        return Err(u8::try_from(err.exit_code()).unwrap_or(crate::EXIT_BAD_INPUT));
+    }
+    match printed.and_then(|()| std::io::stdout().flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            crate::stdout::eprint(&format!("error: {}\n", crate::error::CliError::Stdout(e)));
+            Err(crate::EXIT_BAD_INPUT)
+        }
+        _ => Err(0),
+    }
 }
 
 fn with_run_shortcut(mut args: Vec<OsString>) -> Vec<OsString> {

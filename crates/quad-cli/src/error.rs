@@ -38,12 +38,39 @@ pub enum CliError {
         #[source]
         source: io::Error,
     },
+    /// Another `quad` is writing in the output folder (it holds its lock).
+    #[error(
+        "the output folder `{}` is in use by another quad run or sweep (it holds the folder's lock)\n\
+         help: wait for it to end, or choose another folder with --out DIR",
+        path.display()
+    )]
+    Busy {
+        /// The folder.
+        path: PathBuf,
+    },
     /// An output file could not be written (its message names the file).
     #[error("{0}\nhelp: check that the folder is writable, or choose another with --out DIR")]
     Output(#[from] OutputError),
     /// The run logged too few rows for metrics, so no summary can be written.
     #[error("no metrics: {0}\nhelp: lengthen sim.duration (at least two logged rows are needed)")]
     Metrics(#[from] MetricsError),
+    /// A folder stands where the run writes one of its files.
+    #[error(
+        "cannot write `{}`: it is a folder, where the run writes a file (found before the run)\n\
+         help: remove it, or choose another folder with --out DIR",
+        path.display()
+    )]
+    FolderInTheWay {
+        /// The folder.
+        path: PathBuf,
+    },
+    /// The run diverged before two rows were logged: no metrics.
+    #[error(
+        "the run {0}, before two rows were logged (no metrics, no files)\n\
+         help: look for an extreme value in the scenario or --set (a wind, force, \
+         initial state or vehicle parameter far out of range)"
+    )]
+    DivergedAtOnce(String),
     /// `quad init` would overwrite a file.
     #[error("`{}` already exists; pass --force to overwrite it", path.display())]
     InitExists {
@@ -66,9 +93,6 @@ pub enum CliError {
     /// A processor-in-the-loop run failed.
     #[error("processor in the loop: {0}")]
     Pil(#[from] quad_pil_host::PilError),
-    /// `--pil-timeout` is not a positive number of seconds.
-    #[error("--pil-timeout {0}: must be a positive number of seconds")]
-    PilTimeout(f64),
     /// `quad init` was given a name that cannot name a scenario.
     #[error("`{name}` cannot name a scenario: {reason}")]
     InitName {

@@ -6,6 +6,11 @@
 //! to an exit code. The commands return typed errors ([`error::CliError`]);
 //! anyhow appears only here, at the top.
 
+// NOTE: `eprintln!` panics when stderr cannot be written and `println!`
+// when stdout cannot: every write goes through `stdout::print` or
+// `stdout::eprint` (issue 28).
+#![deny(clippy::print_stderr, clippy::print_stdout)]
+
 mod check;
 mod cli;
 mod error;
@@ -39,18 +44,35 @@ pub enum Verdict {
 pub const EXIT_BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
-    let cli = cli::parse(std::env::args_os());
+    ignore_file_size_signal();
+    let cli = match cli::parse(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(code) => return ExitCode::from(code),
+    };
     match dispatch(cli) {
         Ok(Verdict::Success) => ExitCode::SUCCESS,
         Ok(Verdict::Failed) => ExitCode::from(1),
         Ok(Verdict::Interrupted) => ExitCode::from(signals::EXIT_INTERRUPTED as u8),
         Err(err) => {
-            eprintln!("error: {err}");
+            stdout::eprint(&format!("error: {err}\n"));
             let code = err
                 .downcast_ref::<error::CliError>()
                 .map_or(EXIT_BAD_INPUT, error::CliError::exit_code);
             ExitCode::from(code)
         }
+    }
+}
+
+/// Ignores SIGXFSZ: past `ulimit -f` the kernel's default kills the
+/// process (exit 153, no message, its temporary files left); ignored, the
+/// write fails with EFBIG, which is reported as any other write error
+/// (exit 2, the unfinished files removed).
+fn ignore_file_size_signal() {
+    // SAFETY: setting a signal's disposition to SIG_IGN, before any other
+    // thread exists, installs no handler and touches no memory of ours.
+    #[allow(unsafe_code)]
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
 }
 

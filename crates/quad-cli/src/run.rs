@@ -31,9 +31,21 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&plan.setup.name));
-    if !formats.is_empty() {
+    // The lock is held until the files are written (the end of `run`).
+    let _lock = if formats.is_empty() {
+        None
+    } else {
         crate::out_dir::prepare(&dir)?;
-    }
+        let lock = crate::out_dir::lock(&dir)?;
+        // A folder where a file goes would only be found after the flight.
+        for format in formats.iter() {
+            let path = dir.join(format.file_name());
+            if std::fs::metadata(&path).is_ok_and(|m| m.is_dir()) {
+                return Err(CliError::FolderInTheWay { path });
+            }
+        }
+        Some(lock)
+    };
 
     timings.lap("load and validate");
     let mut progress = Progress::new(args.quiet, plan.setup.timing.duration);
@@ -56,10 +68,15 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     progress.finish();
     timings.lap("simulate, with metrics and pass criteria");
     let evaluation = &flight.evaluation;
-    let metrics = evaluation
-        .metrics
-        .as_ref()
-        .map_err(|e| CliError::Metrics(e.clone()))?;
+    let metrics = evaluation.metrics.as_ref().map_err(|e| {
+        if evaluation.termination.is_diverged() {
+            // Too few rows because the run diverged at once (a state that
+            // overflowed in its first steps), not because it was short.
+            CliError::DivergedAtOnce(evaluation.termination.to_string())
+        } else {
+            CliError::Metrics(e.clone())
+        }
+    })?;
 
     let written = quad_output::write_all(&dir, formats, &plan, &flight)?;
     for w in &written {
@@ -78,12 +95,16 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         files: &files,
     };
     if let Some(note) = &evaluation.metrics_note {
-        eprintln!("note: {note}");
+        crate::stdout::eprint(&format!("note: {note}\n"));
     }
     if args.quiet {
         if !evaluation.passed {
-            eprintln!("{}: {}", plan.setup.name, report.verdict());
-            eprint!("{}", report.failure_lines());
+            crate::stdout::eprint(&format!(
+                "{}: {}\n{}",
+                plan.setup.name,
+                report.verdict(),
+                report.failure_lines()
+            ));
         }
     } else {
         crate::stdout::print(&report.render())?;
@@ -108,13 +129,10 @@ fn pil_target(args: &RunArgs) -> Result<Option<Target>, CliError> {
     if !args.pil {
         return Ok(None);
     }
-    if !(args.pil_timeout.is_finite() && args.pil_timeout > 0.0) {
-        return Err(CliError::PilTimeout(args.pil_timeout));
-    }
     Ok(Some(Target::Qemu(QemuOptions {
         qemu: args.qemu.clone(),
         image: args.pil_image.clone(),
-        timeout: Duration::from_secs_f64(args.pil_timeout),
+        timeout: args.pil_timeout,
     })))
 }
 
@@ -183,12 +201,15 @@ impl Timings {
             return;
         }
         for (name, d) in &self.laps {
-            eprintln!("timing: {name:<28} {:>8.2} ms", d.as_secs_f64() * 1e3);
+            crate::stdout::eprint(&format!(
+                "timing: {name:<28} {:>8.2} ms\n",
+                d.as_secs_f64() * 1e3
+            ));
         }
-        eprintln!(
-            "timing: {:<28} {:>8.2} ms",
+        crate::stdout::eprint(&format!(
+            "timing: {:<28} {:>8.2} ms\n",
             "total (after process start)",
             self.start.elapsed().as_secs_f64() * 1e3
-        );
+        ));
     }
 }

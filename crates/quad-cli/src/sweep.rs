@@ -51,6 +51,11 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
             quad_sweep::MAX_THREADS
         );
     }
+    if args.runs == Some(0) {
+        // Checked here: the sweep file's validation would blame its own
+        // `runs = ...` line for the argument's value.
+        anyhow::bail!("--runs 0: must be at least 1 (the number of Monte Carlo samples)");
+    }
     let only_boundary = boundary.is_some();
     let adjust = Adjustments {
         runs: args.runs,
@@ -64,6 +69,8 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&sweep.name));
     crate::out_dir::prepare(&dir)?;
+    // Held for the sweep's life: its journal and files are its own.
+    let _lock = crate::out_dir::lock(&dir)?;
     let base = replay_base(&sweep.scenario);
     let mut text = String::new();
     if args.resume && (only_boundary || sweep.runs() == 0) {
@@ -116,6 +123,16 @@ fn monte_carlo(
             e => anyhow::anyhow!("--resume: {e}"),
         })?
     } else {
+        // The runs an interrupted sweep kept are not thrown away unasked.
+        let kept = dir.join(quad_sweep::journal::FILE);
+        if !args.force && std::fs::symlink_metadata(&kept).is_ok() {
+            anyhow::bail!(
+                "`{}` holds the runs of a sweep that did not finish\n\
+                 help: finish it with the same command and --resume, or pass --force to throw \
+                 its runs away and start again",
+                kept.display()
+            );
+        }
         (Journal::create(dir, sweep)?, 0)
     };
     let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
@@ -155,13 +172,13 @@ fn monte_carlo(
         if let Some(bar) = bar {
             bar.abandon();
         }
-        eprintln!(
+        crate::stdout::eprint(&format!(
             "{}: interrupted after {} of {n} runs; they are kept in {}\n\
-             finish the sweep with the same command and --resume",
+             finish the sweep with the same command and --resume\n",
             sweep.name,
             done,
             journal.path().display()
-        );
+        ));
         return Ok(None);
     }
     if let Some(bar) = bar {

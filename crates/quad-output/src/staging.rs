@@ -29,8 +29,14 @@ impl Staging {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let path = dir.join(format!("{PREFIX}{}-{n}", std::process::id()));
+        // Created and listed under the lock: a signal handler's removal
+        // (which takes the lock and keeps it) either comes first, and the
+        // folder is never made, or finds it listed. Made before being
+        // listed, the folder was left when the signal fell in between.
+        let mut live = super::temporaries::hold();
         fs::create_dir(&path)?;
-        super::temporaries::register(&path);
+        live.push(path.clone());
+        drop(live);
         Ok(Self { path })
     }
 
@@ -56,17 +62,28 @@ impl Drop for Staging {
 ///
 /// The target and the error, before anything moved (a target in the way)
 /// or at the move that failed.
+///
+/// A target that is a device, FIFO or socket (or a link to one) is not
+/// replaced: the staged file is copied into it, before any rename, so a
+/// failed copy (ENOSPC on `/dev/full`) leaves the previous files.
 pub fn commit(moves: &[(PathBuf, PathBuf)]) -> Result<(), (PathBuf, io::Error)> {
+    use super::atomic::Target;
+    let mut kinds = Vec::with_capacity(moves.len());
     for (_, target) in moves {
-        if fs::symlink_metadata(target).is_ok_and(|m| m.is_dir()) {
-            let e = io::Error::new(io::ErrorKind::IsADirectory, "a folder is in the way");
-            return Err((target.clone(), e));
+        let kind = super::atomic::target(target).map_err(|e| (target.clone(), e))?;
+        kinds.push(kind);
+    }
+    for ((staged, target), kind) in moves.iter().zip(&kinds) {
+        if *kind == Target::WriteThrough {
+            super::atomic::copy_through(staged, target).map_err(|e| (target.clone(), e))?;
         }
     }
     // A signal handler removing the temporaries waits for the whole set.
     let _moving = super::temporaries::hold();
-    for (staged, target) in moves {
-        fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
+    for ((staged, target), kind) in moves.iter().zip(&kinds) {
+        if *kind == Target::Replace {
+            fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
+        }
     }
     Ok(())
 }
@@ -112,6 +129,27 @@ fn owner(name: &str) -> Option<u32> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_staging_folder_is_made_under_the_lock_a_signal_handler_takes() {
+        // Issue 28, item 13: the folder was made, then listed; a signal in
+        // between left it. Here the test holds the lock as the handler
+        // would: the folder must not appear until it is released.
+        let dir = tempfile::tempdir().unwrap();
+        let held = super::super::temporaries::hold();
+        let maker = {
+            let dir = dir.path().to_owned();
+            std::thread::spawn(move || super::Staging::create(&dir).map(drop))
+        };
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        let made = std::fs::read_dir(dir.path()).unwrap().count();
+        drop(held);
+        maker.join().unwrap().unwrap();
+        assert_eq!(
+            made, 0,
+            "the staging folder was made while the lock was held"
+        );
+    }
+
     use super::*;
 
     #[test]

@@ -421,6 +421,40 @@ fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
     assert!(!dir.path().join("o").join("run.csv").exists());
 }
 
+#[test]
+fn a_pil_timeout_outside_1_ms_to_1_day_is_refused_with_the_range_not_a_panic() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    // Too large for a `Duration` (a panic once), too small to wait for
+    // (once "no frame within 0ns"), or not a duration at all.
+    for value in [
+        "1e308",
+        "18446744073709551616",
+        "1e-300",
+        "5e-324",
+        "0.0009",
+        "0",
+        "-1",
+        "nan",
+        "inf",
+        "ten",
+    ] {
+        let arg = format!("--pil-timeout={value}");
+        let out = run_in(
+            dir.path(),
+            &["run", "hover.toml", "--pil", &arg, "--out", "o"],
+        );
+        let err = stderr(&out);
+        assert_eq!(code(&out), 2, "{value}: {err}");
+        assert!(
+            err.contains(&format!("'{value}' for '--pil-timeout <SECONDS>'"))
+                && err.contains("from 0.001 (1 ms) to 86400 (1 day)"),
+            "{value}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{value}: {err}");
+        assert!(!dir.path().join("o").exists(), "{value}");
+    }
+}
+
 /// Sends SIGINT to `child` once `ready()` (polled every 2 ms, at most
 /// 300 s, `what` naming it in the failure), then waits for its output.
 fn interrupt_when(
@@ -512,4 +546,211 @@ fn a_sweep_of_more_runs_than_memory_holds_starts_in_flat_memory_and_stops_on_a_s
             "{runs}: {peak_kb} kB high-water mark after 512 runs"
         );
     }
+}
+
+#[test]
+fn a_folder_in_use_by_a_sweep_is_refused_at_once_and_a_kill_leaves_no_stale_lock() {
+    // Issue 28, item 5: two sweeps into one folder flew every run and lost
+    // both (journals mixed, no runs.csv). Now the first holds the folder's
+    // lock for its life; a second sweep or run into it is refused at once.
+    let sweep = crate::common::workspace().join("scenarios/sweeps/robustness.toml");
+    let sweep = sweep.display().to_string();
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let journal = dir.path().join("cc/.sweep-journal.jsonl");
+    /// Kills the sweep when dropped, so that a failed assertion does not
+    /// leave it flying 100,000 runs.
+    struct Killed(std::process::Child);
+    impl Drop for Killed {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+    let mut child = Killed(
+        std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
+            .args([
+                "sweep",
+                &sweep,
+                "--runs",
+                "100000",
+                "--threads",
+                "1",
+                "--quiet",
+                "--out",
+                "cc",
+            ])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let start = std::time::Instant::now();
+    while !journal.exists() {
+        assert!(start.elapsed().as_secs() < 300, "no journal");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let header = std::fs::read_to_string(&journal).unwrap();
+    for args in [
+        &[
+            "sweep", &sweep, "--runs", "3000", "--seed", "7", "--out", "cc",
+        ][..],
+        &["sweep", &sweep, "--runs", "3000", "--out", "cc", "--resume"],
+        &["run", "hover.toml", "--out", "cc"],
+    ] {
+        let t = std::time::Instant::now();
+        let out = run_in(dir.path(), args);
+        let err = stderr(&out);
+        assert_eq!(code(&out), 2, "{args:?}: {err}");
+        assert!(
+            err.contains("the output folder `cc` is in use by another quad run or sweep")
+                && err.contains("--out DIR"),
+            "{args:?}: {err}"
+        );
+        assert!(t.elapsed().as_secs() < 20, "{args:?} not refused at once");
+    }
+    // The first sweep's journal was not touched by the refused ones.
+    assert!(
+        std::fs::read_to_string(&journal)
+            .unwrap()
+            .starts_with(&header)
+    );
+    assert!(!dir.path().join("cc/run.csv").exists());
+    // kill -9: the operating system releases the lock.
+    child.0.kill().unwrap();
+    child.0.wait().unwrap();
+    let out = run_in(dir.path(), &["run", "hover.toml", "--out", "cc", "--quiet"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+}
+
+#[test]
+fn a_file_larger_than_ulimit_f_is_exit_2_with_a_message_not_a_kill() {
+    // Issue 28, item 14: SIGXFSZ killed quad (exit 153, no message, its
+    // staging files left). Now it is ignored and EFBIG is a write error.
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -f 64 && exec \"$0\" run hover.toml --out o --quiet")
+        .arg(assert_cmd::cargo::cargo_bin!("quad"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("cannot write") && err.contains("File too large"),
+        "{err}"
+    );
+    assert!(entries(&dir.path().join("o")).is_empty(), "files left");
+}
+
+#[test]
+fn a_sweep_over_an_interrupted_ones_journal_is_refused_unless_resumed_or_forced() {
+    // Issue 28, item 15: a sweep without --resume silently threw away the
+    // runs an interrupted one had kept.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[("hover.toml", HOVER), ("sweep.toml", HOVER_SWEEP)]);
+    std::fs::create_dir(dir.path().join("o")).unwrap();
+    let journal = dir.path().join("o/.sweep-journal.jsonl");
+    std::fs::write(&journal, "kept runs\n").unwrap();
+    let out = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "o", "--quiet"],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("o/.sweep-journal.jsonl` holds the runs of a sweep that did not finish")
+            && err.contains("--resume")
+            && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&journal).unwrap(), "kept runs\n");
+    let both = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "o", "--force", "--resume"],
+    );
+    assert_eq!(code(&both), 2, "{}", stderr(&both));
+    let forced = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "o", "--quiet", "--force"],
+    );
+    assert_eq!(code(&forced), 0, "{}", stderr(&forced));
+    assert_eq!(entries(&dir.path().join("o")), ["runs.csv", "sweep.json"]);
+}
+
+#[test]
+fn an_output_in_the_way_or_a_negative_tolerance_gets_a_message_that_says_what_is_wrong() {
+    // Issue 28, item 17: an output folder that is a file said "File exists
+    // (os error 17)"; a run.csv that is a folder was found after the
+    // flight; `--tolerance -1` was read as a flag.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[
+        ("hover.toml", HOVER),
+        ("sweep.toml", HOVER_SWEEP),
+        ("file", "x"),
+    ]);
+    let out = run_in(dir.path(), &["run", "hover.toml", "--out", "file"]);
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(err.contains("`file`: it is a file, not a folder"), "{err}");
+    std::fs::create_dir_all(dir.path().join("o/run.csv")).unwrap();
+    let t = std::time::Instant::now();
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "o",
+            "--set",
+            "sim.duration=300",
+        ],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("cannot write `o/run.csv`: it is a folder, where the run writes a file"),
+        "{err}"
+    );
+    assert!(t.elapsed().as_secs() < 20, "found after the flight");
+    let out = run_in(
+        dir.path(),
+        &[
+            "sweep",
+            "sweep.toml",
+            "--boundary",
+            "vehicle.mass",
+            "--from",
+            "0.5",
+            "--to",
+            "0.9",
+            "--tolerance",
+            "-1",
+        ],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.contains("tolerance") && !err.contains("unexpected argument"),
+        "{err}"
+    );
+}
+
+#[test]
+fn runs_0_is_blamed_on_the_argument_not_the_files_runs_line() {
+    // Issue 28, item 17: `--runs 0` pointed at the sweep file's `runs = 2`.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[("hover.toml", HOVER), ("sweep.toml", HOVER_SWEEP)]);
+    let out = run_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--runs", "0", "--out", "o"],
+    );
+    let err = stderr(&out);
+    assert_eq!(code(&out), 2, "{err}");
+    assert!(
+        err.starts_with("error: --runs 0: must be at least 1"),
+        "{err}"
+    );
+    assert!(!err.contains("sweep.toml:"), "{err}");
+    assert!(!dir.path().join("o").exists());
 }
