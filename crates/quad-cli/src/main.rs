@@ -6,6 +6,9 @@
 //! to an exit code. The commands return typed errors ([`error::CliError`]);
 //! anyhow appears only here, at the top.
 
+// NOTE: the doc comments of `cli.rs` are clap's help text, written for the
+// terminal (`[output]`, `out/<scenario name>/`), not rustdoc's markup.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 // NOTE: `eprintln!` panics when stderr cannot be written and `println!`
 // when stdout cannot: every write goes through `stdout::print` or
 // `stdout::eprint` (issue 28).

@@ -11,7 +11,7 @@
 //! `/dev/null` or `/dev/full`, a FIFO, a socket, or a link to one) is
 //! written through instead: a rename would replace the device node with a
 //! regular file (`to_csv("/dev/full")` once replaced the machine's
-//! `/dev/full` and reported success). A folder is refused ([`target`]).
+//! `/dev/full` and reported success). A folder is refused (`target`).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};

@@ -1,6 +1,6 @@
 //! Output files of a run: the CSV log ([`csv`]), the MCAP recording for
 //! Foxglove ([`mcap`]) and the JSON summary ([`summary`]), listed once as
-//! quad-scenario's [`Format`] and written by [`write`] / [`write_all`].
+//! quad-scenario's [`Format`] and written by [`write()`] / [`write_all`].
 //!
 //! Every file is written atomically ([`atomic`]): to a temporary file in the
 //! same folder, renamed onto the final name only once it is complete and

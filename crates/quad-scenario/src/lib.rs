@@ -4,7 +4,7 @@
 //! quad-sim's [`Setup`](quad_sim::Setup) and
 //! [`EvaluationPlan`](quad_sim::EvaluationPlan), and what to write. The
 //! `[controller]` specs of every kind ([`controller`]), the output formats
-//! a scenario chooses ([`format`]) and the published JSON Schemas
+//! a scenario chooses ([`mod@format`]) and the published JSON Schemas
 //! ([`json_schema`]) live here too.
 
 mod build;

@@ -5,7 +5,7 @@
 //! into metrics and pass criteria online.
 //!
 //! Start at [`flight::fly`]: a validated [`Setup`] and its
-//! [`EvaluationPlan`](evaluation::EvaluationPlan) flown into a [`Flight`]
+//! [`EvaluationPlan`] flown into a [`Flight`]
 //! (log and [`Evaluation`]). quad-scenario makes both from a scenario file;
 //! quad-output writes a flight's files; quad-sweep and quad-env fly many.
 

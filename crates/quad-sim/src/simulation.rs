@@ -86,7 +86,7 @@ impl Simulation {
     }
 
     /// [`Simulation::new`] with another controller than the setup's own (a
-    /// processor-in-the-loop board behind [`crate::pil`]); the setup's
+    /// processor-in-the-loop board behind quad-pil-host); the setup's
     /// controller configuration is not built.
     ///
     /// # Errors

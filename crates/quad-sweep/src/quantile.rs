@@ -46,7 +46,7 @@ fn rank(n: usize, p: f64) -> (f64, usize, usize) {
 }
 
 /// The `p`-th percentile (0–100) of sorted values, linear interpolation:
-/// the definition [`spreads`] computes without sorting.
+/// the definition `spreads` computes without sorting.
 pub fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     if sorted.is_empty() {
         return None;

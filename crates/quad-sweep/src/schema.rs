@@ -1,5 +1,5 @@
 //! The sweep file's schema: `[sweep]`, `[[sweep.parameter]]` and
-//! `[sweep.boundary]`, as written. [`super::Sweep::from_spec`] validates it.
+//! `[sweep.boundary]`, as written. [`Sweep::parse`](crate::Sweep::parse) validates it.
 
 use std::collections::BTreeMap;
 

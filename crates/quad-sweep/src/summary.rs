@@ -124,7 +124,7 @@ impl SweepSummary {
     }
 
     /// Summarises the runs of `sweep` that `source` holds, reading them a
-    /// few times ([`quantile::spreads`]) and keeping only the worst few and
+    /// few times (`quantile::spreads`) and keeping only the worst few and
     /// counters: the memory does not grow with the number of runs.
     ///
     /// # Errors

@@ -1,9 +1,9 @@
 //! The published format of scenario and sweep files: their JSON Schemas
 //! (draft-07, which Taplo and "Even Better TOML" read), generated with
 //! `schemars` from the serde structs that read the files
-//! ([`Scenario`](crate::Scenario),
+//! ([`Scenario`],
 //! quad-sweep's `SweepFile` through [`generate`]), and the reference page
-//! `docs/scenario-format.md` ([`reference`]) written from those schemas.
+//! `docs/scenario-format.md` ([`reference()`]) written from those schemas.
 //!
 //! The descriptions are the structs' doc comments (units included); the
 //! defaults are the serde defaults; the ranges are those the validation
@@ -40,7 +40,7 @@ pub fn to_text(schema: &Value) -> String {
 }
 
 /// The JSON Schema of `T` (read from TOML as JSON), titled `title`, tidied
-/// for TOML (see [`tidy`]).
+/// for TOML (see `tidy`).
 pub fn generate<T: JsonSchema>(title: &str) -> Value {
     let schema: Schema = SchemaSettings::draft07()
         .into_generator()
