@@ -2,9 +2,9 @@
 //! not move with the host's load, criterion's wall times do):
 //!
 //! ```sh
-//! cargo build --release -p quad-env --example profile
-//! valgrind --tool=callgrind target/release/examples/profile env 100000
-//! valgrind --tool=callgrind target/release/examples/profile vec 1000
+//! cargo build --release -p quad-env --example profile_env
+//! valgrind --tool=callgrind target/release/examples/profile_env env 100000
+//! valgrind --tool=callgrind target/release/examples/profile_env vec 1000
 //! ```
 //!
 //! `env`: N steps of one hover env with rotor-speed actions (the hover
