@@ -231,3 +231,51 @@ impl<T: Real> FlightController<T> for Controller<T> {
 }
 
 impl core::error::Error for ConfigError {}
+
+#[cfg(test)]
+mod tests {
+    //! The list's kinds have distinct names that read back, and each kind's
+    //! configuration builds the controller of that kind, whose telemetry
+    //! is its crate's.
+
+    use super::*;
+
+    fn tuned(kind: Kind) -> Config<f64> {
+        match kind {
+            Kind::Smc => Config::Smc(quad_smc::Config::tuned()),
+            Kind::Pid => Config::Pid(quad_pid::Config::tuned()),
+            Kind::Se3 => Config::Se3(quad_se3::Config::tuned()),
+        }
+    }
+
+    #[test]
+    fn every_kind_has_its_own_name_and_reads_back() {
+        for (i, a) in Kind::ALL.iter().enumerate() {
+            assert_eq!(Kind::from_name(a.name()), Some(*a));
+            for b in &Kind::ALL[i + 1..] {
+                assert_ne!(a.name(), b.name());
+            }
+        }
+        assert_eq!(Kind::from_name("lqr"), None);
+        assert_eq!(Kind::default(), Kind::Smc);
+    }
+
+    #[test]
+    fn each_configuration_builds_its_kind_with_its_crates_telemetry() {
+        for kind in Kind::ALL {
+            let config = tuned(kind);
+            assert_eq!(config.kind(), kind);
+            let controller = config.build().unwrap();
+            assert_eq!(controller.kind(), kind);
+            assert_eq!(controller.telemetry_channels(), kind.telemetry_channels());
+            assert_eq!(
+                controller.telemetry().len(),
+                kind.telemetry_channels().len()
+            );
+            assert_eq!(controller.model(), config.model());
+        }
+        let mut bad = quad_pid::Config::<f64>::tuned();
+        bad.model.mass = -1.0;
+        assert!(matches!(Config::Pid(bad).build(), Err(ConfigError::Pid(_))));
+    }
+}
