@@ -210,7 +210,7 @@ impl Simulation {
     pub fn step(&mut self, recorder: &mut impl Recorder) -> Option<Termination> {
         let (logged, finished) = self.before_plant();
         if logged {
-            if !self.row().iter().all(|v| v.is_finite()) {
+            if !self.sources_finite() {
                 return Some(Termination::Diverged {
                     time: self.time(),
                     divergence: Divergence::NonFinite,
@@ -226,6 +226,29 @@ impl Simulation {
             recorder.record(self.row());
         }
         diverged
+    }
+
+    /// Whether what a row takes from outside the checked state is finite:
+    /// the wind and the measurement, which a turbulence or a noise of 1e308
+    /// overflows while the state is still finite. The rest of a logged row
+    /// is finite with them: the state is checked after every plant step
+    /// (the row of a state that is not is the divergence row, checked
+    /// whole), and the controller's and the guidance's outputs are finite
+    /// for finite inputs (the `FlightController` contract).
+    // NOTE: these 15 values rather than the whole row (about 50): the check
+    // runs on every logged step, and the whole row's cost 5 % of a step.
+    #[inline]
+    fn sources_finite(&self) -> bool {
+        let m = &self.measured;
+        [
+            &self.wind_now,
+            &m.position,
+            &m.velocity,
+            &m.attitude,
+            &m.body_rate,
+        ]
+        .iter()
+        .all(|v| v.x.is_finite() && v.y.is_finite() && v.z.is_finite())
     }
 
     // NOTE: `step` is generic over the recorder and instantiated once per
