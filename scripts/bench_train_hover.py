@@ -4,8 +4,8 @@ actions), for the old and the new recipe of scripts/train_hover.py, in one
 process, interleaved, so the host's load moves them alike; opt-in, it needs
 torch (docs/rl.md, "Where a training second goes"):
 
-    /work/venv-sb3/bin/python scripts/bench_train_hover.py --steps 65536 --repeats 2
-    /work/venv-sb3/bin/python scripts/bench_train_hover.py --profile new
+    .venv-sb3/bin/python scripts/bench_train_hover.py --steps 65536 --repeats 2
+    .venv-sb3/bin/python scripts/bench_train_hover.py --profile new
 
 Each configuration is warmed up with one rollout, then timed over
 ``--steps`` env steps of ``model.learn`` (rollout collection and the PPO

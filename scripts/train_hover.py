@@ -4,7 +4,7 @@
 ``quadsim.sb3.QuadSB3VecEnv``); opt-in, it needs torch (docs/rl.md,
 "Training"):
 
-    /work/venv-sb3/bin/python scripts/train_hover.py --seed 0 --out runs/hover
+    .venv-sb3/bin/python scripts/train_hover.py --seed 0 --out runs/hover
 
 The hover criterion (docs/rl.md): an evaluation episode succeeds if it runs
 its 5 s (500 env steps of 10 ms) without terminating and the mean distance
