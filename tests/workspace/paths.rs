@@ -5,8 +5,9 @@
 use std::path::Path;
 use std::process::Command;
 
-/// Top-level folders whose contents belong to one machine or one user.
-const MACHINE_ROOTS: [&str; 5] = ["/home/", "/root/", "/work/", "/Users/", "/mnt/"];
+/// Top-level folders whose contents belong to one machine or one user
+/// (named without their slashes, so this file names no such path itself).
+const MACHINE_ROOTS: [&str; 5] = ["home", "root", "work", "Users", "mnt"];
 
 #[test]
 fn no_tracked_file_names_a_path_of_one_machine() {
@@ -21,6 +22,7 @@ fn no_tracked_file_names_a_path_of_one_machine() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    let roots: Vec<String> = MACHINE_ROOTS.iter().map(|r| format!("/{r}/")).collect();
     let mut found = Vec::new();
     for file in out.stdout.split(|&b| b == 0).filter(|f| !f.is_empty()) {
         let name = String::from_utf8_lossy(file);
@@ -31,7 +33,7 @@ fn no_tracked_file_names_a_path_of_one_machine() {
             continue; // not text
         };
         for (n, line) in text.lines().enumerate() {
-            for machine in MACHINE_ROOTS {
+            for machine in &roots {
                 let mut rest = line;
                 while let Some(at) = rest.find(machine) {
                     // A path starts the line or follows a space, a quote,
@@ -45,8 +47,6 @@ fn no_tracked_file_names_a_path_of_one_machine() {
             }
         }
     }
-    // NOTE: this file names the roots it looks for.
-    found.retain(|f| !f.starts_with("tests/workspace/paths.rs:"));
     assert!(
         found.is_empty(),
         "paths of one machine:\n{}",
