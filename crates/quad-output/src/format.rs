@@ -48,9 +48,10 @@ pub fn write(format: Format, path: &Path, plan: &Plan, flight: &Flight) -> Resul
             mcap::write_with(path, &flight.log, &options)
         }
         Format::Summary => {
-            let Some(mut record) = flight.evaluation.summary(&plan.setup) else {
-                unreachable!("checked: the run has metrics")
-            };
+            let mut record = flight
+                .evaluation
+                .summary(&plan.setup)
+                .expect("checked: the run has metrics");
             record.pil.clone_from(&flight.pil);
             summary::write(path, &record)
         }

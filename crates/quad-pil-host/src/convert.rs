@@ -1,7 +1,6 @@
 //! The scenario's controller configuration and mission, f64 on the host,
 //! as the board's f32 messages.
 
-use quad_control::ModelParams;
 use quad_guidance::Segment;
 use quad_pil::wire::{Configure, ControllerSetup, Down, MISSION_CAPACITY, TELEMETRY_MAX, VERSION};
 use serde::Serialize;
@@ -20,12 +19,6 @@ fn to_f32<A: Serialize, B: DeserializeOwned>(what: &str, value: &A) -> Result<B,
         .map_err(|e| fail(&e))?
         .try_into()
         .map_err(|e| fail(&e))
-}
-
-/// The controller's model of the vehicle (what the host flies after a
-/// failure: its minimum rotor speed).
-pub(super) fn model(config: &ControllerConfig) -> ModelParams<f64> {
-    *config.model()
 }
 
 /// The scenario's controller as the board builds it: its configuration

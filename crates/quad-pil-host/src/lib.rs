@@ -341,7 +341,8 @@ fn fly_on(
     }
     let controller = PilController {
         link,
-        model: convert::model(&setup.controller),
+        // What the host flies after a failure: its minimum rotor speed.
+        model: *setup.controller.model(),
         channels: setup.controller.telemetry_channels(),
         telemetry: [0.0; TELEMETRY_MAX],
         telemetry_len: 0,

@@ -236,7 +236,8 @@ impl Simulation {
     /// whole), and the controller's and the guidance's outputs are finite
     /// for finite inputs (the `FlightController` contract).
     // NOTE: these 15 values rather than the whole row (about 50): the check
-    // runs on every logged step, and the whole row's cost 5 % of a step.
+    // runs on every logged step, and the whole row's scan cost 10 % of
+    // `quad run`'s instructions under callgrind (examples/profile fly).
     #[inline]
     fn sources_finite(&self) -> bool {
         let m = &self.measured;
