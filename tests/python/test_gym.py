@@ -210,3 +210,52 @@ def test_the_vehicle_diverging_never_gives_nan():
         assert np.all(np.isfinite(obs)) and np.isfinite(reward)
         if terminated or truncated:
             break
+
+
+def test_an_env_flies_a_scenarios_world_and_refuses_a_bad_one_by_key(tmp_path):
+    """`world=FILE` and `wind=` / `disturbance=` give an env the closed loop's
+    wind models: the Dryden wind of the full mission moves from step to step,
+    seeded by the reset (the bit-for-bit match with a `quad run` is the Rust
+    test tests/closed_loop/env_world.rs)."""
+    from conftest import ROOT
+
+    def winds(env, seed, steps=50):
+        env.reset(seed=seed)
+        out = []
+        for _ in range(steps):
+            env.step(env.unwrapped.hover_action)
+            out.append(np.array(env.unwrapped.native.wind))
+        return np.array(out)
+
+    env = gym.make("quadsim/Hover-v0", world=str(ROOT / "scenarios" / "full-mission.toml"))
+    a, b, c = winds(env, 3), winds(env, 3), winds(env, 4)
+    assert np.array_equal(a, b), "a seed repeats its turbulence"
+    assert not np.array_equal(a, c), "another seed draws another turbulence"
+    assert np.ptp(a[:, 0]) > 0.01, "the turbulence moves the wind"
+    assert abs(a[:, 0].mean() - 2.0) < 1.0, "around the file's 2 m/s mean"
+    assert env.unwrapped.native.params["mass"] == quadsim.Plant().params["mass"]
+
+    # A gust and a push in episode time.
+    env = gym.make(
+        "quadsim/Hover-v0",
+        dt=0.01,
+        wind={"gust": [{"start": 0.1, "duration": 0.2, "peak": [0.0, 3.0, 0.0]}]},
+        disturbance=[{"start": 0.0, "end": 1.0, "force": [0.0, 0.0, 0.0], "torque": [0.0, 0.0, 0.0]}],
+    )
+    w = winds(env, 0, steps=40)
+    assert w[:5, 1].max() == 0.0 and 2.9 < w[:, 1].max() <= 3.0 and w[-1, 1] == 0.0
+
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "bad"\n[wind]\nmean = [1.0, 0.0]\n')
+    with pytest.raises(quadsim.ScenarioError, match=r"bad.toml:3:\d+"):
+        gym.make("quadsim/Hover-v0", world=str(bad))
+    with pytest.raises(quadsim.ScenarioError, match="wind.dryden"):
+        gym.make("quadsim/Hover-v0", wind={"dryden": {"speed": 3.0}})
+    with pytest.raises(quadsim.ScenarioError, match=r"disturbance\[0\]"):
+        gym.make("quadsim/Hover-v0", disturbance=[{"start": 2.0, "end": 1.0}])
+    with pytest.raises(quadsim.ScenarioError, match="list of dicts"):
+        gym.make("quadsim/Hover-v0", disturbance={"start": 2.0})
+    with pytest.raises(quadsim.ScenarioError, match="world and noise"):
+        gym.make("quadsim/Hover-v0", world=str(bad), noise={})
+    with pytest.raises(quadsim.ScenarioError, match="world"):
+        gym.make("quadsim/Hover-v0", world=3)

@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use quad_model::Params;
 use quad_model::sensors::SensorConfig;
+use quad_sim::WorldConfig;
 
 use super::action::ActionMode;
 use super::randomize::Randomization;
@@ -87,6 +88,13 @@ pub struct EnvConfig {
     /// Nominal sensor noise of the observation (and of the low-level loops'
     /// measurements); default none.
     pub noise: SensorConfig,
+    /// The wind and the disturbance windows of every episode, as a
+    /// scenario's `[wind]` and `[[disturbance]]` tables give them (flown by
+    /// quad-sim's [`quad_sim::World`], the closed loop's own); default calm.
+    /// The turbulence is seeded anew at every reset from the env's stream,
+    /// the disturbance windows' times are episode times, and a
+    /// randomized wind (`randomization.wind_speed`) adds to the mean.
+    pub world: WorldConfig,
     /// Env step (the action's hold time), s. Default 0.01 (100 Hz).
     pub dt: f64,
     /// Plant steps (RK4) per env step; the low-level loops run at each.
@@ -160,6 +168,7 @@ impl EnvConfig {
             action,
             vehicle: Params::paper(),
             noise: SensorConfig::PERFECT,
+            world: WorldConfig::CALM,
             dt: 0.01,
             substeps: action.default_substeps(),
             max_episode_steps: 500,
@@ -177,6 +186,14 @@ impl EnvConfig {
         }
     }
 
+    /// The env flies in a scenario's world: its vehicle, its sensor noise,
+    /// its wind and its disturbance windows (what `Plan::setup` holds).
+    pub fn fly_in(&mut self, setup: &quad_sim::Setup) {
+        self.vehicle = setup.plant;
+        self.noise = setup.sensors;
+        self.world = setup.world.clone();
+    }
+
     /// The plant step, s.
     pub fn plant_dt(&self) -> f64 {
         self.dt / self.substeps as f64
@@ -190,6 +207,20 @@ impl EnvConfig {
         self.noise
             .validate()
             .map_err(|e| EnvError::new("noise", "", e.to_string()))?;
+        self.world
+            .wind
+            .validate()
+            .map_err(|e| EnvError::new("wind", "", e.to_string()))?;
+        for (i, d) in self.world.disturbances.iter().enumerate() {
+            let finite = d.force.iter().chain(d.torque.iter()).all(|v| v.is_finite());
+            if !(d.start.is_finite() && d.end.is_finite() && d.start < d.end && finite) {
+                return Err(EnvError::new(
+                    format!("disturbance[{i}]"),
+                    format!("start {} s, end {} s", d.start, d.end),
+                    "needs finite times, start < end, and a finite force and torque",
+                ));
+            }
+        }
         let max_plant_dt = quad_sim::setup::MAX_PLANT_DT;
         if !(self.dt > 0.0 && self.dt <= 1.0) {
             return Err(EnvError::new("dt", self.dt, "must be in (0, 1] s"));

@@ -5,7 +5,9 @@ use std::sync::Arc;
 use nalgebra::{UnitQuaternion, Vector3};
 use quad_control::Measurement;
 use quad_model::sensors::Sensors;
+use quad_model::wind::WindConfig;
 use quad_model::{Environment, Plant, State};
+use quad_sim::World;
 
 use super::action::{Actuator, clip_action};
 use super::config::{EnvConfig, EnvError};
@@ -54,7 +56,14 @@ pub struct Env {
     // cores' L2 caches further (docs/rl.md, "Speed").
     sensors: Box<Sensors>,
     noisy: bool,
+    /// What acts on the vehicle over the current plant step: constant over
+    /// an episode in a calm world, sampled from `world` every plant step
+    /// otherwise.
     environment: Environment,
+    // NOTE: boxed and absent in a calm world (the default): the wind's
+    // gusts and turbulence generator are about 1 KB that a calm env never
+    // reads (see `sensors`).
+    world: Option<Box<World>>,
     reference: Reference,
     stream: Stream,
     steps: usize,
@@ -76,12 +85,20 @@ impl Env {
             .map_err(|e| EnvError::new("vehicle", "", e.to_string()))?;
         let sensors = Sensors::new(&config.noise, 0)
             .map_err(|e| EnvError::new("noise", "", e.to_string()))?;
+        let world = if config.world.is_calm() {
+            None
+        } else {
+            let world = World::new(&config.world, 0)
+                .map_err(|e| EnvError::new("wind", "", e.to_string()))?;
+            Some(Box::new(world))
+        };
         let mut env = Self {
             actuator,
             plant,
             sensors: Box::new(sensors),
             noisy: false,
             environment: Environment::CALM,
+            world,
             reference: Reference::Point(Vector3::from(config.target)),
             stream: stream_of(seed),
             steps: 0,
@@ -129,6 +146,19 @@ impl Env {
             wind,
             ..Environment::CALM
         };
+        if let Some(world) = &mut self.world {
+            // The world's own wind with this episode's drawn wind added to
+            // its mean, its turbulence seeded from the env's stream. The
+            // seed is below 2^63, a scenario's `sim.seed` (TOML integers
+            // are signed), so that an episode's wind replays as a run.
+            let seed = self.stream.next_u64() >> 1;
+            let wind = WindConfig {
+                mean: c.world.wind.mean + wind,
+                ..c.world.wind
+            };
+            // NOTE: validated at construction; a drawn wind is finite.
+            let _ = world.restart(&wind, seed);
+        }
         self.actuator.reset();
         self.steps = 0;
         self.previous_action = self.actuator.hover_action();
@@ -213,13 +243,19 @@ impl Env {
         let before = *self.plant.state();
         let mut diverged = false;
         let zero = Measurement::default();
-        for _ in 0..substeps {
+        for i in 0..substeps {
             let meas = if self.actuator.needs_measurement() {
                 self.measurement()
             } else {
                 zero
             };
             let command = self.actuator.command(&a, &meas, dt);
+            if let Some(world) = &mut self.world {
+                // The plant step's start, in episode time, as the closed
+                // loop counts it (step number × plant step).
+                let t = (self.steps * substeps + i) as f64 * dt;
+                self.environment = world.sample(t, &self.plant.state().position, dt);
+            }
             self.plant.step(&command, &self.environment, dt);
             if !self.plant.state().is_finite() {
                 diverged = true;
@@ -292,9 +328,22 @@ impl Env {
         self.plant.params()
     }
 
-    /// This episode's constant wind, world frame, m/s.
+    /// The wind of the last plant step (this episode's constant wind in a
+    /// calm world), world frame, m/s.
     pub fn wind(&self) -> Vector3<f64> {
         self.environment.wind
+    }
+
+    /// What acted on the vehicle over the last plant step: wind, and the
+    /// disturbance force (world frame, N) and torque (body frame, N·m).
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+
+    /// The world of a config that is not calm (its turbulence seed is
+    /// this episode's).
+    pub fn world(&self) -> Option<&World> {
+        self.world.as_deref()
     }
 
     /// The reference position (m) and velocity (m/s) now.

@@ -252,10 +252,11 @@ pub fn floats<const N: usize>(value: &Bound<'_, PyAny>, what: &str) -> PyResult<
     })
 }
 
-/// A scenario built from Python dicts for some of its tables (`vehicle`,
-/// `initial`, `noise`, `controller`), everything else at its default,
-/// validated. Errors name the keys as a scenario file would
-/// (`vehicle.mass`).
+/// A scenario built from Python values for some of its tables (the dicts
+/// of `vehicle`, `initial`, `noise`, `wind`, `controller`; the list of
+/// dicts of `disturbance`), everything else at its default, validated.
+/// Errors name the keys as a scenario file would (`vehicle.mass`,
+/// `disturbance[0].end`).
 pub fn partial_plan(
     origin: &str,
     tables: &[(&str, Option<&Bound<'_, PyAny>>)],
@@ -264,15 +265,22 @@ pub fn partial_plan(
     root.insert("name".into(), toml::Value::String("python".into()));
     for (name, value) in tables {
         if let Some(v) = value.filter(|v| !v.is_none()) {
-            let dict = v.cast::<PyDict>().map_err(|_| {
-                PyTypeError::new_err(format!(
-                    "{name}: expected a dict of `[{name}]` keys of a scenario file"
-                ))
-            })?;
-            root.insert(
-                (*name).into(),
-                toml::Value::Table(dict_to_table(dict, name)?),
-            );
+            let value = if *name == "disturbance" {
+                if !v.is_instance_of::<PyList>() && !v.is_instance_of::<PyTuple>() {
+                    return Err(crate::errors::scenario(format!(
+                        "{name}: expected a list of dicts of `[[{name}]]` keys of a scenario file"
+                    )));
+                }
+                to_toml(v, name)?
+            } else {
+                let dict = v.cast::<PyDict>().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "{name}: expected a dict of `[{name}]` keys of a scenario file"
+                    ))
+                })?;
+                toml::Value::Table(dict_to_table(dict, name)?)
+            };
+            root.insert((*name).into(), value);
         }
     }
     quad_scenario::Document::from_table(root, origin)

@@ -40,6 +40,9 @@ const KEYS: &[&str] = &[
     "reward",
     "vehicle",
     "noise",
+    "wind",
+    "disturbance",
+    "world",
     "randomize",
 ];
 
@@ -132,7 +135,8 @@ pub(crate) fn config(
     let Some(kwargs) = kwargs else {
         return Ok(c);
     };
-    let (mut vehicle, mut noise) = (None, None);
+    let (mut vehicle, mut noise, mut wind, mut disturbance) = (None, None, None, None);
+    let mut world: Option<std::path::PathBuf> = None;
     let (mut radius, mut period, mut shape) = (None, None, "circle".to_string());
     for (k, v) in kwargs.iter() {
         let key: String = k.extract()?;
@@ -182,6 +186,15 @@ pub(crate) fn config(
             }
             "vehicle" => vehicle = Some(v.clone()),
             "noise" => noise = Some(v.clone()),
+            "wind" => wind = Some(v.clone()),
+            "disturbance" => disturbance = Some(v.clone()),
+            "world" => {
+                world = Some(v.extract().map_err(|_| {
+                    errors::scenario(format!(
+                        "world = {v}: expected the path of a scenario file (str or os.PathLike)"
+                    ))
+                })?)
+            }
             "randomize" => c.randomization = randomization(dict(&v, key)?)?,
             _ => return Err(unknown(key, KEYS)),
         }
@@ -196,15 +209,35 @@ pub(crate) fn config(
             )));
         }
     };
-    if vehicle.is_some() || noise.is_some() {
-        // The scenario's `[vehicle]` and `[noise]` tables, validated as a
-        // scenario's (errors name `vehicle.mass`, `noise.position.sigma`).
-        let plan = convert::partial_plan(
-            "<env>",
-            &[("vehicle", vehicle.as_ref()), ("noise", noise.as_ref())],
-        )?;
-        c.vehicle = plan.setup.plant;
-        c.noise = plan.setup.sensors;
+    let tables = [
+        ("vehicle", vehicle.as_ref()),
+        ("noise", noise.as_ref()),
+        ("wind", wind.as_ref()),
+        ("disturbance", disturbance.as_ref()),
+    ];
+    let given: Vec<&str> = tables
+        .iter()
+        .filter(|(_, v)| v.is_some())
+        .map(|(k, _)| *k)
+        .collect();
+    if let Some(path) = world {
+        // A scenario file's world: its `[vehicle]`, `[noise]`, `[wind]` and
+        // `[[disturbance]]`, validated as `quad check` would (errors name
+        // the file, line and column).
+        if !given.is_empty() {
+            return Err(errors::scenario(format!(
+                "world and {}: the world's scenario file gives its [vehicle], [noise], [wind]                  and [[disturbance]]; give either `world` or those tables",
+                given.join(", ")
+            )));
+        }
+        let plan =
+            quad_scenario::plan_file(&path, &[]).map_err(|e| crate::errors::from_scenario(&e))?;
+        c.fly_in(&plan.setup);
+    } else if !given.is_empty() {
+        // The scenario's tables, validated as a scenario's (errors name
+        // `vehicle.mass`, `noise.position.sigma`, `disturbance[0].end`).
+        let plan = convert::partial_plan("<env>", &tables)?;
+        c.fly_in(&plan.setup);
     }
     c.validate().map_err(|e| env_error(&e))?;
     Ok(c)
@@ -360,7 +393,8 @@ impl NativeEnv {
         crate::plant::params_dict(py, self.env.params())
     }
 
-    /// This episode's constant wind, world frame, m/s.
+    /// The wind of the last plant step (this episode's constant wind in a
+    /// calm world), world frame, m/s.
     #[getter]
     fn wind<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.env.wind().as_slice())

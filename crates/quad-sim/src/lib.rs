@@ -1,6 +1,6 @@
 //! The closed loop of quadsim: the quad-model plant flown by a flight
 //! controller (any quad-control `FlightController`) at fixed rates, with
-//! guidance, wind, disturbances and sensors; each logged row handed to a
+//! guidance, a [`World`] (wind, disturbances) and sensors; each logged row handed to a
 //! [`Recorder`]: the [`Log`] that keeps it, the [`Evaluator`] that folds it
 //! into metrics and pass criteria online.
 //!
@@ -22,6 +22,7 @@ pub mod sampling;
 pub mod setup;
 pub mod simulation;
 pub mod termination;
+pub mod world;
 
 pub use evaluation::{Evaluation, EvaluationPlan, Evaluator};
 pub use flight::Flight;
@@ -31,3 +32,4 @@ pub use record::Recorder;
 pub use setup::{Setup, Timing};
 pub use simulation::{SetupError, Simulation};
 pub use termination::{Divergence, DivergenceLimits, Termination, TerminationKind};
+pub use world::{World, WorldConfig};

@@ -2,12 +2,11 @@
 
 use quad_guidance::Mission;
 use quad_model::sensors::SensorConfig;
-use quad_model::wind::WindConfig;
 use quad_model::{Params, State};
 
 use crate::controller::ControllerConfig;
-use crate::disturbance::Disturbance;
 use crate::termination::DivergenceLimits;
+use crate::world::WorldConfig;
 
 /// Largest plant step, s (20 Hz): RK4 on the attitude dynamics needs small
 /// steps. Scenarios, the RL envs and `quadsim.Plant.step` keep to it.
@@ -76,14 +75,12 @@ pub struct Setup {
     /// `[[mission]]` entry it comes from: a `waypoints` entry is one
     /// guidance segment per point. The `segment` channel logs this index.
     pub mission_entries: Vec<usize>,
-    /// Wind.
-    pub wind: WindConfig,
+    /// The wind and the disturbance windows.
+    pub world: WorldConfig,
     /// Sensor noise and bias.
     pub sensors: SensorConfig,
     /// The estimator between the sensors and the controller, if any.
     pub estimator: Option<quad_control::EstimatorConfig<f64>>,
-    /// Disturbance forces and torques in time windows.
-    pub disturbances: Vec<Disturbance>,
     /// When to stop a run as diverged.
     pub limits: DivergenceLimits,
     /// Stop the run when the mission has landed (instead of running out the

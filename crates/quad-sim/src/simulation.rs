@@ -9,15 +9,15 @@ use nalgebra::Vector3;
 use quad_control::{Command, Estimator, Measurement, Setpoint};
 use quad_guidance::{Guidance, Phase};
 use quad_model::sensors::{Measured, SensorError, Sensors};
-use quad_model::wind::{Wind, WindError};
+use quad_model::wind::WindError;
 use quad_model::{Environment, Euler, ParamError, Plant};
 
 use crate::channels::{self as ch, Layout, MAX_WIDTH};
 use crate::controller::DynController;
-use crate::disturbance;
 use crate::record::Recorder;
 use crate::setup::{MISSION_CAPACITY, Setup};
 use crate::termination::{Divergence, Termination};
+use crate::world::World;
 
 /// A run could not be set up.
 #[derive(Debug, thiserror::Error)]
@@ -43,7 +43,7 @@ pub struct Simulation {
     plant: Plant,
     controller: DynController,
     guidance: Guidance<f64, MISSION_CAPACITY>,
-    wind: Wind,
+    world: World,
     sensors: Sensors,
     /// Between the sensors and the controller, if the scenario has one.
     estimator: Option<Estimator<f64>>,
@@ -61,7 +61,8 @@ pub struct Simulation {
     /// one once the mission is over), as the `segment` channel logs it.
     entry: Option<usize>,
     landed: bool,
-    wind_now: Vector3<f64>,
+    /// The wind and disturbances of the current step.
+    environment: Environment,
     cos_max_tilt: f64,
     /// The row being recorded: every channel of the layout is written each
     /// time, so it is kept rather than zeroed per row.
@@ -96,7 +97,7 @@ impl Simulation {
         let plant = Plant::new(setup.plant, setup.initial)?;
         let layout = Layout::new(controller.telemetry_channels());
         let guidance = Guidance::new(setup.mission);
-        let wind = Wind::new(&setup.wind, setup.seed)?;
+        let world = World::new(&setup.world, setup.seed)?;
         let sensors = Sensors::new(&setup.sensors, setup.seed)?;
         let steps = setup.timing.steps();
         let initial = setup.initial;
@@ -104,7 +105,7 @@ impl Simulation {
             plant,
             controller,
             guidance,
-            wind,
+            world,
             sensors,
             estimator: setup.estimator.map(Estimator::new),
             layout,
@@ -123,7 +124,7 @@ impl Simulation {
             phase: Phase::Idle,
             entry: None,
             landed: false,
-            wind_now: Vector3::zeros(),
+            environment: Environment::CALM,
             cos_max_tilt: setup.limits.max_tilt.cos(),
             row: [0.0; MAX_WIDTH],
             setup,
@@ -242,7 +243,7 @@ impl Simulation {
     fn sources_finite(&self) -> bool {
         let m = &self.measured;
         [
-            &self.wind_now,
+            &self.environment.wind,
             &m.position,
             &m.velocity,
             &m.attitude,
@@ -279,8 +280,8 @@ impl Simulation {
         if control_tick {
             self.control(t, &euler);
         }
-        self.wind_now = self
-            .wind
+        self.environment = self
+            .world
             .sample(t, &self.plant.state().position, timing.plant_dt);
         let finished = if self.step >= self.steps {
             Some(Termination::Completed)
@@ -304,13 +305,8 @@ impl Simulation {
     #[inline(never)]
     fn plant_step(&mut self) -> Option<Termination> {
         let dt = self.setup.timing.plant_dt;
-        let (force, torque) = disturbance::total(&self.setup.disturbances, self.time());
-        let env = Environment {
-            wind: self.wind_now,
-            force,
-            torque,
-        };
-        self.plant.step(&self.command.rotor_speed, &env, dt);
+        self.plant
+            .step(&self.command.rotor_speed, &self.environment, dt);
         self.step += 1;
         let divergence = self.check()?;
         let time = self.time();
@@ -403,7 +399,7 @@ impl Simulation {
         row[ch::U1..=ch::U4].copy_from_slice(&c.u);
         row[ch::W1_CMD..=ch::W4_CMD].copy_from_slice(&c.rotor_speed);
         row[ch::W1..=ch::W4].copy_from_slice(&s.rotor_speed);
-        row[ch::WIND_X..=ch::WIND_Z].copy_from_slice(self.wind_now.as_slice());
+        row[ch::WIND_X..=ch::WIND_Z].copy_from_slice(self.environment.wind.as_slice());
         row[ch::X_MEAS..=ch::Z_MEAS].copy_from_slice(m.position.as_slice());
         row[ch::ROLL_MEAS..=ch::YAW_MEAS].copy_from_slice(m.attitude.as_slice());
         row[ch::STATUS] = f64::from(c.status.bits());

@@ -52,7 +52,8 @@ class QuadEnv(gymnasium.Env):
     ``"recover"``, ``action_mode`` ``"rotor"``, ``"rates"`` or
     ``"attitude"``; the other keyword arguments are those of docs/rl.md
     (``dt``, ``max_episode_steps``, ``reward={...}``, ``randomize={...}``,
-    ``vehicle={...}``, ``noise={...}``, ...)."""
+    ``vehicle={...}``, ``noise={...}``, ``wind={...}``, ``disturbance=[...]``,
+    ``world="scenario.toml"``, ...)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 

@@ -22,7 +22,7 @@ use quad_sim::evaluation::{Evaluation, EvaluationPlan};
 use quad_sim::flight::{self, Flight};
 use quad_sim::pass::PassCriteria;
 use quad_sim::setup::Setup;
-use quad_sim::{Log, SetupError, Termination};
+use quad_sim::{Log, SetupError, Termination, WorldConfig};
 
 use super::error::ScenarioError;
 use super::schema::Scenario;
@@ -174,10 +174,9 @@ impl Scenario {
             controller,
             mission,
             mission_entries,
-            wind,
+            world: WorldConfig { wind, disturbances },
             sensors,
             estimator,
-            disturbances,
             limits,
             stop_when_landed: self.sim.stop_when_landed,
         };
