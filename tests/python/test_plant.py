@@ -115,9 +115,42 @@ def test_plant_and_smc_hover_in_closed_loop():
     for k in range(3000):
         out = smc.update(plant.measure(), {"position": [0.5, 0.0, 2.5], "yaw": 0.0}, 0.001)
         plant.step(out["rotor_speeds"], 0.001)
-    assert set(out) == {"rotor_speeds", "u", "attitude_reference", "sliding", "status", "status_bits"}
+    assert set(out) == {"rotor_speeds", "u", "attitude_reference", "telemetry", "sliding", "status",
+                        "status_bits"}
     assert out["sliding"].shape == (6,)
+    assert list(out["sliding"]) == [out["telemetry"][n] for n, _, _ in smc.telemetry_channels]
     np.testing.assert_allclose(plant.state[:3], [0.5, 0.0, 2.5], atol=0.05)
+
+
+def test_every_kind_is_a_controller_class_and_its_channels_name_it():
+    """One class per kind of the controller list, each a `Controller`;
+    the channel listings say which controller's columns they are."""
+    classes = {"smc": quadsim.Smc, "pid": quadsim.Pid, "se3": quadsim.Se3}
+    for kind, cls in classes.items():
+        c = cls()
+        assert isinstance(c, quadsim.Controller) and c.kind == kind
+        generic = quadsim.Controller(kind)
+        meas = [0.0, 0.0, 2.0] + [0.0] * 9
+        a = c.update(meas, (0.5, 0.0, 2.0), 0.001)
+        b = generic.update(meas, (0.5, 0.0, 2.0), 0.001)
+        np.testing.assert_array_equal(a["rotor_speeds"], b["rotor_speeds"])
+        info = quadsim.channel_info(kind)
+        assert [n for n, _, _ in info] == c.channels
+        telemetry = [n for n, _, _ in c.telemetry_channels]
+        after_wind = c.channels.index("wind_z") + 1
+        assert c.channels[after_wind : after_wind + len(telemetry)] == telemetry
+        core = [n for n in c.channels if n not in telemetry]
+        smc = [n for n, _, _ in quadsim.Smc().telemetry_channels]
+        assert core == [n for n in quadsim.CHANNELS if n not in smc]  # the core columns
+        from conftest import ROOT
+
+        r = quadsim.run(str(ROOT / "scenarios" / "fig5-outer-loop.toml"), overrides={"controller.kind": kind,
+                                                                    "sim.duration": 0.05})
+        assert r.columns == c.channels
+    assert quadsim.channel_info() == quadsim.channel_info("smc")
+    assert [n for n, _, _ in quadsim.channel_info()] == quadsim.CHANNELS
+    with pytest.raises(quadsim.ScenarioError, match="kind"):
+        quadsim.channel_info("mpc")
 
 
 def test_smc_outer_inner_and_attitude_reference():

@@ -16,14 +16,11 @@ use crate::error::CliError;
 pub const TEMPLATE: &str = include_str!("../../../scenarios/starter.toml");
 
 /// The `[controller]` section of `kind`: every key, commented out, at its
-/// default value; `None` for `"smc"`, whose section the starter holds. An
-/// exhaustive match: a new kind does not compile until it has its section.
+/// default value; `None` for `"smc"`, whose section the starter holds. Each
+/// kind's spec holds its own (quad-scenario's `STARTER`, generated from the
+/// one controller list), so a new kind brings its section with it.
 fn controller_section(kind: ControllerKind) -> Option<&'static str> {
-    match kind {
-        ControllerKind::Smc => None,
-        ControllerKind::Pid => Some(include_str!("templates/controller-pid.toml")),
-        ControllerKind::Se3 => Some(include_str!("templates/controller-se3.toml")),
-    }
+    quad_scenario::controller::starter_section(kind)
 }
 
 /// Where the starter's `[controller]` section begins and ends.
@@ -172,7 +169,10 @@ mod tests {
     #[test]
     fn the_commented_values_of_each_controller_section_are_its_defaults() {
         use quad_scenario::Document;
-        for kind in [ControllerKind::Pid, ControllerKind::Se3] {
+        for kind in ControllerKind::ALL {
+            if controller_section(kind).is_none() {
+                continue; // the starter's own section (tested with it)
+            }
             let text = starter_for("x", kind);
             let on = uncommented(&text);
             assert!(on.lines().count() == text.lines().count() && on != text);

@@ -1,7 +1,8 @@
-//! `quadsim.Controller`, `quadsim.Pid`, `quadsim.Se3`: any of quad-sim's
-//! flight controllers (`controller.kind`) behind quad-control's
-//! `FlightController` trait, from Python; and the conversions of
-//! measurements, references and status that `quadsim.Smc` shares.
+//! `quadsim.Controller` and one subclass per kind (`quadsim.Smc`,
+//! `quadsim.Pid`, `quadsim.Se3`, generated from quad-controllers' one list):
+//! any of quad-sim's flight controllers (`controller.kind`) behind
+//! quad-control's `FlightController` trait, from Python, with the
+//! conversions of measurements, references and status.
 
 use numpy::PyArray1;
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -169,14 +170,9 @@ impl Controller {
         let origin = format!("<{}>", class_name(kind));
         let table = PyDict::new(py);
         match config.filter(|c| !c.is_none()) {
-            Some(c) if c.is_instance_of::<PyString>() => {
-                if kind != ControllerKind::Smc {
-                    return Err(PyTypeError::new_err(format!(
-                        "{origin}: config: expected a dict of `[controller]` keys (presets are the sliding-mode controller's)"
-                    )));
-                }
-                table.set_item("preset", c)?;
-            }
+            // A preset name (the kinds that have presets: the scenario's
+            // `controller.preset`, refused by key for the others).
+            Some(c) if c.is_instance_of::<PyString>() => table.set_item("preset", c)?,
             Some(c) => {
                 let d = c.cast::<PyDict>().map_err(|_| {
                     PyTypeError::new_err(format!(
@@ -229,26 +225,28 @@ impl Controller {
             telemetry.set_item(ch.name, *v)?;
         }
         d.set_item("telemetry", telemetry)?;
+        if self.kind == ControllerKind::Smc {
+            // NOTE: the name the sliding-mode controller's surfaces had in
+            // its output before `Smc` became a `Controller` (its telemetry,
+            // in order: s_roll, s_pitch, s_yaw, s_z, s_x, s_y); kept for the
+            // scripts that read it.
+            d.set_item(
+                "sliding",
+                PyArray1::from_slice(py, self.controller.telemetry()),
+            )?;
+        }
         set_status(&d, &c.status)?;
         Ok(d)
     }
 }
 
-fn class_name(kind: ControllerKind) -> &'static str {
-    match kind {
-        ControllerKind::Smc => "Controller(kind=\"smc\")",
-        ControllerKind::Pid => "Pid",
-        ControllerKind::Se3 => "Se3",
-    }
-}
-
-fn kind_of(name: &str) -> PyResult<ControllerKind> {
+pub(crate) fn kind_of(name: &str) -> PyResult<ControllerKind> {
     ControllerKind::ALL
         .into_iter()
         .find(|k| k.name() == name)
         .ok_or_else(|| {
             let all: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
-            PyValueError::new_err(format!("kind: expected one of {all:?}, got {name:?}"))
+            errors::scenario(format!("kind: expected one of {all:?}, got {name:?}"))
         })
 }
 
@@ -280,6 +278,13 @@ impl Controller {
             .iter()
             .map(|c| (c.name, c.unit, c.doc))
             .collect()
+    }
+
+    /// The columns of this controller's runs (`Result.columns`): the core
+    /// channels, then its telemetry after `wind_z`.
+    #[getter]
+    fn channels(&self) -> Vec<&'static str> {
+        quad_sim::channels::Layout::new(self.controller.telemetry_channels()).names()
     }
 
     /// Back to the state after construction (motors off, integrators and
@@ -340,47 +345,51 @@ impl Controller {
     }
 }
 
-/// The PX4-style cascaded PID controller (quad-pid, f64):
-/// `Controller("pid", config, vehicle)`. `config`: the `[controller]` keys
-/// of `kind = "pid"` (docs/pid.md), e.g. `{"gains": {"roll_rate": {"p":
-/// 18.0}}}`.
-#[pyclass(module = "quadsim", extends = Controller)]
-pub struct Pid;
+// NOTE: one class per kind of quad-controllers' one list, named as its
+// `Kind` variant (`Smc`, `Pid`, `Se3`), each a `Controller` of its kind:
+// a controller added to the list is a Python class with nothing written
+// here.
+macro_rules! classes {
+    ($( $(#[$doc:meta])* $variant:ident, $name:literal, $krate:ident, $spec:ident; )+) => {
+        $(
+            $(#[$doc])*
+            #[doc = concat!(
+                "\n\n`", stringify!($variant), "(config, vehicle)` is `Controller(\"", $name,
+                "\", config, vehicle)`: `config` the `[controller]` keys of `kind = \"", $name,
+                "\"` (or a preset name), `vehicle` the `[vehicle]` keys."
+            )]
+            #[pyclass(module = "quadsim", extends = Controller)]
+            pub struct $variant;
 
-#[pymethods]
-impl Pid {
-    #[new]
-    #[pyo3(signature = (config = None, vehicle = None))]
-    fn new(
-        py: Python<'_>,
-        config: Option<&Bound<'_, PyAny>>,
-        vehicle: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<PyClassInitializer<Self>> {
-        Ok(
-            PyClassInitializer::from(Controller::build(py, ControllerKind::Pid, config, vehicle)?)
-                .add_subclass(Self),
-        )
-    }
+            #[pymethods]
+            impl $variant {
+                #[new]
+                #[pyo3(signature = (config = None, vehicle = None))]
+                fn new(
+                    py: Python<'_>,
+                    config: Option<&Bound<'_, PyAny>>,
+                    vehicle: Option<&Bound<'_, PyAny>>,
+                ) -> PyResult<PyClassInitializer<Self>> {
+                    let controller = Controller::build(py, ControllerKind::$variant, config, vehicle)?;
+                    Ok(PyClassInitializer::from(controller).add_subclass(Self))
+                }
+            }
+        )+
+
+        /// The Python class of `kind`, as errors name it.
+        fn class_name(kind: ControllerKind) -> &'static str {
+            match kind {
+                $(ControllerKind::$variant => stringify!($variant),)+
+            }
+        }
+
+        /// Adds `Controller` and the class of every kind to `m`.
+        pub(crate) fn add_classes(m: &Bound<'_, PyModule>) -> PyResult<()> {
+            m.add_class::<Controller>()?;
+            $(m.add_class::<$variant>()?;)+
+            Ok(())
+        }
+    };
 }
 
-/// The geometric tracking controller on SE(3) (quad-se3, f64; Lee, Leok
-/// and McClamroch, 2010): `Controller("se3", config, vehicle)`. `config`:
-/// the `[controller]` keys of `kind = "se3"` (docs/se3.md).
-#[pyclass(module = "quadsim", extends = Controller)]
-pub struct Se3;
-
-#[pymethods]
-impl Se3 {
-    #[new]
-    #[pyo3(signature = (config = None, vehicle = None))]
-    fn new(
-        py: Python<'_>,
-        config: Option<&Bound<'_, PyAny>>,
-        vehicle: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<PyClassInitializer<Self>> {
-        Ok(
-            PyClassInitializer::from(Controller::build(py, ControllerKind::Se3, config, vehicle)?)
-                .add_subclass(Self),
-        )
-    }
-}
+quad_controllers::for_each_controller!(classes);

@@ -15,7 +15,6 @@ mod interrupt;
 mod plant;
 mod result;
 mod scenario;
-mod smc;
 mod sweep;
 mod sweep_result;
 
@@ -30,10 +29,7 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<result::RunResult>()?;
     m.add_class::<plant::Plant>()?;
-    m.add_class::<smc::Smc>()?;
-    m.add_class::<controller::Controller>()?;
-    m.add_class::<controller::Pid>()?;
-    m.add_class::<controller::Se3>()?;
+    controller::add_classes(m)?;
     m.add_class::<env::NativeEnv>()?;
     m.add_class::<env::NativeVecEnv>()?;
     m.add_class::<sweep::Sweep>()?;
@@ -56,14 +52,17 @@ fn smc_layout() -> quad_sim::channels::Layout {
     quad_sim::channels::Layout::new(&quad_smc::TELEMETRY)
 }
 
-/// `channel_info() -> list[tuple[str, str, str]]`: every logged channel of
-/// a run of the sliding-mode controller as `(name, unit, meaning)`, in
-/// column order (another controller's runs have their own telemetry after
-/// `wind_z`: `Result.columns`).
+/// `channel_info(kind="smc") -> list[tuple[str, str, str]]`: every logged
+/// channel of a run of the controller `kind` (`controller.kind`; the
+/// sliding-mode controller by default) as `(name, unit, meaning)`, in
+/// column order: the core channels, then that controller's telemetry after
+/// `wind_z`.
 #[pyfunction]
-fn channel_info() -> Vec<(&'static str, &'static str, &'static str)> {
-    smc_layout()
+#[pyo3(signature = (kind = "smc"))]
+fn channel_info(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
+    let kind = controller::kind_of(kind)?;
+    Ok(quad_sim::channels::Layout::new(kind.telemetry_channels())
         .channels()
         .map(|c| (c.name, c.unit, c.doc))
-        .collect()
+        .collect())
 }

@@ -261,7 +261,7 @@ impl Simulation {
     // `Plant::step`: 11 % more instructions per step under callgrind).
 
     /// The part of a step before the plant moves: the controller on its
-    /// tick, the wind, and the row at the step's time when it is logged
+    /// tick, the world (wind and disturbances) over the step, and the row at the step's time when it is logged
     /// (left in `self.row`). Returns whether a row was built, and the
     /// termination when the run ends at this step.
     #[inline(never)]
@@ -300,8 +300,9 @@ impl Simulation {
         (log_tick || finished.is_some(), finished)
     }
 
-    /// The plant's step under the held command, and the divergence check
-    /// after it; a diverged run's last row is left in `self.row`.
+    /// The plant's step under the held command and world, and the
+    /// divergence check after it; a diverged run's last row is left in
+    /// `self.row`.
     #[inline(never)]
     fn plant_step(&mut self) -> Option<Termination> {
         let dt = self.setup.timing.plant_dt;

@@ -15,7 +15,10 @@ returns a ``SweepResult`` (runs.csv's columns as numpy arrays, sweep.json as
 ``quadsim.boundary`` searches a failure boundary.
 
 Step-wise use: ``quadsim.Plant`` and the controllers ``quadsim.Smc``,
-``quadsim.Pid`` and ``quadsim.Se3`` (``quadsim.Controller(kind)`` for any); a Gymnasium-style
+``quadsim.Pid`` and ``quadsim.Se3``, each a ``quadsim.Controller`` of its kind
+(``quadsim.Controller(kind)`` for any); ``quadsim.CHANNELS`` are the columns of
+a run of the default controller (the SMC), ``quadsim.channel_info(kind)``
+describes those of any kind; a Gymnasium-style
 environment: ``quadsim.gym.HoverEnv``; plots: ``quadsim.plot`` (matplotlib).
 
 Reinforcement learning (docs/rl.md): with gymnasium installed, ``import

@@ -58,6 +58,15 @@ macro_rules! specs {
             )+
         }
 
+        /// The `[controller]` section of `kind` in `quad init`'s starter:
+        /// every key of the kind, commented out, at its default (its spec's
+        /// `STARTER`); `None` for the kind the starter is written for.
+        pub fn starter_section(kind: ControllerKind) -> Option<&'static str> {
+            match kind {
+                $(ControllerKind::$variant => $spec::STARTER,)+
+            }
+        }
+
         impl ControllerSpec {
             /// The kind.
             pub fn kind(&self) -> ControllerKind {

@@ -115,6 +115,11 @@ impl PidAxisSpec {
 }
 
 impl PidSpec {
+    /// The `[controller]` section `quad init --controller pid` writes:
+    /// every key, commented out, at its default (`pid.toml` beside this
+    /// file; a test of quad-cli checks the values are the defaults).
+    pub const STARTER: Option<&'static str> = Some(include_str!("pid.toml"));
+
     /// quad-pid's default tuning with these overrides and the model (the
     /// plant's values where absent), validated by quad-pid and reported by
     /// TOML key.

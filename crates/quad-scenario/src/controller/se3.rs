@@ -80,6 +80,11 @@ pub struct Se3GainsSpec {
 }
 
 impl Se3Spec {
+    /// The `[controller]` section `quad init --controller se3` writes:
+    /// every key, commented out, at its default (`se3.toml` beside this
+    /// file; a test of quad-cli checks the values are the defaults).
+    pub const STARTER: Option<&'static str> = Some(include_str!("se3.toml"));
+
     /// quad-se3's default tuning with these overrides and the model (the
     /// plant's values where absent), validated by quad-se3 and reported by
     /// TOML key.

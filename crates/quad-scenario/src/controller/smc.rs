@@ -160,6 +160,11 @@ pub struct SwitchingSpec {
 }
 
 impl SmcSpec {
+    /// The `[controller]` section `quad init --controller smc` writes:
+    /// `None`, the starter's own (`scenarios/starter.toml` is written for
+    /// the default kind).
+    pub const STARTER: Option<&'static str> = None;
+
     /// The sliding-mode controller's configuration: the preset, these
     /// overrides, the model (the plant's values where absent), validated by
     /// quad-smc and reported by TOML key.
