@@ -193,18 +193,48 @@ fn a_sweeps_files_take_memory_that_does_not_grow_with_its_runs() {
 }
 
 #[test]
-fn stepping_and_resetting_an_rl_env_allocates_nothing() {
+fn stepping_and_resetting_an_rl_env_allocates_nothing_in_a_calm_or_windy_world() {
     use quad_env::{ActionMode, Env, EnvConfig, OBS_DIM, Task};
     use quad_sim::sampling::Law;
     use std::sync::Arc;
 
-    for task in [Task::Hover, Task::Track, Task::Recover] {
-        for mode in [
-            ActionMode::RotorSpeeds,
-            ActionMode::ThrustRates,
-            ActionMode::AttitudeThrust,
-        ] {
+    // A windy world: the full mission's Dryden wind, a gust and a push.
+    let mut world = quad_scenario::plan_file(&scenario_path("full-mission"), &[])
+        .unwrap()
+        .setup
+        .world;
+    world
+        .wind
+        .gusts
+        .push(quad_model::wind::Gust {
+            start: 0.2,
+            duration: 0.3,
+            peak: nalgebra::Vector3::new(0.0, 2.0, 0.0),
+        })
+        .unwrap();
+    world.disturbances.push(quad_sim::disturbance::Disturbance {
+        start: 0.1,
+        end: 0.4,
+        force: nalgebra::Vector3::new(0.2, 0.0, 0.0),
+        torque: nalgebra::Vector3::zeros(),
+    });
+    for (task, mode, windy) in [Task::Hover, Task::Track, Task::Recover]
+        .into_iter()
+        .flat_map(|t| {
+            [
+                ActionMode::RotorSpeeds,
+                ActionMode::ThrustRates,
+                ActionMode::AttitudeThrust,
+            ]
+            .map(|m| (t, m))
+        })
+        .flat_map(|(t, m)| [(t, m, false), (t, m, true)])
+    {
+        {
             let mut c = EnvConfig::new(task, mode);
+            if windy {
+                c.world = world.clone();
+            }
             c.max_episode_steps = 50;
             c.randomization.mass = Some(Law::Uniform {
                 low: 0.8,
@@ -228,7 +258,10 @@ fn stepping_and_resetting_an_rl_env_allocates_nothing() {
                 }
             }
             let during = allocations() - before;
-            assert_eq!(during, 0, "{task:?} {mode:?}: {during} allocations");
+            assert_eq!(
+                during, 0,
+                "{task:?} {mode:?} windy {windy}: {during} allocations"
+            );
             assert!(ends > 0, "{task:?} {mode:?}: resets were exercised");
         }
     }

@@ -152,5 +152,165 @@ text = (WS / build).read_text().replace(
 )
 (WS / build).write_text(text)
 
+# An output format: its `Format`, its `[output]` flag, its writer.
+fmt = "crates/quad-scenario/src/format.rs"
+after(fmt, "    Summary,\n}\n", "")  # anchor check only
+text = (WS / fmt).read_text()
+text = text.replace(
+    "    Summary,\n}\n",
+    "    Summary,\n    /// `run.jsonl`: the logged rows as JSON lines.\n    Jsonl,\n}\n",
+    1,
+)
+text = text.replace(
+    "pub const ALL: [Format; 3] = [Format::Csv, Format::Mcap, Format::Summary];",
+    "pub const ALL: [Format; 4] = [Format::Csv, Format::Mcap, Format::Summary, Format::Jsonl];",
+)
+text = text.replace('            Format::Summary => "summary",\n', '            Format::Summary => "summary",\n            Format::Jsonl => "jsonl",\n')
+text = text.replace(
+    '            Format::Summary => "summary.json",\n',
+    '            Format::Summary => "summary.json",\n            Format::Jsonl => "run.jsonl",\n',
+)
+text = text.replace(
+    '            Format::Summary => {\n                "scenario, seed, termination (reason, time, message), metrics and pass/fail"\n            }\n',
+    '            Format::Summary => {\n                "scenario, seed, termination (reason, time, message), metrics and pass/fail"\n            }\n'
+    '            Format::Jsonl => "every logged channel, one JSON object per logged row",\n',
+)
+if text.count("Jsonl") != 5:
+    sys.exit(f"{fmt}: the format's anchors moved ({text.count('Jsonl')} of 5 edits made)")
+(WS / fmt).write_text(text)
+spec = "crates/quad-scenario/src/schema/mod.rs"
+after(
+    spec,
+    "    /// Write `summary.json`. Default true.\n    pub summary: bool,\n",
+    "    /// Write `run.jsonl`. Default false.\n    pub jsonl: bool,\n",
+)
+after(spec, "            Format::Summary => self.summary,\n", "            Format::Jsonl => self.jsonl,\n")
+after(spec, "            summary: true,\n", "            jsonl: false,\n")
+copy("output/jsonl.rs", "crates/quad-output/src/jsonl.rs")
+after("crates/quad-output/src/lib.rs", "mod format;\n", "pub mod jsonl;\n")
+after(
+    "crates/quad-output/src/format.rs",
+    "            summary::write(path, &record)\n        }\n",
+    "        Format::Jsonl => jsonl::write(path, &flight.log),\n",
+)
+after(
+    "crates/quad-output/src/format.rs",
+    "use crate::{OutputError, csv, mcap, summary};",
+    "\nuse crate::jsonl;",
+)
+
+# A mission segment kind: `turn`, hold the position and turn to a yaw.
+mission_rs = "crates/quad-guidance/src/mission.rs"
+after(
+    mission_rs,
+    "    /// Autonomous landing below the current reference; ends at touchdown with\n",
+    "",
+)
+text = (WS / mission_rs).read_text().replace(
+    "    /// Autonomous landing below the current reference; ends at touchdown with\n",
+    "    /// Hold the current reference position, turned to `yaw`, for\n"
+    "    /// `duration` s.\n"
+    "    Turn {\n"
+    "        /// Heading, rad (finite).\n"
+    "        yaw: T,\n"
+    "        /// Hold time, s (> 0).\n"
+    "        duration: T,\n"
+    "    },\n"
+    "    /// Autonomous landing below the current reference; ends at touchdown with\n",
+    1,
+)
+(WS / mission_rs).write_text(text)
+after(
+    mission_rs,
+    "            Segment::Land(l) => l.validate(),\n",
+    "            Segment::Turn { yaw, duration } => {\n"
+    "                check_finite(\"Turn.yaw\", *yaw)?;\n"
+    "                check_positive(\"Turn.duration\", *duration)\n"
+    "            }\n",
+)
+runner = "crates/quad-guidance/src/runner.rs"
+after(
+    runner,
+    "            Segment::Hover { .. } => Active::Hover { t0, hold: from },\n",
+    "            Segment::Turn { yaw, .. } => Active::Hover {\n"
+    "                t0,\n"
+    "                hold: Carry {\n"
+    "                    position: from.position,\n"
+    "                    yaw: wrap_angle(yaw),\n"
+    "                },\n"
+    "            },\n",
+)
+after(
+    runner,
+    "            (Segment::GoTo { dwell, .. }, Active::GoTo { t0, path }) => {\n",
+    "",
+)
+text = (WS / runner).read_text().replace(
+    "            (Segment::GoTo { dwell, .. }, Active::GoTo { t0, path }) => {\n",
+    "            (Segment::Turn { duration, .. }, Active::Hover { t0, hold }) => {\n"
+    "                let setpoint = Setpoint::Position(hold.reference());\n"
+    "                timed(*t0, *duration, now, setpoint, Phase::Hovering, Some(*hold))\n"
+    "            }\n"
+    "            (Segment::GoTo { dwell, .. }, Active::GoTo { t0, path }) => {\n",
+    1,
+)
+(WS / runner).write_text(text)
+after(
+    "crates/quad-sim/src/metrics/scope.rs",
+    "            | Segment::PositionStep { .. }\n",
+    "            | Segment::Turn { .. }\n",
+)
+schema_mission = "crates/quad-scenario/src/schema/mission.rs"
+after(schema_mission, "    /// Autonomous landing.\n    Land(LandSpec),\n", "    /// Hold the position, turned to a heading.\n    Turn(TurnSpec),\n")
+after(schema_mission, "    /// [`LandSpec`].\n    Land,\n", "    /// [`TurnSpec`].\n    Turn,\n")
+text = (WS / schema_mission).read_text()
+for old, new in [
+    ("pub const ALL: [SegmentKind; 8] = [", "pub const ALL: [SegmentKind; 9] = ["),
+    ("        Self::Land,\n    ];", "        Self::Land,\n        Self::Turn,\n    ];"),
+    ('            Self::Land => "land",\n', '            Self::Land => "land",\n            Self::Turn => "turn",\n'),
+    (
+        "            Self::Land => SegmentSpec::Land(LandSpec::deserialize(d)?),\n",
+        "            Self::Land => SegmentSpec::Land(LandSpec::deserialize(d)?),\n"
+        "            Self::Turn => SegmentSpec::Turn(TurnSpec::deserialize(d)?),\n",
+    ),
+    (
+        "            Self::Land(_) => SegmentKind::Land,\n",
+        "            Self::Land(_) => SegmentKind::Land,\n            Self::Turn(_) => SegmentKind::Turn,\n",
+    ),
+]:
+    if text.count(old) != 1:
+        sys.exit(f"{schema_mission}: anchor {old!r} found {text.count(old)} times, expected 1")
+    text = text.replace(old, new)
+text += (
+    "\n/// `type = \"turn\"`: hold the current reference position, turned to `yaw`,\n"
+    "/// for `duration`.\n"
+    "#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]\n"
+    "#[serde(deny_unknown_fields)]\n"
+    "pub struct TurnSpec {\n"
+    "    /// Heading, rad.\n"
+    "    pub yaw: f64,\n"
+    "    /// How long, s (> 0).\n"
+    "    #[schemars(extend(\"exclusiveMinimum\" = 0))]\n"
+    "    pub duration: f64,\n"
+    "}\n"
+)
+(WS / schema_mission).write_text(text)
+after(
+    "crates/quad-scenario/src/build/mission.rs",
+    "            SegmentSpec::Land(s) => push(&mut mission, Segment::Land(land(s)))?,\n",
+    "            SegmentSpec::Turn(s) => push(\n"
+    "                &mut mission,\n"
+    "                Segment::Turn {\n"
+    "                    yaw: s.yaw,\n"
+    "                    duration: s.duration,\n"
+    "                },\n"
+    "            )?,\n",
+)
+# The wire's `Segment` has a new variant: a second bump.
+text = wire.read_text()
+start = text.index(marker) + len(marker)
+end = text.index(";", start)
+wire.write_text(text[:start] + str(int(text[start:end]) + 1) + text[end:])
+
 for path in sorted(touched):
     print(path)

@@ -94,7 +94,14 @@ impl EntryScope {
         match segment {
             Segment::Idle { .. } => EntryScope::NONE,
             Segment::AttitudeStep { .. } => EntryScope::ATTITUDE,
-            _ => EntryScope::POSITION,
+            // NOTE: every kind by name (no `_` arm): a new kind does not
+            // compile until it says which axes its rows count for.
+            Segment::TakeOff(_)
+            | Segment::Hover { .. }
+            | Segment::GoTo { .. }
+            | Segment::Trajectory { .. }
+            | Segment::PositionStep { .. }
+            | Segment::Land(_) => EntryScope::POSITION,
         }
     }
 
