@@ -101,6 +101,11 @@ pub struct Params {
     pub ground_effect_max_gain: f64,
 }
 
+/// The shortest motor lag [`Params::validate`] accepts but 0, s: a lag
+/// much faster than the plant step makes RK4 on the motors unstable (the
+/// scenario also requires at least half of its plant step).
+pub const MIN_MOTOR_TIME_CONSTANT: f64 = 1e-4;
+
 impl Params {
     /// Table 1 of the paper, with b and d from the OS4 vehicle the paper
     /// cites, and the defaults documented on each field for what the paper
@@ -148,7 +153,108 @@ impl Params {
         libm::sqrt(self.mass * self.gravity / (4.0 * self.thrust_coefficient))
     }
 
-    /// Checks every field: finite, in range, and consistent with the others.
+    /// The physically sane range of each field, beyond its sign: a value
+    /// outside it (a wind tunnel of 1e308 kg/m³, a motor lag of 1e-308 s)
+    /// overflows the state within a step. Each is `(field, value, lowest,
+    /// highest, what is allowed)`, wide enough for any multicopter from a
+    /// gram to ten tonnes, so that together they keep every term of one
+    /// step finite.
+    fn sane_ranges(&self) -> [(&'static str, f64, f64, f64, &'static str); 19] {
+        let i = self.inertia;
+        let c = self.drag_coefficient;
+        const INERTIA: &str = "from 1e-9 to 1e6 kg·m²";
+        const DRAG: &str = "from 0 to 10 (a bluff body is about 1)";
+        [
+            ("mass", self.mass, 1e-3, 1e4, "from 0.001 kg to 10000 kg"),
+            (
+                "gravity",
+                self.gravity,
+                0.0,
+                100.0,
+                "at most 100 m/s² (Earth's is 9.8)",
+            ),
+            (
+                "arm_length",
+                self.arm_length,
+                1e-3,
+                100.0,
+                "from 0.001 m to 100 m",
+            ),
+            ("inertia.x", i.x, 1e-9, 1e6, INERTIA),
+            ("inertia.y", i.y, 1e-9, 1e6, INERTIA),
+            ("inertia.z", i.z, 1e-9, 1e6, INERTIA),
+            (
+                "rotor_inertia",
+                self.rotor_inertia,
+                0.0,
+                1.0,
+                "from 0 to 1 kg·m²",
+            ),
+            (
+                "thrust_coefficient",
+                self.thrust_coefficient,
+                0.0,
+                1.0,
+                "at most 1 N·s²",
+            ),
+            (
+                "torque_coefficient",
+                self.torque_coefficient,
+                0.0,
+                1.0,
+                "at most 1 N·m·s²",
+            ),
+            (
+                "rotor_speed_min",
+                self.rotor_speed_min,
+                0.0,
+                1e5,
+                "from 0 to 1e5 rad/s",
+            ),
+            (
+                "rotor_speed_max",
+                self.rotor_speed_max,
+                0.0,
+                1e5,
+                "at most 1e5 rad/s (about 1 million rpm)",
+            ),
+            ("drag_coefficient.x", c.x, 0.0, 10.0, DRAG),
+            ("drag_coefficient.y", c.y, 0.0, 10.0, DRAG),
+            ("drag_coefficient.z", c.z, 0.0, 10.0, DRAG),
+            ("drag_area", self.drag_area, 0.0, 100.0, "from 0 to 100 m²"),
+            (
+                "air_density",
+                self.air_density,
+                0.0,
+                100.0,
+                "from 0 to 100 kg/m³ (air at sea level is 1.225)",
+            ),
+            (
+                "rotor_radius",
+                self.rotor_radius,
+                1e-3,
+                100.0,
+                "from 0.001 m to 100 m",
+            ),
+            (
+                "ground_effect_max_gain",
+                self.ground_effect_max_gain,
+                1.0,
+                10.0,
+                "from 1 to 10 (the Cheeseman-Bennett gain at R/2 is 4/3)",
+            ),
+            (
+                "motor_time_constant",
+                self.motor_time_constant,
+                0.0,
+                100.0,
+                "0 (ideal motors) or from 1e-4 s to 100 s",
+            ),
+        ]
+    }
+
+    /// Checks every field: finite, of the right sign, within its physically
+    /// sane range, and consistent with the others.
     pub fn validate(&self) -> Result<(), ParamError> {
         let positive = [
             ("mass", self.mass),
@@ -206,6 +312,19 @@ impl Params {
                 field: "ground_effect_max_gain",
                 value: self.ground_effect_max_gain,
                 rule: "at least 1",
+            });
+        }
+        for (field, value, low, high, rule) in self.sane_ranges() {
+            if !(low..=high).contains(&value) {
+                return Err(ParamError::OutOfRange { field, value, rule });
+            }
+        }
+        let tau = self.motor_time_constant;
+        if tau != 0.0 && !(MIN_MOTOR_TIME_CONSTANT..=100.0).contains(&tau) {
+            return Err(ParamError::OutOfRange {
+                field: "motor_time_constant",
+                value: tau,
+                rule: "0 (ideal motors) or from 1e-4 s to 100 s (real motors take 10 to 100 ms)",
             });
         }
         if self.rotor_speed_min >= self.rotor_speed_max {
@@ -289,6 +408,59 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    /// Issue 28, item 9: values that overflow the state in one step (an
+    /// air density of 1e308, a motor lag of 1e-308 s, a mass of 1e-308 kg)
+    /// are refused by name with their range; every sane value is accepted.
+    #[test]
+    fn values_that_overflow_a_step_are_refused_with_their_range() {
+        type Set = fn(&mut Params, f64);
+        let fields: [(&str, Set); 8] = [
+            ("air_density", |p, v| p.air_density = v),
+            ("motor_time_constant", |p, v| p.motor_time_constant = v),
+            ("mass", |p, v| p.mass = v),
+            ("drag_area", |p, v| p.drag_area = v),
+            ("drag_coefficient.y", |p, v| p.drag_coefficient.y = v),
+            ("ground_effect_max_gain", |p, v| {
+                p.ground_effect_max_gain = v
+            }),
+            ("gravity", |p, v| p.gravity = v),
+            ("rotor_speed_max", |p, v| p.rotor_speed_max = v),
+        ];
+        for (field, set) in fields {
+            for v in [1e308, 1e30] {
+                let mut p = Params::paper();
+                set(&mut p, v);
+                match p.validate() {
+                    Err(ParamError::OutOfRange { field: f, rule, .. }) => {
+                        assert_eq!(f, field, "{v}");
+                        assert!(rule.contains(" to ") || rule.contains("at most"), "{rule}");
+                    }
+                    other => panic!("{field} = {v}: {other:?}"),
+                }
+            }
+        }
+        for (field, set) in [fields[0], fields[1], fields[2]] {
+            let mut p = Params::paper();
+            set(&mut p, 1e-308);
+            let refused = p.validate();
+            if field == "air_density" {
+                // A near-vacuum is sane.
+                assert_eq!(refused, Ok(()));
+            } else {
+                assert!(
+                    matches!(refused, Err(ParamError::OutOfRange { field: f, .. }) if f == field),
+                    "{field}: {refused:?}"
+                );
+            }
+        }
+        let mut p = Params::paper();
+        p.motor_time_constant = 0.02;
+        p.air_density = 0.5;
+        p.mass = 2.0;
+        p.rotor_speed_max = 1000.0;
+        assert_eq!(p.validate(), Ok(()));
     }
 
     #[test]

@@ -85,7 +85,7 @@ pub(crate) fn classify(
             let n = rest.split(',').next().unwrap_or("?");
             format!("an array of {n} elements is too long for this key")
         }
-        _ => message.trim().to_string(),
+        _ => plain(message.trim()),
     };
     ScenarioError::Type {
         origin,
@@ -93,6 +93,36 @@ pub(crate) fn classify(
         key,
         message,
     }
+}
+
+/// serde's `message` without the Rust types it names (`expected struct
+/// GustSpec` is `expected a table`) and with its numbers short (`1e308`,
+/// not 309 digits).
+fn plain(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(at) = rest.find("expected ") {
+        let (before, after) = rest.split_at(at + "expected ".len());
+        out.push_str(before);
+        let (what, tail) = [
+            ("struct ", "a table"),
+            ("tuple struct ", "a value"),
+            ("enum ", "one of its names"),
+        ]
+        .iter()
+        .find_map(|(kind, said)| {
+            let name_and_tail = after.strip_prefix(kind)?;
+            let end = name_and_tail
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .unwrap_or(name_and_tail.len());
+            Some((*said, &name_and_tail[end..]))
+        })
+        .unwrap_or(("", after));
+        out.push_str(what);
+        rest = tail;
+    }
+    out.push_str(rest);
+    quad_sim::text::short_numbers(&out)
 }
 
 /// A syntax error of the TOML reader, or (for an integer beyond TOML's
@@ -170,6 +200,23 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn serde_messages_name_no_rust_type_and_print_numbers_short() {
+        let long = format!("{}", 1e30_f64);
+        let said = plain(&format!(
+            "invalid type: floating point `{long}.0`, expected struct GustSpec"
+        ));
+        assert_eq!(
+            said,
+            "invalid type: floating point `1e30`, expected a table"
+        );
+        assert_eq!(
+            plain("invalid type: string \"a\", expected enum Shape"),
+            "invalid type: string \"a\", expected one of its names"
+        );
+        assert_eq!(plain("expected a sequence"), "expected a sequence");
     }
 
     #[test]

@@ -22,6 +22,7 @@ pub mod sampling;
 pub mod setup;
 pub mod simulation;
 pub mod termination;
+pub mod text;
 
 pub use evaluation::{Evaluation, EvaluationPlan, Evaluator};
 pub use flight::Flight;

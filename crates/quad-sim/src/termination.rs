@@ -4,6 +4,8 @@ use core::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::text::Short;
+
 /// Bounds beyond which a run is declared diverged and stopped.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DivergenceLimits {
@@ -130,19 +132,28 @@ impl fmt::Display for Divergence {
         match self {
             Divergence::NonFinite => write!(f, "the state became non-finite (NaN or infinite)"),
             Divergence::Flip { tilt } => {
-                write!(f, "the vehicle flipped (tilt {:.1} deg)", tilt.to_degrees())
+                write!(
+                    f,
+                    "the vehicle flipped (tilt {:.1} deg)",
+                    Short(tilt.to_degrees())
+                )
             }
             Divergence::Runaway { distance } => {
                 write!(
                     f,
-                    "the vehicle ran away from its reference ({distance:.1} m)"
+                    "the vehicle ran away from its reference ({:.1} m)",
+                    Short(*distance)
                 )
             }
             Divergence::Overspeed { speed } => {
-                write!(f, "the speed exceeded its limit ({speed:.1} m/s)")
+                write!(f, "the speed exceeded its limit ({:.1} m/s)", Short(*speed))
             }
             Divergence::Spin { rate } => {
-                write!(f, "the body rate exceeded its limit ({rate:.1} rad/s)")
+                write!(
+                    f,
+                    "the body rate exceeded its limit ({:.1} rad/s)",
+                    Short(*rate)
+                )
             }
         }
     }
@@ -154,7 +165,7 @@ impl fmt::Display for Termination {
             Termination::Completed => write!(f, "completed: the scenario's duration elapsed"),
             Termination::Landed => write!(f, "landed: the mission ended on the ground"),
             Termination::Diverged { time, divergence } => {
-                write!(f, "diverged at t = {time:.3} s: {divergence}")
+                write!(f, "diverged at t = {:.3} s: {divergence}", Short(*time))
             }
         }
     }

@@ -125,11 +125,26 @@ pub(crate) fn law(cx: &Context, p: &ParameterSpec, at: &str) -> Result<Law, Scen
             refuse(p.std.is_some(), "std")?;
             match (&p.values, p.count) {
                 (Some(values), None) if p.low.is_none() && p.high.is_none() => {
-                    if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+                    if values.is_empty() {
                         return Err(cx.invalid(
                             format!("{at}.values"),
                             "[]",
                             "must list at least one finite value",
+                        ));
+                    }
+                    // The value itself, not `values = []`.
+                    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                        return Err(cx.invalid(
+                            format!("{at}.values[{i}]"),
+                            literal(*v),
+                            "must be a finite number (every value of a grid is)",
+                        ));
+                    }
+                    if values.len() > MAX_GRID_VALUES {
+                        return Err(cx.invalid(
+                            format!("{at}.values"),
+                            format!("{} values", values.len()),
+                            format!("must list at most {MAX_GRID_VALUES} values"),
                         ));
                     }
                     Law::Grid(values.clone())

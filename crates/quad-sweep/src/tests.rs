@@ -252,6 +252,27 @@ fn bad_sweep_files_are_rejected_with_located_messages() {
 }
 
 #[test]
+fn a_grid_value_that_is_not_finite_is_named_itself() {
+    // Issue 28, item 17: `values = [0.6, nan, 0.7]` was reported as
+    // `values = []`.
+    let grid = |values: &str| {
+        format!(
+            "[sweep]\nname = \"g\"\nscenario = \"hover.toml\"\n[[sweep.parameter]]\nkey = \"vehicle.mass\"\ndistribution = \"grid\"\nvalues = {values}\n"
+        )
+    };
+    for (values, said) in [
+        ("[0.6, nan, 0.7]", "`sweep.parameter[0].values[1]` = nan"),
+        ("[inf]", "`sweep.parameter[0].values[0]` = inf"),
+        ("[0.6, 0.7, -inf]", "`sweep.parameter[0].values[2]` = -inf"),
+        ("[]", "`sweep.parameter[0].values` = []"),
+    ] {
+        let m = message(&grid(values));
+        assert!(m.contains(said), "{values}: {m}");
+        assert!(m.contains("s.toml:7:"), "located: {m}");
+    }
+}
+
+#[test]
 fn only_grid_parameters_need_no_runs_or_the_matching_count() {
     let grid = "[sweep]\nname = \"g\"\nscenario = \"hover.toml\"\n[[sweep.parameter]]\nkey = \"vehicle.mass\"\ndistribution = \"grid\"\nvalues = [0.6, 0.7]\n";
     assert_eq!(sweep(grid).unwrap().runs(), 2);

@@ -5,6 +5,8 @@
 
 use nalgebra::Vector3;
 
+use quad_sim::text::short_numbers;
+
 use crate::error::ScenarioError;
 use crate::spans::Spans;
 
@@ -32,8 +34,8 @@ impl Context<'_> {
             origin: self.origin.to_string(),
             at: self.spans.and_then(|s| s.value(&key)),
             key,
-            value: compact_numbers(&value.to_string()),
-            allowed: allowed.into(),
+            value: short_numbers(&value.to_string()),
+            allowed: short_numbers(&allowed.into()),
         }
     }
 
@@ -73,6 +75,38 @@ impl Context<'_> {
     pub fn finite3(&self, key: &str, v: [f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
         for (i, x) in v.iter().enumerate() {
             self.finite(&format!("{key}[{i}]"), *x)?;
+        }
+        Ok(Vector3::from(v))
+    }
+
+    /// `v`, if finite and within `±limit`; `allowed` says what the range
+    /// is for (with its unit): a value beyond it overflows the state within
+    /// a step.
+    pub fn within(
+        &self,
+        key: &str,
+        v: f64,
+        limit: f64,
+        allowed: &str,
+    ) -> Result<f64, ScenarioError> {
+        if v.is_finite() && v.abs() <= limit {
+            Ok(v)
+        } else {
+            Err(self.invalid(key, v, allowed))
+        }
+    }
+
+    /// `v` as a vector, every component finite and within `±limit`
+    /// ([`Context::within`], named `key[i]`).
+    pub fn within3(
+        &self,
+        key: &str,
+        v: [f64; 3],
+        limit: f64,
+        allowed: &str,
+    ) -> Result<Vector3<f64>, ScenarioError> {
+        for (i, x) in v.iter().enumerate() {
+            self.within(&format!("{key}[{i}]"), *x, limit, allowed)?;
         }
         Ok(Vector3::from(v))
     }
@@ -133,49 +167,6 @@ mod tests {
             e.to_string()
                 .starts_with("s.toml:3:12: invalid value for `sim.duration` = -1"),
             "{e}"
-        );
-    }
-}
-
-/// `text` with every decimal number longer than 20 characters (an `f64`'s
-/// `Display` of 1e308 has 309 digits, of 1e-300 302) in scientific notation,
-/// `1e308`, the shortest form that reads back to the same value.
-fn compact_numbers(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
-        let (before, from) = rest.split_at(start);
-        let len = from
-            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
-            .unwrap_or(from.len());
-        let (number, after) = from.split_at(len);
-        out.push_str(before);
-        match number.parse::<f64>() {
-            Ok(x) if number.len() > 20 => out.push_str(&format!("{x:e}")),
-            _ => out.push_str(number),
-        }
-        rest = after;
-    }
-    out.push_str(rest);
-    out
-}
-
-#[cfg(test)]
-mod compact_tests {
-    use super::compact_numbers;
-
-    #[test]
-    fn long_numbers_become_scientific_and_short_ones_stay() {
-        let huge = format!("{}", 1e308_f64);
-        assert_eq!(compact_numbers(&huge), "1e308");
-        assert_eq!(
-            compact_numbers(&format!("-{} Hz", 1e-300_f64)),
-            "-1e-300 Hz"
-        );
-        assert_eq!(compact_numbers("0.05 s, mission[2]"), "0.05 s, mission[2]");
-        assert_eq!(
-            compact_numbers("12345678901234567890123"),
-            "1.2345678901234568e22"
         );
     }
 }

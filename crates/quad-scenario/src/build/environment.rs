@@ -11,15 +11,28 @@ use crate::error::ScenarioError;
 use crate::schema::{ChannelNoise, DisturbanceSpec, DrydenSpec, NoiseSpec, WindSpec};
 use quad_sim::disturbance::Disturbance;
 
+/// The strongest wind component accepted, m/s (mean, gust peak): beyond a
+/// hurricane's 70 m/s; a wind of 1e308 overflowed the drag in one step.
+pub const MAX_WIND: f64 = 100.0;
+/// The largest Dryden standard deviation and 20 ft wind speed, m/s.
+pub const MAX_TURBULENCE: f64 = 50.0;
+/// The largest disturbance force component, N, and torque component, N·m.
+pub const MAX_FORCE: f64 = 1e4;
+/// See [`MAX_FORCE`].
+pub const MAX_TORQUE: f64 = 1e3;
+
+const WIND_RANGE: &str =
+    "must be a finite speed within ±100 m/s (a hurricane's wind is about 70 m/s)";
+
 /// The wind: mean, gusts, Dryden turbulence.
 pub(super) fn wind(cx: &Context, w: &WindSpec) -> Result<WindConfig, ScenarioError> {
-    let mean = cx.finite3("wind.mean", w.mean)?;
+    let mean = cx.within3("wind.mean", w.mean, MAX_WIND, WIND_RANGE)?;
     let mut gusts = Gusts::EMPTY;
     for (i, g) in w.gust.iter().enumerate() {
         let key = |f: &str| format!("wind.gust[{i}].{f}");
         cx.finite(&key("start"), g.start)?;
         cx.positive(&key("duration"), g.duration)?;
-        let peak = cx.finite3(&key("peak"), g.peak)?;
+        let peak = cx.within3(&key("peak"), g.peak, MAX_WIND, WIND_RANGE)?;
         gusts
             .push(Gust {
                 start: g.start,
@@ -71,13 +84,24 @@ fn wind_error(cx: &Context, e: &WindError) -> ScenarioError {
     cx.invalid(key, value, e.to_string())
 }
 
+const TURBULENCE_RANGE: &str =
+    "must be a finite speed from 0 to 50 m/s (MIL-F-8785C's severe turbulence is about 7 m/s)";
+
 fn dryden(
     cx: &Context,
     d: &DrydenSpec,
     mean: &Vector3<f64>,
 ) -> Result<DrydenConfig, ScenarioError> {
     let airspeed = match d.airspeed {
-        Some(v) => cx.positive("wind.dryden.airspeed", v)?,
+        Some(v) => {
+            cx.positive("wind.dryden.airspeed", v)?;
+            cx.within(
+                "wind.dryden.airspeed",
+                v,
+                1e3,
+                "must be a positive speed of at most 1000 m/s",
+            )?
+        }
         None => DrydenConfig::hover_airspeed(mean),
     };
     let explicit = d.sigma.is_some() || d.length_scale.is_some();
@@ -96,8 +120,14 @@ fn dryden(
                 cx.missing("wind.dryden.length_scale", "is required with sigma: [Lx, Ly, Lz] in m")
             })?;
             for i in 0..3 {
-                cx.non_negative(&format!("wind.dryden.sigma[{i}]"), sigma[i])?;
-                cx.positive(&format!("wind.dryden.length_scale[{i}]"), length[i])?;
+                let sigma_key = format!("wind.dryden.sigma[{i}]");
+                cx.non_negative(&sigma_key, sigma[i])?;
+                cx.within(&sigma_key, sigma[i], MAX_TURBULENCE, TURBULENCE_RANGE)?;
+                let length_key = format!("wind.dryden.length_scale[{i}]");
+                cx.positive(&length_key, length[i])?;
+                if !(0.1..=1e5).contains(&length[i]) {
+                    return Err(cx.invalid(length_key, length[i], "must be from 0.1 m to 1e5 m (MIL-F-8785C gives 1.75 m to 533 m)"));
+                }
             }
             Ok(DrydenConfig {
                 sigma: Vector3::from(sigma),
@@ -113,7 +143,8 @@ fn dryden(
                 cx.missing("wind.dryden.altitude", "is required with wind_speed_20ft (m)")
             })?;
             cx.non_negative("wind.dryden.wind_speed_20ft", w20)?;
-            cx.finite("wind.dryden.altitude", h)?;
+            cx.within("wind.dryden.wind_speed_20ft", w20, MAX_TURBULENCE, TURBULENCE_RANGE)?;
+            cx.within("wind.dryden.altitude", h, 1e5, "must be a finite height within ±1e5 m")?;
             DrydenConfig::low_altitude(w20, h, airspeed).map_err(|e| match e {
                 WindError::NotFinite { field, .. } | WindError::OutOfRange { field, .. }
                     if !field.contains('.') =>
@@ -133,21 +164,24 @@ fn dryden(
 
 /// Sensor noise and bias, per channel.
 pub(super) fn sensors(cx: &Context, n: &NoiseSpec) -> Result<SensorConfig, ScenarioError> {
-    let channel = |name: &str, c: &ChannelNoise| -> Result<Noise, ScenarioError> {
-        let sigma = cx.finite3(&format!("noise.{name}.sigma"), c.sigma)?;
+    // NOTE: a noise of 1e308 made the measurement overflow in one step;
+    // each channel's bound is far beyond any sensor's error.
+    let channel = |name: &str, c: &ChannelNoise, limit: f64, unit: &str| {
+        let allowed = format!("must be a finite number within ±{limit} {unit}");
+        let sigma = cx.within3(&format!("noise.{name}.sigma"), c.sigma, limit, &allowed)?;
         for (i, s) in c.sigma.iter().enumerate() {
             cx.non_negative(&format!("noise.{name}.sigma[{i}]"), *s)?;
         }
-        Ok(Noise {
+        Ok::<_, ScenarioError>(Noise {
             sigma,
-            bias: cx.finite3(&format!("noise.{name}.bias"), c.bias)?,
+            bias: cx.within3(&format!("noise.{name}.bias"), c.bias, limit, &allowed)?,
         })
     };
     Ok(SensorConfig {
-        position: channel("position", &n.position)?,
-        velocity: channel("velocity", &n.velocity)?,
-        attitude: channel("attitude", &n.attitude)?,
-        body_rate: channel("body_rate", &n.body_rate)?,
+        position: channel("position", &n.position, 100.0, "m")?,
+        velocity: channel("velocity", &n.velocity, 100.0, "m/s")?,
+        attitude: channel("attitude", &n.attitude, 10.0, "rad")?,
+        body_rate: channel("body_rate", &n.body_rate, 100.0, "rad/s")?,
     })
 }
 
@@ -172,8 +206,18 @@ pub(super) fn disturbances(
             Ok(Disturbance {
                 start: d.start,
                 end: d.end,
-                force: cx.finite3(&key("force"), d.force)?,
-                torque: cx.finite3(&key("torque"), d.torque)?,
+                force: cx.within3(
+                    &key("force"),
+                    d.force,
+                    MAX_FORCE,
+                    "must be a finite force within ±1e4 N per axis",
+                )?,
+                torque: cx.within3(
+                    &key("torque"),
+                    d.torque,
+                    MAX_TORQUE,
+                    "must be a finite torque within ±1e3 N·m per axis",
+                )?,
             })
         })
         .collect()

@@ -12,7 +12,12 @@ pub(super) fn initial_state(
     i: &Initial,
     plant: &Params,
 ) -> Result<State, ScenarioError> {
-    let position = cx.finite3("initial.position", i.position)?;
+    let position = cx.within3(
+        "initial.position",
+        i.position,
+        1e6,
+        "must be a finite position within ±1e6 m (1000 km) of the origin",
+    )?;
     if position.z < 0.0 {
         return Err(cx.invalid(
             "initial.position[2]",
@@ -20,9 +25,24 @@ pub(super) fn initial_state(
             "must be ≥ 0: the ground is z = 0 and z points up",
         ));
     }
-    let velocity = cx.finite3("initial.velocity", i.velocity)?;
-    let a = cx.finite3("initial.attitude", i.attitude)?;
-    let body_rate = cx.finite3("initial.body_rate", i.body_rate)?;
+    let velocity = cx.within3(
+        "initial.velocity",
+        i.velocity,
+        100.0,
+        "must be a finite speed within ±100 m/s per axis",
+    )?;
+    let a = cx.within3(
+        "initial.attitude",
+        i.attitude,
+        100.0,
+        "must be a finite angle within ±100 rad",
+    )?;
+    let body_rate = cx.within3(
+        "initial.body_rate",
+        i.body_rate,
+        100.0,
+        "must be a finite rate within ±100 rad/s per axis (about 16 turns per second)",
+    )?;
     let mut state = State::at_rest(position).with_euler(a.x, a.y, a.z);
     state.velocity = velocity;
     state.body_rate = body_rate;

@@ -154,11 +154,16 @@ fn waypoints(
 
 fn trajectory(cx: &Context, i: usize, s: &TrajectorySpec) -> Result<Segment<f64>, ScenarioError> {
     let key = |field: &str| format!("mission[{i}].{field}");
-    if !s.period.is_finite() || s.period == 0.0 {
+    // NOTE: 2π / period must be finite too: a period of 1e-308 s gave an
+    // infinite angular rate, refused under a key the file does not have.
+    if !s.period.is_finite()
+        || !(core::f64::consts::TAU / s.period).is_finite()
+        || s.period.abs() < 1e-3
+    {
         return Err(cx.invalid(
             key("period"),
             s.period,
-            "must be a finite, non-zero time in s (negative turns clockwise)",
+            "must be a finite, non-zero time of at least 0.001 s in magnitude (negative turns clockwise)",
         ));
     }
     let centre = s.centre.unwrap_or([0.0, 0.0]);
@@ -221,16 +226,47 @@ fn mission_error(cx: &Context, i: usize, e: MissionError) -> ScenarioError {
             // (`Trajectory.approach.speed` is `speed`), but where one key
             // stands for several fields: a waypoint's position is one of
             // `points`, a lemniscate's half width is `radius`.
-            let name = field.rsplit('.').next().unwrap_or(field);
-            let name = match name {
-                "half_width" => "radius",
-                n if n.starts_with("position[") && field.starts_with("Waypoint") => "points",
-                n => n,
-            };
-            cx.invalid(format!("mission[{i}].{name}"), value, requirement)
+            cx.invalid(toml_key(i, field), value, toml_names(i, requirement))
         }
-        other => cx.invalid(format!("mission[{i}]"), "", other.to_string()),
+        other => cx.invalid(format!("mission[{i}]"), "", toml_names(i, &other.to_string())),
     }
+}
+
+/// quad-guidance's field `field` (`Land.descent_rate`,
+/// `Trajectory.approach.speed`) as the TOML key of segment `i`.
+fn toml_key(i: usize, field: &str) -> String {
+    // quad-guidance's fields have the segment's key names
+    // (`Trajectory.approach.speed` is `speed`), but where one key
+    // stands for several fields: a waypoint's position is one of
+    // `points`, a lemniscate's half width is `radius`, a trajectory's
+    // angular rate is 2π over its `period`.
+    let name = field.rsplit('.').next().unwrap_or(field);
+    let name = match name {
+        "half_width" => "radius",
+        "angular_rate" => "period",
+        n if n.starts_with("position[") && field.starts_with("Waypoint") => "points",
+        n => n,
+    };
+    format!("mission[{i}].{name}")
+}
+
+/// `text` with every backticked quad-guidance field (`` `Land.descent_rate` ``,
+/// a Rust type's name and a field) said as segment `i`'s TOML key.
+fn toml_names(i: usize, text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for (k, part) in text.split('`').enumerate() {
+        if k > 0 {
+            out.push('`');
+        }
+        let is_field =
+            k % 2 == 1 && part.starts_with(|c: char| c.is_ascii_uppercase()) && part.contains('.');
+        if is_field {
+            out.push_str(&toml_key(i, part));
+        } else {
+            out.push_str(part);
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -387,6 +423,101 @@ mod tests {
             "mission[0].duration",
             "positive",
         );
+    }
+
+    /// Issue 28, item 17: every refusal of a segment's values is under a
+    /// key of that segment, in its TOML names: never quad-guidance's field
+    /// (`Land.descent_rate`, `mission[0].angular_rate`), whatever the
+    /// value.
+    #[test]
+    fn every_refusal_names_a_key_of_the_segment_never_a_rust_field() {
+        let segments: [(&str, &[&str]); 5] = [
+            (
+                "type = \"takeoff\"\naltitude = 1.0",
+                &[
+                    "altitude",
+                    "climb_rate",
+                    "acceleration",
+                    "max_lead",
+                    "tolerance",
+                    "settle_time",
+                ],
+            ),
+            (
+                "type = \"land\"",
+                &[
+                    "descent_rate",
+                    "final_descent_rate",
+                    "final_height",
+                    "acceleration",
+                    "max_lead",
+                    "touchdown_height",
+                    "touchdown_speed",
+                    "touchdown_time",
+                ],
+            ),
+            (
+                "type = \"waypoints\"\npoints = [[1.0, 0.0, 1.0]]",
+                &["speed", "acceleration", "yaw_rate", "dwell", "yaw"],
+            ),
+            (
+                "type = \"trajectory\"\nshape = \"circle\"\naltitude = 1.0\nradius = 1.0\nperiod = 8.0\nduration = 8.0",
+                &[
+                    "altitude",
+                    "radius",
+                    "period",
+                    "duration",
+                    "ramp_time",
+                    "phase",
+                    "speed",
+                    "acceleration",
+                    "yaw_rate",
+                    "yaw",
+                ],
+            ),
+            (
+                "type = \"trajectory\"\nshape = \"lemniscate\"\naltitude = 1.0\nradius = 1.0\nperiod = 8.0\nduration = 8.0",
+                &["radius", "period", "ramp_time"],
+            ),
+        ];
+        let rust_name = |text: &str| {
+            text.split('`')
+                .skip(1)
+                .step_by(2)
+                .find(|w| w.starts_with(|c: char| c.is_ascii_uppercase()) && w.contains('.'))
+                .map(str::to_string)
+        };
+        let mut refused = 0;
+        for (segment, keys) in segments {
+            for key in keys {
+                for value in ["0.0", "-1.0", "1e-308", "-1e-308", "1e308", "nan", "inf"] {
+                    let text = format!(
+                        "name = \"m\"\n[[mission]]\n{}\n{key} = {value}\n",
+                        segment
+                            .lines()
+                            .filter(|l| !l.starts_with(&format!("{key} ")))
+                            .collect::<Vec<_>>()
+                            .join("\n")
+                    );
+                    let Err(e) = crate::parse(&text, "m.toml", &[]).and_then(|s| s.plan("m.toml"))
+                    else {
+                        continue;
+                    };
+                    refused += 1;
+                    let message = e.to_string();
+                    let k = e.key().unwrap_or("");
+                    let field = k.strip_prefix("mission[0].").unwrap_or(k);
+                    let field = field.split('[').next().unwrap_or(field);
+                    assert!(
+                        keys.contains(&field) || text.contains(&format!("\n{field} = ")),
+                        "{key} = {value}: refused under `{k}`, not a key of the segment: {message}"
+                    );
+                    assert_eq!(rust_name(&message), None, "{key} = {value}: {message}");
+                    assert!(!message.contains("00000000000000000000"), "{message}");
+                }
+            }
+        }
+        assert!(refused > 50, "{refused} refusals");
     }
 
     #[test]

@@ -151,8 +151,18 @@ impl Scenario {
                 "must not contain path separators",
             ));
         }
+        // NOTE: a NUL cannot be in a path at all (`check` passed, `run`
+        // failed to create the folder); other control characters make
+        // folder names no shell lists plainly.
+        if self.name.contains(char::is_control) {
+            return Err(cx.invalid(
+                "name",
+                format!("{:?}", self.name),
+                "must not contain control characters (NUL, newline, tab, ...): it names the output folder",
+            ));
+        }
         let timing = timing::timing(cx, &self.sim, &self.output)?;
-        let plant = vehicle::vehicle(cx, &self.vehicle)?;
+        let plant = vehicle::vehicle(cx, &self.vehicle, timing.plant_dt)?;
         let controller = self.controller.config(cx, &plant)?;
         let initial = initial::initial_state(cx, &self.initial, &plant)?;
         let (mission, mission_entries) = mission::mission(cx, &self.mission)?;
@@ -277,11 +287,129 @@ mod tests {
 
     use super::testing::{accepted, refused};
 
+    /// Issue 28, item 9: each of these overflowed the state in one step
+    /// (NaN rows, then a run stopped as diverged); they are refused up
+    /// front, by TOML key, saying the range. Extreme values of their class
+    /// (the other vectors of the state, wind and forces, the vehicle's
+    /// parameters) alike.
+    #[test]
+    fn inputs_that_overflow_the_state_in_one_step_are_refused_with_their_range() {
+        let gust = |peak: &str| {
+            format!("wind.gust=[{{ start = 1.0, duration = 0.5, peak = [{peak}, 0.0, 0.0] }}]")
+        };
+        let force = |f: &str, t: &str| {
+            format!("disturbance=[{{ start = 0.5, end = 1.0, force = {f}, torque = {t} }}]")
+        };
+        let dryden = |sigma: &str, length: &str| {
+            format!("wind.dryden={{ sigma = {sigma}, length_scale = {length} }}")
+        };
+        let cases: Vec<(String, &str, &str)> = vec![
+            (
+                "wind.mean=[1e308, 1e308, 1e308]".into(),
+                "wind.mean[0]",
+                "±100 m/s",
+            ),
+            (
+                "wind.mean=[0.0, 0.0, -101.0]".into(),
+                "wind.mean[2]",
+                "±100 m/s",
+            ),
+            (gust("1e308"), "wind.gust[0].peak[0]", "±100 m/s"),
+            (
+                force("[1e308, 0.0, 0.0]", "[0.0, 0.0, 0.0]"),
+                "disturbance[0].force[0]",
+                "±1e4 N",
+            ),
+            (
+                force("[0.0, 0.0, 0.0]", "[0.0, -1e308, 0.0]"),
+                "disturbance[0].torque[1]",
+                "±1e3 N·m",
+            ),
+            (
+                "initial.velocity=[1e308, 1e308, 1e308]".into(),
+                "initial.velocity[0]",
+                "±100 m/s",
+            ),
+            (
+                "initial.body_rate=[0.0, 0.0, 1e308]".into(),
+                "initial.body_rate[2]",
+                "±100 rad/s",
+            ),
+            (
+                "initial.position=[1e308, 0.0, 1.0]".into(),
+                "initial.position[0]",
+                "±1e6 m",
+            ),
+            (
+                "vehicle.air_density=1e308".into(),
+                "vehicle.air_density",
+                "to 100 kg/m³",
+            ),
+            (
+                "vehicle.drag_area=1e30".into(),
+                "vehicle.drag_area",
+                "to 100 m²",
+            ),
+            (
+                "vehicle.mass=1e-308".into(),
+                "vehicle.mass",
+                "from 0.001 kg",
+            ),
+            (
+                "vehicle.ground_effect_max_gain=1e30".into(),
+                "vehicle.ground_effect_max_gain",
+                "from 1 to 10",
+            ),
+            (
+                "vehicle.motor_time_constant=1e-308".into(),
+                "vehicle.motor_time_constant",
+                "from 1e-4 s",
+            ),
+            // Sane for the model, but faster than the plant step.
+            (
+                "vehicle.motor_time_constant=2e-4".into(),
+                "vehicle.motor_time_constant",
+                "half of sim.plant_dt, 0.0005 s",
+            ),
+            (
+                dryden("[1e308, 1.0, 1.0]", "[200.0, 200.0, 50.0]"),
+                "wind.dryden.sigma[0]",
+                "0 to 50 m/s",
+            ),
+            (
+                dryden("[1.0, 1.0, 1.0]", "[200.0, 1e-308, 50.0]"),
+                "wind.dryden.length_scale[1]",
+                "0.1 m to 1e5 m",
+            ),
+            (
+                "wind.dryden={ wind_speed_20ft = 1e308, altitude = 10.0 }".into(),
+                "wind.dryden.wind_speed_20ft",
+                "0 to 50 m/s",
+            ),
+        ];
+        for (set, key, range) in &cases {
+            let e = refused(&[set], key, range);
+            // Short numbers, not 309 digits.
+            assert!(!e.to_string().contains("00000000000000000000"), "{e}");
+        }
+        accepted(&[
+            "wind.mean=[100.0, -100.0, 5.0]",
+            "initial.velocity=[10.0, 0.0, -2.0]",
+            "vehicle.motor_time_constant=0.02",
+            "vehicle.air_density=0.9",
+            &force("[5.0, 0.0, 0.0]", "[0.0, 0.1, 0.0]"),
+            &dryden("[1.0, 1.0, 0.5]", "[200.0, 200.0, 50.0]"),
+        ]);
+    }
+
     #[test]
     fn the_name_is_a_folder_name() {
         refused(&["name=\"\""], "name", "non-empty");
         refused(&["name=\"a/b\""], "name", "path separators");
         refused(&["name=\"..\""], "name", "path separators");
+        // Issue 28, item 17: `check` passed it, `run` failed.
+        refused(&["name=\"x\\u0000y\""], "name", "control characters");
+        refused(&["name=\"a\\nb\""], "name", "control characters");
         accepted(&["name=\"a b\""]);
     }
 }

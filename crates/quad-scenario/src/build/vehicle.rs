@@ -8,8 +8,8 @@ use super::check::Context;
 use crate::error::ScenarioError;
 use crate::schema::{Vehicle, VehiclePreset};
 
-/// The plant's parameters.
-pub(super) fn vehicle(cx: &Context, v: &Vehicle) -> Result<Params, ScenarioError> {
+/// The plant's parameters, for a plant step of `plant_dt` s.
+pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params, ScenarioError> {
     let mut p = match v.preset {
         VehiclePreset::Paper => Params::paper(),
         VehiclePreset::Os4 => Params::os4(),
@@ -52,6 +52,19 @@ pub(super) fn vehicle(cx: &Context, v: &Vehicle) -> Result<Params, ScenarioError
             e.to_string(),
         )
     })?;
+    // NOTE: RK4 on the motor lag is unstable once the step exceeds about
+    // 2.8 time constants; half a step keeps the lag's factor positive.
+    let tau = p.motor_time_constant;
+    if tau > 0.0 && tau < plant_dt / 2.0 {
+        return Err(cx.invalid(
+            "vehicle.motor_time_constant",
+            format!("{tau} s"),
+            format!(
+                "must be 0 (ideal motors) or at least half of sim.plant_dt, {} s: a faster lag than the plant step is unstable under RK4 (real motors take 10 to 100 ms)",
+                plant_dt / 2.0
+            ),
+        ));
+    }
     Ok(p)
 }
 
