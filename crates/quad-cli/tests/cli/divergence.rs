@@ -92,44 +92,71 @@ fn quiet_failure_still_says_why_on_stderr() {
 #[test]
 fn a_state_that_overflows_in_one_step_never_writes_a_non_finite_row() {
     // Issue 28, item 9: each of these overflowed the state in one step and
-    // run.csv ended with NaN rows. Now the run stops as diverged before
-    // the non-finite row (or the value is refused up front, exit 2).
+    // run.csv ended with NaN rows. They are refused up front (exit 2,
+    // before anything is written), by TOML key, with their range; `check`
+    // says the same.
     let force =
         format!("{HOVER}\n[[disturbance]]\nstart = 0.5\nend = 1.0\nforce = [1e308, 0.0, 0.0]\n");
-    let cases: [(&str, &[&str]); 5] = [
-        (HOVER, &["--set", "wind.mean=[1e308, 1e308, 1e308]"]),
-        (HOVER, &["--set", "initial.velocity=[1e308, 1e308, 1e308]"]),
-        (HOVER, &["--set", "vehicle.air_density=1e308"]),
-        (HOVER, &["--set", "vehicle.motor_time_constant=1e-308"]),
-        (&force, &[]),
+    let gust =
+        format!("{HOVER}\n[[wind.gust]]\nstart = 0.5\nduration = 1.0\npeak = [1e308, 0.0, 0.0]\n");
+    let dryden = format!(
+        "{HOVER}\n[wind.dryden]\nsigma = [1e308, 1.0, 1.0]\nlength_scale = [200.0, 200.0, 50.0]\n"
+    );
+    let cases: [(&str, &[&str], &str, &str); 8] = [
+        (
+            HOVER,
+            &["--set", "wind.mean=[1e308, 1e308, 1e308]"],
+            "wind.mean[0]",
+            "±100 m/s",
+        ),
+        (
+            HOVER,
+            &["--set", "initial.velocity=[1e308, 1e308, 1e308]"],
+            "initial.velocity[0]",
+            "±100 m/s",
+        ),
+        (
+            HOVER,
+            &["--set", "vehicle.air_density=1e308"],
+            "vehicle.air_density",
+            "from 0 to 100 kg/m³",
+        ),
+        (
+            HOVER,
+            &["--set", "vehicle.motor_time_constant=1e-308"],
+            "vehicle.motor_time_constant",
+            "from 1e-4 s to 100 s",
+        ),
+        (&force, &[], "disturbance[0].force[0]", "±1e4 N"),
+        (&gust, &[], "wind.gust[0].peak[0]", "±100 m/s"),
+        (&dryden, &[], "wind.dryden.sigma[0]", "from 0 to 50 m/s"),
+        (
+            HOVER,
+            &["--set", "noise.velocity.sigma=[1e308, 0.0, 0.0]"],
+            "noise.velocity.sigma[0]",
+            "±100 m/s",
+        ),
     ];
-    for (text, set) in cases {
+    for (text, set, key, range) in cases {
         let dir = folder_with(&[("s.toml", text)]);
-        let mut args = vec!["run", "s.toml", "--out", "out", "--format", "csv,summary"];
-        args.extend_from_slice(set);
-        let out = run_in(dir.path(), &args);
-        let err = stderr(&out);
-        assert!(matches!(code(&out), 0..=2), "{set:?}: {err}");
-        assert!(!err.contains("panicked"), "{set:?}: {err}");
-        let out_dir = dir.path().join("out");
-        if code(&out) == 2 {
-            assert!(!out_dir.join("run.csv").exists(), "{set:?}");
-            // Not "lengthen sim.duration": the run diverged at once.
+        for command in ["check", "run"] {
+            let mut args = vec![command, "s.toml"];
+            if command == "run" {
+                args.extend_from_slice(&["--out", "out", "--format", "csv,summary"]);
+            }
+            args.extend_from_slice(set);
+            let out = run_in(dir.path(), &args);
+            let err = stderr(&out);
+            assert_eq!(code(&out), 2, "{command} {set:?}: {err}");
             assert!(
-                err.contains("the run diverged at t = ")
-                    && err.contains("the state became non-finite"),
-                "{set:?}: {err}"
+                err.contains(&format!("invalid value for `{key}`")) && err.contains(range),
+                "{command} {set:?}: {err}"
             );
-            continue;
+            assert!(
+                !err.contains("00000000000000000000"),
+                "short numbers: {err}"
+            );
+            assert!(!dir.path().join("out").exists(), "{set:?}");
         }
-        // A run that overflowed stopped as diverged; one that did not
-        // (a motor lag of 1e-308 s is a lag of none) completed.
-        let reason = summary(&out_dir)["termination"]["reason"].clone();
-        assert_eq!(reason == "diverged", code(&out) == 1, "{set:?}: {reason}");
-        let (_, rows) = csv(&out_dir);
-        assert!(
-            rows.iter().flatten().all(|v| v.is_finite()),
-            "{set:?}: run.csv has a non-finite value"
-        );
     }
 }

@@ -59,3 +59,19 @@ fn no_fallback_without_a_window_start() {
     ));
     assert_eq!(e.metrics_note, None);
 }
+
+/// A state that overflows in one step (a wind of 1e308, which validation
+/// now refuses, set on the plan past it) stops the run as diverged before
+/// the non-finite row: no kept row and no metric holds a NaN.
+#[test]
+fn a_state_that_overflows_past_validation_never_records_a_non_finite_row() {
+    let mut plan = plan(&[]);
+    plan.setup.wind.mean = nalgebra::Vector3::new(1e308, 1e308, 1e308);
+    let flown = plan.fly(|_| {}).unwrap();
+    assert!(
+        flown.evaluation.termination.is_diverged(),
+        "{:?}",
+        flown.evaluation.termination
+    );
+    assert!(flown.log.rows().flatten().all(|v| v.is_finite()));
+}
