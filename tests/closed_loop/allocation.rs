@@ -96,6 +96,53 @@ fn flying_a_scenario_allocates_nothing_after_setup() {
     }
 }
 
+#[test]
+fn a_flights_log_grows_a_chunk_at_a_time_and_a_run_without_one_takes_flat_memory() {
+    // Issue 28, item 10: a run reserved its whole log (and the metrics'
+    // samples) up front, 500 B per row even when no file needed the rows.
+    let peak_of = |duration: f64, keep_log: bool| {
+        let sets = vec![
+            format!("sim.duration={duration}"),
+            "mission[1].duration=1e6".to_string(),
+        ];
+        let plan = scenario::plan_file(&scenario_path("starter"), &sets).unwrap();
+        let live = LIVE.with(Cell::get);
+        PEAK.with(|p| p.set(live));
+        let before = allocations();
+        let flight = plan.fly_keeping(keep_log, |_| {}).unwrap();
+        let (peak, count) = (PEAK.with(Cell::get) - live, allocations() - before);
+        assert!(flight.evaluation.metrics.is_ok());
+        (peak, count, flight.log.len())
+    };
+    let (short, _, none) = peak_of(10.0, false);
+    let (long, _, _) = peak_of(100.0, false);
+    assert_eq!(none, 0, "no log kept");
+    eprintln!("peak bytes without a log: {short} for 10 s, {long} for 100 s");
+    assert!(long < short + (1 << 20), "{short} -> {long} bytes");
+    assert!(long < 8 << 20, "{long} bytes");
+    // With a log: one allocation per chunk of rows, and memory that of
+    // the rows, not more.
+    let (peak, count, rows) = peak_of(100.0, true);
+    let chunks = rows.div_ceil(quad_sim::log::CHUNK_ROWS) as u64;
+    assert!(
+        count < chunks + 200,
+        "{count} allocations for {chunks} chunks"
+    );
+    let width = Simulation::new(
+        scenario::plan_file(&scenario_path("starter"), &[])
+            .unwrap()
+            .setup,
+    )
+    .unwrap()
+    .layout()
+    .width();
+    let log_bytes = (chunks as usize * quad_sim::log::CHUNK_ROWS * width * 8) as i64;
+    assert!(
+        peak < log_bytes + (8 << 20),
+        "{peak} bytes for a log of {log_bytes}"
+    );
+}
+
 /// A sweep's runs made up on the fly from their index (none kept): the
 /// journal of a sweep too large to hold, without flying it.
 struct Synthetic<'a> {

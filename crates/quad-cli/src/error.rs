@@ -71,6 +71,14 @@ pub enum CliError {
          initial state or vehicle parameter far out of range)"
     )]
     DivergedAtOnce(String),
+    /// The run's log did not fit in memory (a chunk of it could not be
+    /// allocated): nothing is written.
+    #[error(
+        "out of memory: {0} (no files written)\n\
+         help: raise output.decimation, shorten sim.duration, or write neither run.csv nor \
+         run.mcap (`--format summary` keeps no log); or allow the process more memory (ulimit -v)"
+    )]
+    OutOfMemory(String),
     /// `quad init` would overwrite a file.
     #[error("`{}` already exists; pass --force to overwrite it", path.display())]
     InitExists {

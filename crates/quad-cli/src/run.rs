@@ -22,11 +22,19 @@ use crate::report::Report;
 /// run; an output that cannot be written after the run.
 pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     let mut timings = Timings::new(args.timings);
-    let Loaded { scenario, plan } = check::load(&args.scenario, &args.overrides.set)?;
-    let formats = match &args.format {
-        Some(formats) => formats.iter().map(|f| f.0).collect(),
-        None => plan.output.formats,
-    };
+    // NOTE: `--format` sets the scenario's `[output]` flags, so that the
+    // validation knows which files the run writes (a run that writes
+    // neither run.csv nor run.mcap keeps no log, and has no bound on it).
+    let mut sets = args.overrides.set.clone();
+    if let Some(chosen) = &args.format {
+        for format in Format::ALL {
+            let on = chosen.iter().any(|f| f.0 == format);
+            sets.push(format!("output.{}={on}", format.name()));
+        }
+    }
+    let Loaded { scenario, plan } = check::load(&args.scenario, &sets)?;
+    let formats = plan.output.formats;
+    let keep_log = formats.contains(Format::Csv) || formats.contains(Format::Mcap);
     let dir = args
         .out
         .clone()
@@ -53,7 +61,7 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     let (flight, pil_report) = match &pil {
         None => {
             let flight = plan
-                .fly(|f| progress.update(f))
+                .fly_keeping(keep_log, |f| progress.update(f))
                 .map_err(|source| CliError::Setup {
                     origin: args.scenario.display().to_string(),
                     source,
@@ -66,10 +74,20 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         }
     };
     progress.finish();
+    if let Some(oom) = flight.log.out_of_memory() {
+        return Err(CliError::OutOfMemory(format!(
+            "the log kept {} of the run's {} rows, then {} bytes more could not be allocated",
+            oom.kept,
+            oom.kept + oom.dropped,
+            oom.chunk_bytes
+        )));
+    }
     timings.lap("simulate, with metrics and pass criteria");
     let evaluation = &flight.evaluation;
     let metrics = evaluation.metrics.as_ref().map_err(|e| {
-        if evaluation.termination.is_diverged() {
+        if let quad_sim::metrics::MetricsError::OutOfMemory { .. } = e {
+            CliError::OutOfMemory(e.to_string().replacen("out of memory: ", "", 1))
+        } else if evaluation.termination.is_diverged() {
             // Too few rows because the run diverged at once (a state that
             // overflowed in its first steps), not because it was short.
             CliError::DivergedAtOnce(evaluation.termination.to_string())
@@ -211,5 +229,20 @@ impl Timings {
             "total (after process start)",
             self.start.elapsed().as_secs_f64() * 1e3
         ));
+        if let Some(kb) = peak_rss_kb() {
+            crate::stdout::eprint(&format!(
+                "timing: {:<28} {:>8.1} MB\n",
+                "peak memory (VmHWM)",
+                kb as f64 / 1024.0
+            ));
+        }
     }
+}
+
+/// The process's peak resident memory, kB (Linux's `VmHWM`), for
+/// `--timings` and crates/quad-cli/benches/memory.sh.
+fn peak_rss_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }

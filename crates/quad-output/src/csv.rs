@@ -77,8 +77,6 @@ fn write_with_workers(
         ));
     }
     w.write_all(header(log, columns).as_bytes())?;
-    let rows = log.as_flat();
-    let width = layout.width();
     let integer: Vec<bool> = columns
         .iter()
         .map(|&c| matches!(c, ch::STATUS | ch::PHASE | ch::SEGMENT))
@@ -90,7 +88,7 @@ fn write_with_workers(
         |range, out: &mut Vec<u8>| {
             out.clear();
             let mut num = zmij::Buffer::new();
-            for row in rows[range.start * width..range.end * width].chunks_exact(width) {
+            for row in log.rows_in(range) {
                 for (i, &c) in columns.iter().enumerate() {
                     if i > 0 {
                         out.push(b',');

@@ -71,6 +71,15 @@ pub fn run(
     .map_err(|e| errors::from_setup(&scenario.origin, &e))?;
     // `None` only when stopped, and a stop raised above.
     let flight = flight.expect("an uninterrupted run ends");
+    if let Some(oom) = flight.log.out_of_memory() {
+        return Err(errors::simulation(format!(
+            "out of memory: the log kept {} of the run's {} rows, then {} bytes more could not be allocated; \
+             raise output.decimation or shorten sim.duration",
+            oom.kept,
+            oom.kept + oom.dropped,
+            oom.chunk_bytes
+        )));
+    }
     Ok(RunResult {
         flight,
         plan,
@@ -452,8 +461,8 @@ impl RunResult {
         let restore = py.import("quadsim._quadsim")?.getattr("_restore_result")?;
         let bytes: Vec<u8> = self
             .log()
-            .as_flat()
-            .iter()
+            .chunks()
+            .flatten()
             .flat_map(|v| v.to_le_bytes())
             .collect();
         let meta = serde_json::json!({
@@ -488,7 +497,7 @@ pub fn restore_result(py: Python<'_>, data: &[u8], meta: &str) -> PyResult<RunRe
     if data.len() % width != 0 {
         return Err(bad("the log's size is not a whole number of rows"));
     }
-    let mut log = Log::with_capacity(layout, data.len() / width);
+    let mut log = Log::new(layout);
     let mut row = vec![0.0; layout.width()];
     for chunk in data.chunks_exact(width) {
         for (v, b) in row.iter_mut().zip(chunk.chunks_exact(8)) {

@@ -55,9 +55,49 @@ pub fn fly_until(
     progress: impl FnMut(f64),
     stop: &AtomicBool,
 ) -> Result<Option<Flight>, SetupError> {
-    let simulation = Simulation::new(setup.clone())?;
-    fly_simulation(evaluation, simulation, progress, stop)
+    fly_keeping(setup, evaluation, true, progress, stop)
 }
+
+/// [`fly_until`], keeping the log only when `keep_log` (a run that writes
+/// no CSV or MCAP needs none: its flight's log is empty, and its memory
+/// does not grow with its length).
+///
+/// # Errors
+///
+/// See [`fly`].
+pub fn fly_keeping(
+    setup: &Setup,
+    evaluation: &EvaluationPlan,
+    keep_log: bool,
+    progress: impl FnMut(f64),
+    stop: &AtomicBool,
+) -> Result<Option<Flight>, SetupError> {
+    let simulation = Simulation::new(setup.clone())?;
+    if keep_log {
+        return fly_simulation(evaluation, simulation, progress, stop);
+    }
+    let layout = simulation.layout();
+    let mut simulation = simulation;
+    let mut evaluator = Evaluator::with_capacity(evaluation, evaluator_room(&simulation));
+    let Some(termination) = simulation.run_until(&mut evaluator, progress, stop) else {
+        return Ok(None);
+    };
+    Ok(Some(Flight {
+        log: Log::new(layout),
+        evaluation: evaluator.finish(termination, || whole_run_again(setup, evaluation)),
+        pil: None,
+    }))
+}
+
+/// The samples an evaluator has room for at first: the run's rows, at most
+/// [`EVALUATOR_ROOM`] (it keeps only those the end of the run decides,
+/// and grows past that if it must).
+fn evaluator_room(simulation: &Simulation) -> usize {
+    simulation.max_rows().min(EVALUATOR_ROOM)
+}
+
+/// See [`evaluator_room`]: 16384 samples, about 2 MB.
+pub const EVALUATOR_ROOM: usize = 16 * 1024;
 
 /// [`fly_until`] with `controller` instead of the setup's own: the one
 /// way a processor-in-the-loop run (quad-pil-host) flies.
@@ -82,10 +122,11 @@ fn fly_simulation(
     progress: impl FnMut(f64),
     stop: &AtomicBool,
 ) -> Result<Option<Flight>, SetupError> {
-    let rows = simulation.max_rows();
+    // NOTE: nothing the length of the run is reserved up front: the log
+    // grows a chunk at a time, the evaluator as it needs.
     let mut recorder = (
-        Log::with_capacity(simulation.layout(), rows),
-        Evaluator::with_capacity(plan, rows),
+        Log::new(simulation.layout()),
+        Evaluator::with_capacity(plan, evaluator_room(&simulation)),
     );
     let Some(termination) = simulation.run_until(&mut recorder, progress, stop) else {
         return Ok(None);
@@ -122,18 +163,21 @@ pub fn replay(plan: &EvaluationPlan, log: Log, termination: Termination) -> Flig
 /// See [`fly`].
 pub fn evaluate(setup: &Setup, plan: &EvaluationPlan) -> Result<Evaluation, SetupError> {
     let mut simulation = Simulation::new(setup.clone())?;
-    let mut evaluator = Evaluator::with_capacity(plan, simulation.max_rows());
+    let mut evaluator = Evaluator::with_capacity(plan, evaluator_room(&simulation));
     let termination = simulation.run(&mut evaluator, |_| {});
-    // A run is a function of its plan (the seed included): a run that
-    // ended before the window is flown again, as short, for the metrics of
-    // all its rows, rather than have every run pay for them.
-    Ok(evaluator.finish(termination, || {
-        let mut whole = Window::new(plan.whole_run_config());
-        if let Ok(mut again) = Simulation::new(setup.clone()) {
-            again.run(&mut whole, |_| {});
-        }
-        whole.finish()
-    }))
+    Ok(evaluator.finish(termination, || whole_run_again(setup, plan)))
+}
+
+/// The metrics of all the rows of `setup`'s run, flown again: a run is a
+/// function of its plan (the seed included), so a run without a log that
+/// ended before the window is flown again, as short, for them, rather than
+/// have every run pay for them.
+fn whole_run_again(setup: &Setup, plan: &EvaluationPlan) -> Result<Metrics, MetricsError> {
+    let mut whole = Window::new(plan.whole_run_config());
+    if let Ok(mut again) = Simulation::new(setup.clone()) {
+        again.run(&mut whole, |_| {});
+    }
+    whole.finish()
 }
 
 fn whole_log(plan: &EvaluationPlan, log: &Log) -> Result<Metrics, MetricsError> {

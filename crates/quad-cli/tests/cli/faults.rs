@@ -754,3 +754,42 @@ fn runs_0_is_blamed_on_the_argument_not_the_files_runs_line() {
     assert!(!err.contains("sweep.toml:"), "{err}");
     assert!(!dir.path().join("o").exists());
 }
+
+#[test]
+fn a_long_run_under_ulimit_v_keeps_no_log_without_csv_or_mcap_and_never_aborts() {
+    // Issue 28, item 10: the whole log was reserved up front (about 500 B
+    // per 1 kHz row), even with `--format summary`, and under `ulimit -v`
+    // the reservation aborted (exit 134). Now a run that writes no CSV or
+    // MCAP keeps no log, and one that does grows it a chunk at a time: a
+    // chunk that cannot be had is exit 2 saying what to change.
+    let long = HOVER.replace("duration = 3.0", "duration = 1500.0");
+    let long = long.replace("duration = 5.0", "duration = 1e6");
+    let dir = folder_with(&[("long.toml", &long)]);
+    let run = |format: &str| {
+        std::process::Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -v 300000 && exec \"$0\" run long.toml --out \"$1\" --quiet --format \"$1\"")
+            .arg(assert_cmd::cargo::cargo_bin!("quad"))
+            .arg(format)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    // 1.5 million rows: about 700 MB of log, more than the limit.
+    let out = run("csv");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("out of memory: the log kept ")
+            && err.contains("raise output.decimation")
+            && err.contains("--format summary"),
+        "{err}"
+    );
+    assert!(!err.contains("memory allocation of"), "an abort: {err}");
+    assert!(entries(&dir.path().join("csv")).is_empty(), "files left");
+    // The same run without a log flies within the limit.
+    let out = run("summary");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{err}");
+    assert_eq!(entries(&dir.path().join("summary")), ["summary.json"]);
+}

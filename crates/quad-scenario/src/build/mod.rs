@@ -82,6 +82,24 @@ impl Plan {
         flight::fly_until(&self.setup, &self.evaluation(), progress, stop)
     }
 
+    /// [`Plan::fly`], keeping the log only when `keep_log`
+    /// ([`flight::fly_keeping`]): a run that writes neither `run.csv` nor
+    /// `run.mcap` needs none, and its memory does not grow with its length.
+    ///
+    /// # Errors
+    ///
+    /// See [`Plan::fly`].
+    pub fn fly_keeping(
+        &self,
+        keep_log: bool,
+        progress: impl FnMut(f64),
+    ) -> Result<Flight, SetupError> {
+        let never = AtomicBool::new(false);
+        let flight =
+            flight::fly_keeping(&self.setup, &self.evaluation(), keep_log, progress, &never)?;
+        Ok(flight.expect("`never` is never set"))
+    }
+
     /// Flies the plan and evaluates it without keeping the log, as a sweep
     /// run does ([`flight::evaluate`]).
     ///

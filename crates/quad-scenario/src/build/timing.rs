@@ -6,8 +6,9 @@ use crate::error::ScenarioError;
 use crate::schema::{OutputSpec, Sim};
 use quad_sim::setup::Timing;
 
-/// Most rows a run may log (about 3.9 GB of f64 for the sliding-mode
-/// controller's rows).
+/// Most rows a run that writes its log (`run.csv` or `run.mcap`) may log
+/// (about 3.9 GB of f64 for the sliding-mode controller's rows). A run that
+/// writes neither keeps no log and has no such bound.
 pub const MAX_LOG_ROWS: f64 = 1e7;
 
 pub use quad_sim::setup::MAX_PLANT_DT;
@@ -82,12 +83,12 @@ pub(super) fn timing(cx: &Context, s: &Sim, output: &OutputSpec) -> Result<Timin
     // nothing to compute metrics over.
     let decimation = f64::from(output.decimation);
     let rows = duration / (dt * decimation);
-    if rows > MAX_LOG_ROWS {
+    if rows > MAX_LOG_ROWS && (output.csv || output.mcap) {
         return Err(cx.invalid(
             "sim.duration",
             format!("{duration} s"),
             format!(
-                "logs {rows:.3e} rows of at least {} bytes; at most {MAX_LOG_ROWS:e} fit the log: raise output.decimation",
+                "logs {rows:.3e} rows of at least {} bytes; at most {MAX_LOG_ROWS:e} fit the log of run.csv and run.mcap: raise output.decimation, or write neither (output.csv = false, output.mcap = false, or `quad run --format summary`: no log is kept)",
                 8 * quad_sim::channels::CORE_COUNT
             ),
         ));
@@ -147,6 +148,13 @@ mod tests {
             refused(&[set], key, says);
         }
         accepted(&["sim.duration=2e4", "output.decimation=10"]);
+        // Issue 28, item 10: a run that writes no log keeps none.
+        accepted(&["sim.duration=2e4", "output.csv=false", "output.mcap=false"]);
+        refused(
+            &["sim.duration=2e4", "output.csv=false"],
+            "sim.duration",
+            "--format summary",
+        );
     }
 
     #[test]

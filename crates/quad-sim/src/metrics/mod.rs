@@ -117,6 +117,13 @@ pub enum MetricsError {
         /// Rows in the window.
         rows: usize,
     },
+    /// The samples the end of the run decides (the steady-state tail, the
+    /// last step's response) did not fit in memory.
+    #[error("out of memory: the samples of the metrics window ({rows} rows) could not be kept")]
+    OutOfMemory {
+        /// Rows in the window.
+        rows: usize,
+    },
 }
 
 /// Metrics of a run. Serializes to JSON with snake_case names; `None` as

@@ -67,6 +67,8 @@ pub(super) struct Jumps {
     /// Samples from window row `base` on.
     samples: Vec<Sample>,
     base: usize,
+    /// A sample could not be kept: memory ran out.
+    out_of_memory: bool,
 }
 
 impl Jumps {
@@ -85,6 +87,7 @@ impl Jumps {
             n: 0,
             samples: Vec::with_capacity(rows),
             base: 0,
+            out_of_memory: false,
         }
     }
 
@@ -108,6 +111,10 @@ impl Jumps {
         self.seen += 1;
         self.previous = window.map(|commanded| (self.n, commanded));
         if let Some(commanded) = window {
+            if self.samples.len() == self.samples.capacity() && !self.grow() {
+                self.n += 1;
+                return;
+            }
             self.samples.push(Sample {
                 t: row[crate::channels::T],
                 y: AXES.map(|axis| row[axis.y]),
@@ -116,6 +123,24 @@ impl Jumps {
             });
             self.n += 1;
         }
+    }
+
+    /// Doubles the room for samples, `false` (and every later sample
+    /// dropped, [`Jumps::out_of_memory`]) when the memory cannot be had: an
+    /// allocation that fails is reported, never an abort.
+    #[cold]
+    fn grow(&mut self) -> bool {
+        if !self.out_of_memory && self.samples.try_reserve(self.samples.len().max(64)).is_ok() {
+            return true;
+        }
+        self.out_of_memory = true;
+        false
+    }
+
+    /// Whether samples were dropped because memory ran out (the metrics
+    /// cannot be computed).
+    pub(super) fn out_of_memory(&self) -> bool {
+        self.out_of_memory
     }
 
     /// Whether this row (references `r`, in the window with `window`) can

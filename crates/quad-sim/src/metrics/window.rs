@@ -256,6 +256,9 @@ impl Window {
     /// [`MetricsError::WindowTooShort`] when fewer than two rows lie in the
     /// window.
     pub fn finish(&self) -> Result<Metrics, MetricsError> {
+        if self.jumps.out_of_memory() {
+            return Err(MetricsError::OutOfMemory { rows: self.n });
+        }
         if self.n < 2 {
             let t_from = self.config.t_from.or(self.first_seen).unwrap_or(0.0);
             return Err(MetricsError::WindowTooShort {
