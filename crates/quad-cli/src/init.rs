@@ -1,8 +1,7 @@
 //! `quad init`: writes the commented starter scenario
 //! (`scenarios/starter.toml`, embedded) under a new name.
 
-use std::fs::OpenOptions;
-use std::io::{self, Write};
+use std::io;
 use std::path::PathBuf;
 
 use quad_sim::controller::ControllerKind;
@@ -42,28 +41,34 @@ const NAME_LINE: &str = "name = \"starter\"";
 pub fn init(args: &InitArgs) -> Result<Verdict, CliError> {
     let (path, name) = target(&args.name)?;
     let text = starter_for(&name, args.controller);
-    let mut options = OpenOptions::new();
-    options.write(true);
-    if args.force {
-        options.create(true).truncate(true);
-    } else {
-        options.create_new(true);
+    let existed = std::fs::symlink_metadata(&path).is_ok();
+    if existed && !args.force {
+        return Err(CliError::InitExists { path });
     }
-    let write = |mut file: std::fs::File| {
-        file.write_all(text.as_bytes())
-            .and_then(|()| file.sync_all())
-    };
-    match options.open(&path).and_then(write) {
-        Ok(()) => {}
-        Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
-            return Err(CliError::InitExists { path });
-        }
-        Err(source) => return Err(CliError::InitWrite { path, source }),
-    }
-    crate::stdout::print(&format!(
+    // NOTE: written to a temporary file and renamed into place (removed by
+    // the signal handler if interrupted), so the file is never half
+    // written; and removed again when the message saying so cannot be
+    // written (`quad init NAME >/dev/full` is exit 2 and leaves nothing).
+    quad_output::atomic::write_atomically_with(&path, |w| w.write_all(text.as_bytes())).map_err(
+        |e| match e {
+            quad_output::OutputError::Io { source, .. } => CliError::InitWrite {
+                path: path.clone(),
+                source,
+            },
+            other => CliError::InitWrite {
+                path: path.clone(),
+                source: io::Error::other(other.to_string()),
+            },
+        },
+    )?;
+    let said = crate::stdout::print(&format!(
         "wrote {0}\nnext: quad check {0} && quad run {0}\n",
         path.display()
-    ))?;
+    ));
+    if said.is_err() && !existed {
+        let _ = std::fs::remove_file(&path);
+    }
+    said?;
     Ok(Verdict::Success)
 }
 

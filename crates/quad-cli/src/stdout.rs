@@ -27,8 +27,11 @@ pub fn print(text: &str) -> Result<(), CliError> {
 
 /// Writes `text` to stderr, ignoring a write error: stderr is where errors
 /// are reported, so one writing there has nowhere to go, and the command's
-/// exit code already says how it ended.
+/// exit code already says how it ended. Numbers print short (`1e308`, not
+/// 309 digits: [`quad_sim::text::short_numbers`]), whichever crate wrote
+/// the message.
 pub fn eprint(text: &str) {
+    let text = quad_sim::text::short_numbers(text);
     let mut err = io::stderr().lock();
     let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
 }

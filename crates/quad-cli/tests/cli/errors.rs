@@ -226,3 +226,54 @@ fn a_sweep_over_a_defective_base_is_refused_before_it_runs() {
         assert!(!dir.path().join("out").exists());
     }
 }
+
+#[test]
+fn numbers_print_short_in_every_message_whoever_wrote_it() {
+    // Issue 28, item 17: 1e308 printed as 309 digits in the note of a
+    // metrics window past the run, in quad-model's and serde's texts and
+    // in a divergence's distance. Every message on stderr prints it short.
+    use crate::common::HOVER_SWEEP;
+    let dir = folder_with(&[("hover.toml", HOVER), ("sweep.toml", HOVER_SWEEP)]);
+    let cases: [&[&str]; 6] = [
+        &[
+            "run",
+            "hover.toml",
+            "--out",
+            "o",
+            "--quiet",
+            "--set",
+            "output.metrics_from=1e308",
+        ],
+        &["check", "hover.toml", "--set", "vehicle.air_density=1e308"],
+        &["check", "hover.toml", "--set", "vehicle.mass=-1e308"],
+        &["check", "hover.toml", "--set", "wind.gust=[1e308]"],
+        &["check", "hover.toml", "--set", "sim.outer_rate=1e-300"],
+        &[
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "s",
+            "--quiet",
+            "--set",
+            "sim.duration=1e-300",
+        ],
+    ];
+    for args in cases {
+        let out = run_in(dir.path(), args);
+        let err = stderr(&out);
+        assert!(!err.is_empty(), "{args:?}: no message");
+        let longest = err
+            .split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0);
+        assert!(
+            longest <= 20,
+            "{args:?}: a {longest}-digit number in: {err}"
+        );
+        assert!(
+            err.contains("e308") || err.contains("e-300"),
+            "{args:?}: the number is still there: {err}"
+        );
+    }
+}

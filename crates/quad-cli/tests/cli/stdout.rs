@@ -61,6 +61,37 @@ fn a_full_stdout_is_an_error_with_exit_code_2_and_a_message() {
     }
 }
 
+#[test]
+fn quad_init_to_a_full_stdout_leaves_no_file_and_never_a_half_written_one() {
+    // Issue 28, item 17: `quad init NAME >/dev/full` exited 2 after
+    // writing NAME.toml. A failed command leaves nothing; a --force over
+    // an existing file replaces it whole or not at all.
+    let dir = folder_with(&[]);
+    let full = || File::create("/dev/full").unwrap();
+    let out = quad_in(dir.path(), &["init", "fresh"])
+        .stdout(full())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!dir.path().join("fresh.toml").exists(), "NAME.toml left");
+    let names = |d: &std::path::Path| -> Vec<String> {
+        std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect()
+    };
+    assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
+    std::fs::write(dir.path().join("old.toml"), "name = \"old\"\n").unwrap();
+    let out = quad_in(dir.path(), &["init", "old", "--force"])
+        .stdout(full())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let text = std::fs::read_to_string(dir.path().join("old.toml")).unwrap();
+    assert!(text.starts_with("# A starter scenario"), "whole: {text}");
+    assert_eq!(names(dir.path()), ["old.toml"], "no temporary left");
+}
+
 /// Commands that write to stderr, each with the exit code it must keep
 /// when stderr cannot be written (run in the folder of [`COMMANDS`]).
 const STDERR_COMMANDS: [(&[&str], i32); 9] = [
