@@ -50,6 +50,35 @@ pub const QEMU_ARGS: [&str; 12] = [
     "0",
 ];
 
+/// Makes the emulator `command` starts end with this process, however this
+/// one ends: a `kill -9` of `quad run --pil` left QEMU running, at a third
+/// of a core, with parent 1 (issue 28, item 7). The child asks the kernel
+/// for SIGKILL when its parent dies (`PR_SET_PDEATHSIG`, kept across
+/// `exec`), and does not start at all if the parent died before it asked.
+///
+/// NOTE: the signal comes when the *thread* that spawned the child ends,
+/// not only the process: `QemuLink::start` must be called from a thread
+/// that outlives the link (`quad run` calls it from its main thread).
+fn end_with_this_process(command: &mut Command) {
+    use std::os::unix::process::CommandExt;
+    let parent = rustix::process::getpid();
+    // SAFETY: the closure runs in the forked child before `exec`, where
+    // only async-signal-safe calls are allowed: it makes two raw system
+    // calls (prctl, getppid) through rustix, which allocate nothing, take
+    // no lock and touch no memory of the parent.
+    #[allow(unsafe_code)]
+    unsafe {
+        command.pre_exec(move || {
+            use rustix::process::{Signal, getppid, set_parent_process_death_signal};
+            set_parent_process_death_signal(Some(Signal::KILL))?;
+            if getppid() != Some(parent) {
+                return Err(std::io::Error::other("quad exited before QEMU started"));
+            }
+            Ok(())
+        });
+    }
+}
+
 /// The id of the link's chardev.
 const CHARDEV: &str = "usart1";
 
@@ -119,7 +148,9 @@ impl QemuLink {
         let listener = UnixListener::bind(&socket)?;
         listener.set_nonblocking(true)?;
         let log = File::create(dir.join("qemu.log"))?;
-        let child = Command::new(&options.qemu)
+        let mut command = Command::new(&options.qemu);
+        end_with_this_process(&mut command);
+        let child = command
             .args(QEMU_ARGS)
             .arg("-chardev")
             .arg(format!(

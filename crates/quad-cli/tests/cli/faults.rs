@@ -1,7 +1,7 @@
 //! Faults found before anything is simulated, with a message naming what is
 //! wrong and exit 2 (issue "Reliability", items 5, 7 and 8).
 
-use crate::common::{HOVER, code, entries, folder_with, run_in, stderr};
+use crate::common::{HOVER, code, entries, folder_with, run_in, stderr, workspace};
 
 #[test]
 fn an_output_folder_that_cannot_be_written_is_refused_before_the_run() {
@@ -792,4 +792,104 @@ fn a_long_run_under_ulimit_v_keeps_no_log_without_csv_or_mcap_and_never_aborts()
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(matches!(out.status.code(), Some(0 | 1)), "{err}");
     assert_eq!(entries(&dir.path().join("summary")), ["summary.json"]);
+}
+
+/// The pids of the processes whose parent is `pid`, and which are not
+/// zombies (from /proc).
+fn live_children(pid: u32) -> Vec<u32> {
+    let mut children = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(stat) = std::fs::read_to_string(entry.path().join("stat")) else {
+            continue;
+        };
+        // `pid (comm) state ppid ...`; comm may hold spaces.
+        let Some(after) = stat.rsplit_once(") ").map(|(_, a)| a) else {
+            continue;
+        };
+        let mut fields = after.split_whitespace();
+        let (state, ppid) = (fields.next(), fields.next());
+        if ppid == Some(&pid.to_string()) && state != Some("Z") {
+            children.extend(
+                entry
+                    .file_name()
+                    .to_str()
+                    .and_then(|s| s.parse::<u32>().ok()),
+            );
+        }
+    }
+    children
+}
+
+fn alive(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|s| {
+        s.rsplit_once(") ")
+            .is_some_and(|(_, a)| !a.starts_with('Z'))
+    })
+}
+
+#[test]
+fn a_kill_9_of_a_pil_run_ends_its_emulator() {
+    // Issue 28, item 7: QEMU kept running (parent 1, a third of a core)
+    // after `kill -9` of `quad run --pil`. It has the parent-death signal.
+    // Needs qemu-system-arm and the board image (scripts/firmware-test
+    // builds it and runs this test with QUADSIM_REQUIRE_PIL=1).
+    let image = workspace().join(quad_pil_host::DEFAULT_IMAGE);
+    let qemu = std::process::Command::new("qemu-system-arm")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !(qemu && image.is_file()) {
+        assert!(
+            std::env::var_os("QUADSIM_REQUIRE_PIL").is_none(),
+            "QUADSIM_REQUIRE_PIL is set, but qemu-system-arm or {} is missing",
+            image.display()
+        );
+        eprintln!("skipped: no qemu-system-arm or no {}", image.display());
+        return;
+    }
+    let long = HOVER.replace("duration = 3.0", "duration = 600.0");
+    let dir = folder_with(&[("hover.toml", &long)]);
+    let mut quad = std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
+        .args([
+            "run",
+            "hover.toml",
+            "--pil",
+            "--quiet",
+            "--out",
+            "o",
+            "--pil-image",
+        ])
+        .arg(&image)
+        .current_dir(dir.path())
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    let emulator = loop {
+        if let Some(&pid) = live_children(quad.id()).first() {
+            break pid;
+        }
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(30),
+            "QEMU did not start"
+        );
+        assert!(quad.try_wait().unwrap().is_none(), "quad ended first");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    // Let the link come up and the run start.
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    quad.kill().unwrap(); // SIGKILL: no handler runs
+    quad.wait().unwrap();
+    let killed = std::time::Instant::now();
+    while alive(emulator) {
+        if killed.elapsed() > std::time::Duration::from_secs(2) {
+            let _ = std::process::Command::new("kill")
+                .args(["-9", &emulator.to_string()])
+                .status();
+            panic!("QEMU (pid {emulator}) still running 2 s after quad was killed");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
 }
