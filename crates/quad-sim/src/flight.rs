@@ -96,7 +96,8 @@ fn evaluator_room(simulation: &Simulation) -> usize {
     simulation.max_rows().min(EVALUATOR_ROOM)
 }
 
-/// See [`evaluator_room`]: 16384 samples, about 2 MB.
+/// The samples an evaluator of a flight has room for at first (16384,
+/// about 2 MB); it grows past them only if it must.
 pub const EVALUATOR_ROOM: usize = 16 * 1024;
 
 /// [`fly_until`] with `controller` instead of the setup's own: the one
