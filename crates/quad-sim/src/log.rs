@@ -2,6 +2,7 @@
 //! step, stored in chunks of [`CHUNK_ROWS`] rows.
 
 use std::ops::Range;
+use std::sync::Mutex;
 
 use crate::channels::Layout;
 use crate::record::Recorder;
@@ -31,6 +32,46 @@ pub struct Log {
     len: usize,
     /// Rows that arrived after a chunk could not be allocated.
     dropped: usize,
+}
+
+/// Chunks of dropped logs, kept for the next log of the process (at most
+/// [`SPARE_BYTES`]): a process that flies run after run (Python, the
+/// benchmarks) reuses its memory instead of faulting in fresh pages for
+/// every log.
+// NOTE: without it, glibc gave every finished log's chunks back to the
+// system (the freed heap top exceeds its trim threshold, twice the largest
+// freed block, when a log has more than two chunks) and the next run
+// touched them again: 35,000 page faults and 1.7x the wall time over 30
+// runs of `examples/profile fly`, where the log reserved in one block (the
+// threshold adapting to it) was reused whole.
+static SPARE: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
+
+/// Most bytes of spare chunks kept ([`SPARE`]).
+pub const SPARE_BYTES: usize = 64 << 20;
+
+/// A spare chunk that holds `len` values, if one is kept.
+fn spare_chunk(len: usize) -> Option<Vec<f64>> {
+    let mut spare = SPARE.lock().ok()?;
+    let i = spare.iter().rposition(|c| c.capacity() >= len)?;
+    Some(spare.swap_remove(i))
+}
+
+impl Drop for Log {
+    fn drop(&mut self) {
+        let Ok(mut spare) = SPARE.lock() else {
+            return;
+        };
+        let bytes = |c: &Vec<f64>| c.capacity() * std::mem::size_of::<f64>();
+        let mut kept: usize = spare.iter().map(bytes).sum();
+        for mut chunk in self.chunks.drain(..) {
+            if kept + bytes(&chunk) > SPARE_BYTES || spare.try_reserve(1).is_err() {
+                break;
+            }
+            kept += bytes(&chunk);
+            chunk.clear();
+            spare.push(chunk);
+        }
+    }
 }
 
 /// Two logs are equal when they hold the same rows of the same layout,
@@ -73,9 +114,10 @@ impl Log {
         let mut log = Self::new(layout);
         let chunks = rows.div_ceil(CHUNK_ROWS);
         log.chunks.reserve_exact(chunks);
+        let len = CHUNK_ROWS * layout.width();
         for _ in 0..chunks {
-            log.chunks
-                .push(Vec::with_capacity(CHUNK_ROWS * layout.width()));
+            let chunk = spare_chunk(len).unwrap_or_else(|| Vec::with_capacity(len));
+            log.chunks.push(chunk);
         }
         log
     }
@@ -111,7 +153,7 @@ impl Log {
     /// Adds a chunk, `false` when its memory cannot be had.
     #[cold]
     fn grow(&mut self) -> bool {
-        let mut chunk = Vec::new();
+        let mut chunk = spare_chunk(self.chunk_len()).unwrap_or_default();
         if chunk.try_reserve_exact(self.chunk_len()).is_err() || self.chunks.try_reserve(1).is_err()
         {
             return false;
