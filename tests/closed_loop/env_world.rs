@@ -64,17 +64,15 @@ fn an_env_flies_a_scenarios_wind_through_the_closed_loops_world() {
         .unwrap_or_else(|e| panic!("{e}"));
     let flight = plan.fly(|_| {}).unwrap();
     let log = &flight.log;
-    let wind: Vec<Vec<f64>> = ["wind_x", "wind_y", "wind_z"]
-        .iter()
-        .map(|c| log.column_by_name(c).unwrap())
-        .collect();
+    let [wx, wy, wz] = ["wind_x", "wind_y", "wind_z"].map(|c| log.column_by_name(c).unwrap());
+    let logged: Vec<[f64; 3]> = (0..wx.len()).map(|k| [wx[k], wy[k], wz[k]]).collect();
     let steps = 1900; // every row but the last (which has no step after it)
     assert!(log.len() > steps, "{} rows", log.len());
 
     let hover = env.hover_action();
     let mut obs = [0.0f32; OBS_DIM];
     let (mut varied, mut pushed) = (0.0f64, 0);
-    for k in 0..steps {
+    for (k, run) in logged.iter().enumerate().take(steps) {
         let s = env.step(&hover, &mut obs);
         assert!(!s.terminated, "step {k}: {:?}", s.outcome);
         // Env step k is plant step k, which starts at the log's row k.
@@ -82,11 +80,11 @@ fn an_env_flies_a_scenarios_wind_through_the_closed_loops_world() {
         for axis in 0..3 {
             assert_eq!(
                 w[axis].to_bits(),
-                wind[axis][k].to_bits(),
+                run[axis].to_bits(),
                 "step {k} (t = {} s), axis {axis}: env {} vs run {}",
                 k as f64 * 0.001,
                 w[axis],
-                wind[axis][k]
+                run[axis]
             );
         }
         varied = varied.max((w.x - 1.0).abs());

@@ -66,7 +66,7 @@ fn no_fallback_without_a_window_start() {
 #[test]
 fn a_state_that_overflows_past_validation_never_records_a_non_finite_row() {
     let mut plan = plan(&[]);
-    plan.setup.wind.mean = nalgebra::Vector3::new(1e308, 1e308, 1e308);
+    plan.setup.world.wind.mean = nalgebra::Vector3::new(1e308, 1e308, 1e308);
     let flown = plan.fly(|_| {}).unwrap();
     assert!(
         flown.evaluation.termination.is_diverged(),
