@@ -284,6 +284,12 @@ pub struct InitArgs {
     /// al. 2010); each with every setting at its default, commented
     #[arg(long, value_name = "KIND", default_value = "smc", value_parser = controller_kind())]
     pub controller: ControllerKind,
+    /// The starter to write (each with the --controller's section)
+    #[arg(long, value_name = "TEMPLATE", default_value = "hover")]
+    pub template: crate::template::Template,
+    /// List the templates and exit
+    #[arg(long)]
+    pub list: bool,
 }
 
 /// `smc`, `pid` or `se3`: quad-sim's [`ControllerKind`] names, which clap

@@ -9,6 +9,7 @@ use quad_sim::controller::ControllerKind;
 use crate::Verdict;
 use crate::cli::InitArgs;
 use crate::error::CliError;
+use crate::template::Template;
 
 /// The starter scenario; its `name = "starter"` line is replaced, and its
 /// `[controller]` section (up to `[initial]`) for another `--controller`.
@@ -36,37 +37,71 @@ const NAME_LINE: &str = "name = \"starter\"";
 /// [`CliError::InitName`] for a name that cannot name the output folder,
 /// [`CliError::InitWrite`] when the file cannot be written.
 pub fn init(args: &InitArgs) -> Result<Verdict, CliError> {
+    if args.list {
+        let mut text = String::from("quad init NAME --template TEMPLATE [--controller KIND]:\n");
+        for t in Template::ALL {
+            text.push_str(&format!("  {:<11} {}\n", t.name(), t.about()));
+        }
+        crate::stdout::print(&text)?;
+        return Ok(Verdict::Success);
+    }
     let (path, name) = target(&args.name)?;
-    let text = starter_for(&name, args.controller);
+    let text = args.template.apply(&starter_for(&name, args.controller));
+    // `--template sweep`: NAME-sweep.toml beside NAME.toml, over it.
+    let sweep = args
+        .template
+        .sweep(&format!("{name}-sweep"), &format!("{name}.toml"));
+    let sweep_path = path.with_file_name(format!("{name}-sweep.toml"));
     let existed = std::fs::symlink_metadata(&path).is_ok();
     if existed && !args.force {
         return Err(CliError::InitExists { path });
+    }
+    if sweep.is_some() && std::fs::symlink_metadata(&sweep_path).is_ok() && !args.force {
+        return Err(CliError::InitExists { path: sweep_path });
+    }
+    if let Some(sweep) = &sweep {
+        write(&sweep_path, sweep)?;
     }
     // NOTE: written to a temporary file and renamed into place (removed by
     // the signal handler if interrupted), so the file is never half
     // written; and removed again when the message saying so cannot be
     // written (`quad init NAME >/dev/full` is exit 2 and leaves nothing).
-    quad_output::atomic::write_atomically_with(&path, |w| w.write_all(text.as_bytes())).map_err(
-        |e| match e {
-            quad_output::OutputError::Io { source, .. } => CliError::InitWrite {
-                path: path.clone(),
-                source,
-            },
-            other => CliError::InitWrite {
-                path: path.clone(),
-                source: io::Error::other(other.to_string()),
-            },
-        },
-    )?;
-    let said = crate::stdout::print(&format!(
-        "wrote {0}\nnext: quad check {0} && quad run {0}\n",
-        path.display()
-    ));
+    write(&path, &text)?;
+    let said = crate::stdout::print(&match &sweep {
+        None => format!(
+            "wrote {0}\nnext: quad check {0} && quad run {0}\n",
+            path.display()
+        ),
+        Some(_) => format!(
+            "wrote {0} and {1}\nnext: quad run {0} && quad sweep {1}\n",
+            path.display(),
+            sweep_path.display()
+        ),
+    });
     if said.is_err() && !existed {
         let _ = std::fs::remove_file(&path);
+        if sweep.is_some() {
+            let _ = std::fs::remove_file(&sweep_path);
+        }
     }
     said?;
     Ok(Verdict::Success)
+}
+
+/// Writes `text` to `path`, atomically.
+fn write(path: &std::path::Path, text: &str) -> Result<(), CliError> {
+    quad_output::atomic::write_atomically_with(path, |w| w.write_all(text.as_bytes())).map_err(
+        |e| match e {
+            quad_output::OutputError::Io { source, .. } => CliError::InitWrite {
+                path: path.to_owned(),
+                source,
+            },
+            other => CliError::InitWrite {
+                path: path.to_owned(),
+                source: io::Error::other(other.to_string()),
+            },
+        },
+    )
 }
 
 /// The file to write and the scenario name: `hover` → `hover.toml`, `hover`;

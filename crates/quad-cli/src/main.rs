@@ -25,6 +25,7 @@ mod run;
 mod signals;
 mod stdout;
 mod sweep;
+mod template;
 
 use std::process::ExitCode;
 

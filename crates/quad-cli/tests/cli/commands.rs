@@ -63,6 +63,71 @@ fn init_writes_a_starter_that_checks_and_runs() {
     );
 }
 
+/// Every template of `quad init` flies with exit 0 for every controller
+/// (issue "first hour, second round", item 5); the sweep's file sweeps.
+#[test]
+fn every_init_template_flies_for_every_controller() {
+    let dir = tempfile::tempdir().unwrap();
+    let list = run_in(dir.path(), &["init", "--list"]);
+    assert_eq!(code(&list), 0, "{}", stderr(&list));
+    let templates: Vec<String> = stdout(&list)
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().next().unwrap().to_string())
+        .collect();
+    assert_eq!(
+        templates,
+        ["hover", "waypoints", "trajectory", "step", "sweep"]
+    );
+    for template in &templates {
+        for kind in ["smc", "pid", "se3"] {
+            let name = format!("{template}-{kind}");
+            let out = run_in(
+                dir.path(),
+                &["init", &name, "--template", template, "--controller", kind],
+            );
+            assert_eq!(code(&out), 0, "{name}: {}", stderr(&out));
+            let ran = run_in(
+                dir.path(),
+                &[
+                    "run",
+                    &format!("{name}.toml"),
+                    "--quiet",
+                    "--format",
+                    "summary",
+                ],
+            );
+            assert_eq!(code(&ran), 0, "{name}: {}{}", stdout(&ran), stderr(&ran));
+            if template == "sweep" {
+                let swept = run_in(
+                    dir.path(),
+                    &[
+                        "sweep",
+                        &format!("{name}-sweep.toml"),
+                        "--runs",
+                        "2",
+                        "--quiet",
+                    ],
+                );
+                assert_eq!(
+                    code(&swept),
+                    0,
+                    "{name}: {}{}",
+                    stdout(&swept),
+                    stderr(&swept)
+                );
+            }
+        }
+    }
+    let unknown = run_in(dir.path(), &["init", "x", "--template", "orbit"]);
+    assert_eq!(code(&unknown), 2);
+    assert!(
+        stderr(&unknown).contains("waypoints"),
+        "{}",
+        stderr(&unknown)
+    );
+}
+
 #[test]
 fn init_defaults_to_scenario_toml() {
     let dir = tempfile::tempdir().unwrap();
