@@ -46,7 +46,8 @@ pub struct Log {
 // threshold adapting to it) was reused whole.
 static SPARE: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
 
-/// Most bytes of spare chunks kept ([`SPARE`]).
+/// Most bytes of spare chunks the log keeps for the next log of the
+/// process.
 pub const SPARE_BYTES: usize = 64 << 20;
 
 /// A spare chunk that holds `len` values, if one is kept.
