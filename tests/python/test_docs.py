@@ -106,3 +106,17 @@ def test_the_shell_commands_of_a_page_run_as_written(page: Path, tmp_path: Path,
     env["PATH"] = os.pathsep.join([str(quad_cli.parent), str(Path(sys.executable).parent), env.get("PATH", "")])
     proc = subprocess.run(["bash", "-c", script], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, f"{page.name}: exited {proc.returncode}:\n{proc.stderr[-3000:]}"
+
+
+def test_the_test_command_is_never_silent_for_a_minute(tmp_path):
+    """scripts/test's heartbeat (scripts/heartbeat.sh): a silent step gets a
+    line naming it at every interval, and nothing outlives the script."""
+    script = (
+        f"set -euo pipefail; cd {ROOT}; HEARTBEAT_SECONDS=1; start=$SECONDS; "
+        "source scripts/heartbeat.sh; step 'a silent step'; sleep 3.5; step 'done'"
+    )
+    proc = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    beats = [l for l in proc.stdout.splitlines() if "still running" in l]
+    assert len(beats) >= 2 and all("a silent step" in b for b in beats), proc.stdout
+    assert "==> [0m0" in proc.stdout
