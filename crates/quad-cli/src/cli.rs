@@ -171,9 +171,11 @@ pub struct RunArgs {
     /// reference a --pil run is compared with
     #[arg(long)]
     pub pil_host: bool,
-    /// The board image for --pil (relative to the current folder)
-    #[arg(long, value_name = "ELF", default_value = quad_pil_host::DEFAULT_IMAGE)]
-    pub pil_image: PathBuf,
+    /// The board image for --pil [default: $QUADSIM_PIL_IMAGE, else
+    /// firmware/pil's build in the checkout that built quad, else in the
+    /// current folder]
+    #[arg(long, value_name = "ELF")]
+    pub pil_image: Option<PathBuf>,
     /// The QEMU executable for --pil
     #[arg(long, value_name = "PATH", default_value = "qemu-system-arm")]
     pub qemu: PathBuf,

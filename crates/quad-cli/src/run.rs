@@ -149,7 +149,10 @@ fn pil_target(args: &RunArgs) -> Result<Option<Target>, CliError> {
     }
     Ok(Some(Target::Qemu(QemuOptions {
         qemu: args.qemu.clone(),
-        image: args.pil_image.clone(),
+        image: args
+            .pil_image
+            .clone()
+            .unwrap_or_else(quad_pil_host::default_image),
         timeout: args.pil_timeout,
     })))
 }

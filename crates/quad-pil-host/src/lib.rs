@@ -67,6 +67,27 @@ pub struct QemuOptions {
 /// the repository's root.
 pub const DEFAULT_IMAGE: &str = "firmware/pil/target/thumbv7em-none-eabihf/release/pil-board";
 
+/// The environment variable that names the board image for `--pil`.
+pub const IMAGE_VARIABLE: &str = "QUADSIM_PIL_IMAGE";
+
+/// The board image `--pil` flies when none is given: the one
+/// [`IMAGE_VARIABLE`] names; else the checkout's that built this binary
+/// ([`DEFAULT_IMAGE`] under it), so that an installed `quad` finds it from
+/// any folder; else [`DEFAULT_IMAGE`] under the current folder.
+pub fn default_image() -> PathBuf {
+    if let Some(path) = std::env::var_os(IMAGE_VARIABLE).filter(|p| !p.is_empty()) {
+        return PathBuf::from(path);
+    }
+    // NOTE: this crate's folder at build time, crates/quad-pil-host in the
+    // checkout: the checkout is two folders up.
+    let built = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let image = built.join(DEFAULT_IMAGE);
+    if image.is_file() {
+        return image;
+    }
+    PathBuf::from(DEFAULT_IMAGE)
+}
+
 /// A processor-in-the-loop run failed.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -85,7 +106,7 @@ pub enum PilError {
         source: std::io::Error,
     },
     /// The board image is not there.
-    #[error("no board image at `{}`\nhelp: build it with `cd firmware/pil && cargo build --release`, or pass --pil-image PATH", .0.display())]
+    #[error("no board image at `{}`\nhelp: build it in the checkout with `cd firmware/pil && cargo build --release` (a cross build for thumbv7em-none-eabihf, after `rustup target add thumbv7em-none-eabihf`: about 1 to 3 minutes on 2 cores), or name one with --pil-image PATH or {IMAGE_VARIABLE}=PATH", .0.display())]
     ImageMissing(PathBuf),
     /// Setting up the link (socket, files) failed.
     #[error("cannot set up the link to the board: {0}")]

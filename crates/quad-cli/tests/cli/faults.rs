@@ -355,6 +355,64 @@ fn an_interrupted_run_removes_its_unfinished_files_and_keeps_the_previous_ones()
 /// naming what is missing and how to get it, and writes nothing; a
 /// controller configuration the board cannot fly (valid in f64, out of
 /// range once rounded to the board's f32) is bad input (2).
+/// Without --pil-image, `--pil` flies the image QUADSIM_PIL_IMAGE names,
+/// else the checkout's that built `quad` (from any folder), else the
+/// current folder's (issue "first hour, second round", item 4).
+#[test]
+fn the_board_image_is_found_without_pil_image() {
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let mut cmd = assert_cmd::Command::cargo_bin("quad").unwrap();
+    let out = cmd
+        .current_dir(dir.path())
+        .env("QUADSIM_PIL_IMAGE", "/nonexistent/board.elf")
+        .args(["run", "hover.toml", "--pil", "--out", "o"])
+        .output()
+        .unwrap();
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("no board image at `/nonexistent/board.elf`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("QUADSIM_PIL_IMAGE") && err.contains("minutes"),
+        "{err}"
+    );
+    // From a folder outside the checkout: the checkout's image, when it is
+    // built, or the relative default, never a path of the current folder
+    // that happens to exist.
+    let checkout = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let built = checkout.join(quad_pil_host::DEFAULT_IMAGE);
+    let mut cmd = assert_cmd::Command::cargo_bin("quad").unwrap();
+    let out = cmd
+        .current_dir(dir.path())
+        .env_remove("QUADSIM_PIL_IMAGE")
+        .args([
+            "run",
+            "hover.toml",
+            "--pil",
+            "--qemu",
+            "/nonexistent/qemu",
+            "--out",
+            "o",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(code(&out), 3, "{}", stderr(&out));
+    let err = stderr(&out);
+    if built.is_file() {
+        assert!(err.contains("cannot start `/nonexistent/qemu`"), "{err}");
+    } else {
+        assert!(
+            err.contains(&format!(
+                "no board image at `{}`",
+                quad_pil_host::DEFAULT_IMAGE
+            )),
+            "{err}"
+        );
+    }
+}
+
 #[test]
 fn a_pil_run_without_its_image_or_qemu_exits_3_and_writes_nothing() {
     let dir = folder_with(&[("hover.toml", HOVER)]);
