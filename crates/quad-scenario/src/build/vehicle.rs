@@ -10,10 +10,11 @@ use crate::schema::{Vehicle, VehiclePreset};
 
 /// The plant's parameters, for a plant step of `plant_dt` s.
 pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params, ScenarioError> {
-    let mut p = match v.preset {
+    let preset = match v.preset {
         VehiclePreset::Paper => Params::paper(),
         VehiclePreset::Os4 => Params::os4(),
     };
+    let mut p = preset;
     macro_rules! set {
         ($($field:ident),*) => { $( if let Some(x) = v.$field { p.$field = x.into(); } )* };
     }
@@ -40,6 +41,16 @@ pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params
         p.drag_coefficient = Vector3::from(c);
     }
     p.validate().map_err(|e| {
+        if let ParamError::Inconsistent {
+            field: "rotor_speed_max",
+            reason,
+            ..
+        } = e
+        {
+            if reason.contains("cannot lift") {
+                return cannot_lift(cx, v, &preset, &p);
+            }
+        }
         let (field, value) = match e {
             ParamError::NotFinite { field, value }
             | ParamError::OutOfRange { field, value, .. }
@@ -66,6 +77,68 @@ pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params
         ));
     }
     Ok(p)
+}
+
+/// A vehicle its rotors cannot lift: a cross-key check, reported under the
+/// key most likely wrong (of those the scenario sets, the one furthest from
+/// the preset, in the direction that makes the vehicle too heavy), naming
+/// every key involved and what each would need.
+fn cannot_lift(cx: &Context, v: &Vehicle, preset: &Params, p: &Params) -> ScenarioError {
+    let weight = p.mass * p.gravity;
+    let lift = 4.0 * p.thrust_coefficient * p.rotor_speed_max * p.rotor_speed_max;
+    // How far each set key moved the vehicle towards not flying (a ratio
+    // > 1 makes it heavier or weaker).
+    let candidates = [
+        ("mass", v.mass.is_some(), p.mass / preset.mass, p.mass),
+        (
+            "gravity",
+            v.gravity.is_some(),
+            p.gravity / preset.gravity,
+            p.gravity,
+        ),
+        (
+            "thrust_coefficient",
+            v.thrust_coefficient.is_some(),
+            preset.thrust_coefficient / p.thrust_coefficient,
+            p.thrust_coefficient,
+        ),
+        (
+            "rotor_speed_max",
+            v.rotor_speed_max.is_some(),
+            (preset.rotor_speed_max / p.rotor_speed_max).powi(2),
+            p.rotor_speed_max,
+        ),
+    ];
+    let (key, _, _, value) = candidates
+        .iter()
+        .filter(|c| c.1)
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .copied()
+        .unwrap_or(candidates[3]);
+    let needed_speed = (weight / (4.0 * p.thrust_coefficient)).sqrt();
+    let max_mass = lift / p.gravity;
+    let mut message = format!(
+        "four rotors cannot lift the vehicle: its weight m g = {} kg × {} m/s² = {:.4} N is at \
+         least their most thrust 4 b ω_max² = 4 × {} N·s² × ({} rad/s)² = {:.4} N \
+         (vehicle.mass, vehicle.gravity, vehicle.thrust_coefficient, vehicle.rotor_speed_max); \
+         it flies with a mass below {:.4} kg, or rotor_speed_max above {:.1} rad/s",
+        p.mass,
+        p.gravity,
+        weight,
+        p.thrust_coefficient,
+        p.rotor_speed_max,
+        lift,
+        max_mass,
+        needed_speed
+    );
+    if key == "mass" && p.mass / 1000.0 < max_mass {
+        message.push_str(&format!(
+            " (a mass in grams? {} g is {} kg)",
+            p.mass,
+            p.mass / 1000.0
+        ));
+    }
+    cx.invalid(format!("vehicle.{key}"), value, message)
 }
 
 /// Maps a library field name (`inertia.x`) to its TOML form (`inertia[0]`).
@@ -125,6 +198,22 @@ mod tests {
         ] {
             refused(&[set], key, says);
         }
+        // A cross-key refusal under the key most likely wrong, naming
+        // every key involved (issue "first hour, second round", item 6).
+        let e = refused(&["vehicle.mass=650"], "vehicle.mass", "cannot lift").to_string();
+        for says in [
+            "vehicle.rotor_speed_max",
+            "vehicle.thrust_coefficient",
+            "a mass in grams? 650 g is 0.65 kg",
+            "rotor_speed_max above",
+        ] {
+            assert!(e.contains(says), "{says}: {e}");
+        }
+        refused(
+            &["vehicle.mass=0.8", "vehicle.thrust_coefficient=1e-6"],
+            "vehicle.thrust_coefficient",
+            "cannot lift",
+        );
         accepted(&[
             "vehicle.preset=\"os4\"",
             "vehicle.mass=0.8",
