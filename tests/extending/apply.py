@@ -70,14 +70,19 @@ after(
     "pub use model::ModelSpec;\n",
     "pub use pd::PdSpec;\n",
 )
+def bump_protocol() -> None:
+    """Bumps quad-pil's protocol `VERSION`: the wire's types changed."""
+    wire = WS / "crates/quad-pil/src/wire.rs"
+    text = wire.read_text()
+    marker = "pub const VERSION: u16 = "
+    start = text.index(marker) + len(marker)
+    end = text.index(";", start)
+    wire.write_text(text[:start] + str(int(text[start:end]) + 1) + text[end:])
+    touched.add("crates/quad-pil/src/wire.rs")
+
+
 # The wire's configuration enum has a new variant.
-wire = WS / "crates/quad-pil/src/wire.rs"
-text = wire.read_text()
-marker = "pub const VERSION: u16 = "
-start = text.index(marker) + len(marker)
-end = text.index(";", start)
-wire.write_text(text[:start] + str(int(text[start:end]) + 1) + text[end:])
-touched.add("crates/quad-pil/src/wire.rs")
+bump_protocol()
 
 # A wind model: its file, its term in `Wind`, its scenario table and build.
 copy("wind/shear.rs", "crates/quad-model/src/wind/shear.rs")
@@ -307,10 +312,7 @@ after(
     "            )?,\n",
 )
 # The wire's `Segment` has a new variant: a second bump.
-text = wire.read_text()
-start = text.index(marker) + len(marker)
-end = text.index(";", start)
-wire.write_text(text[:start] + str(int(text[start:end]) + 1) + text[end:])
+bump_protocol()
 
 for path in sorted(touched):
     print(path)
