@@ -6,7 +6,8 @@
 
 use std::{env, fs, path::PathBuf};
 
-fn main() {
+// NOTE: `pub`: firmware/pil's build script calls it as a module.
+pub fn main() {
     let out = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR is set by cargo"));
     fs::copy("memory.x", out.join("memory.x")).expect("memory.x is next to Cargo.toml");
     println!("cargo:rustc-link-search={}", out.display());

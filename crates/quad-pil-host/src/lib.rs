@@ -22,6 +22,7 @@
 //! exchange per inner tick), unlike every other run.
 
 mod convert;
+mod image;
 mod link;
 mod qemu;
 mod report;
@@ -39,6 +40,7 @@ use quad_sim::controller::DynController;
 use quad_sim::flight::{self, Flight};
 use quad_sim::simulation::SetupError;
 
+pub use image::{BuildId, ImageIds, image_ids};
 pub use link::{Link, LocalLink};
 pub use qemu::{QemuLink, stop_emulators};
 pub use report::{Board, CLOCK_HZ, PilReport, TickStats, TimingReport, UpdateStats};
@@ -87,6 +89,20 @@ pub enum PilError {
     /// The board image is not there.
     #[error("no board image at `{}`\nhelp: build it with `cd firmware/pil && cargo build --release`, or pass --pil-image PATH", .0.display())]
     ImageMissing(PathBuf),
+    /// The board runs another image than the file the host launched: the
+    /// file was changed after linking (bytes flipped, patched, stripped),
+    /// or carries no build id.
+    #[error("{}", image_mismatch(image, *board, *expected, *carried))]
+    ImageMismatch {
+        /// The file given to QEMU.
+        image: PathBuf,
+        /// The build id the board reported (`None`: it has none).
+        board: Option<BuildId>,
+        /// The id the host expects: the hash of the file's content.
+        expected: BuildId,
+        /// The id the file carries in its build-id note.
+        carried: Option<BuildId>,
+    },
     /// Setting up the link (socket, files) failed.
     #[error("cannot set up the link to the board: {0}")]
     Io(#[from] std::io::Error),
@@ -138,6 +154,32 @@ pub enum PilError {
     /// The simulation could not be built.
     #[error(transparent)]
     Setup(#[from] SetupError),
+}
+
+fn image_mismatch(
+    image: &std::path::Path,
+    board: Option<BuildId>,
+    expected: BuildId,
+    carried: Option<BuildId>,
+) -> String {
+    let image = image.display();
+    let what = match (carried, board) {
+        (Some(carried), _) if carried != expected => format!(
+            "the board image `{image}` carries build id {carried}, but its content hashes to {expected}: it was changed after linking (corrupted, patched or stripped)"
+        ),
+        (None, _) => format!(
+            "the board image `{image}` carries no build id (its content hashes to {expected}): it was not linked by firmware/pil's build (`--build-id=sha1`)"
+        ),
+        (Some(_), Some(board)) => format!(
+            "the board runs image {board}, but the host expects image {expected}, the build id of `{image}`"
+        ),
+        (Some(_), None) => format!(
+            "the board reports no build id, but the host expects image {expected}, the build id of `{image}`"
+        ),
+    };
+    format!(
+        "{what}\nhelp: rebuild the image with `cd firmware/pil && cargo build --release`, or pass --pil-image PATH of an image as the linker wrote it"
+    )
 }
 
 fn output_note(output: &str) -> String {

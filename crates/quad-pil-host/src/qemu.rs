@@ -26,6 +26,7 @@ use std::time::{Duration, Instant};
 use quad_pil::frame::{self, Deframer, MAX_FRAME, MAX_PAYLOAD};
 use quad_pil::wire::{Down, Hello, Up, VERSION};
 
+use super::image::{BuildId, ImageIds, image_ids};
 use super::link::Link;
 use super::{PilError, QemuOptions, describe};
 
@@ -138,6 +139,8 @@ impl QemuLink {
         if !options.image.is_file() {
             return Err(PilError::ImageMissing(options.image.clone()));
         }
+        // What the board must report: the hash of the file QEMU loads.
+        let ids = image_ids(&options.image)?;
         let dir = std::env::temp_dir().join(format!(
             "quadsim-pil-{}-{}",
             std::process::id(),
@@ -179,6 +182,15 @@ impl QemuLink {
                 });
             }
         };
+        // A file that no longer hashes to the id it carries is refused at
+        // once, before the board boots it (its changed code may never reach
+        // the hello); after the spawn, so that a missing QEMU is named first.
+        if let Err(e) = check_image(&options.image, &ids, ids.carried) {
+            let _ = child.kill();
+            let _ = child.wait();
+            let _ = fs::remove_dir_all(&dir);
+            return Err(e);
+        }
         let deadline = Instant::now() + options.timeout;
         let stream = loop {
             match listener.accept() {
@@ -227,11 +239,15 @@ impl QemuLink {
                 core_hz: 0,
                 calibration_instructions: 0,
                 calibration_counts: 0,
+                build_id: None,
             },
         };
         let when = "waiting for the board's hello";
         match link.receive(|| when.to_owned())? {
-            Up::Hello(hello) if hello.version == VERSION => link.hello = hello,
+            Up::Hello(hello) if hello.version == VERSION => {
+                check_image(&options.image, &ids, hello.build_id.map(BuildId))?;
+                link.hello = hello;
+            }
             other => {
                 return Err(PilError::Unexpected {
                     when: when.into(),
@@ -297,6 +313,25 @@ impl QemuLink {
             when: when.to_owned(),
             got: "the link closed".into(),
         }
+    }
+}
+
+/// Refuses a board that runs (or an image file that carries) another
+/// build id than the hash of the image file's content.
+pub(super) fn check_image(
+    image: &std::path::Path,
+    ids: &ImageIds,
+    board: Option<BuildId>,
+) -> Result<(), PilError> {
+    if board == Some(ids.computed) && ids.carried == Some(ids.computed) {
+        Ok(())
+    } else {
+        Err(PilError::ImageMismatch {
+            image: image.to_owned(),
+            board,
+            expected: ids.computed,
+            carried: ids.carried,
+        })
     }
 }
 
@@ -366,6 +401,46 @@ pub fn stop_emulators() -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_board_or_a_file_with_another_build_id_is_refused_naming_both() {
+        let id = |b| BuildId([b; 20]);
+        let image = std::path::Path::new("pil-board");
+        let intact = ImageIds {
+            carried: Some(id(1)),
+            computed: id(1),
+        };
+        assert!(check_image(image, &intact, Some(id(1))).is_ok());
+        // The board runs another image than the file's.
+        let e = check_image(image, &intact, Some(id(2)))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&id(2).to_string()) && e.contains(&id(1).to_string()),
+            "{e}"
+        );
+        assert!(e.contains("the board runs image"), "{e}");
+        // The file changed after linking: it carries 1, hashes to 3.
+        let changed = ImageIds {
+            carried: Some(id(1)),
+            computed: id(3),
+        };
+        let e = check_image(image, &changed, Some(id(1)))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&id(1).to_string()) && e.contains(&id(3).to_string()),
+            "{e}"
+        );
+        assert!(e.contains("changed after linking"), "{e}");
+        // An image without an id (and a board without one).
+        let none = ImageIds {
+            carried: None,
+            computed: id(4),
+        };
+        let e = check_image(image, &none, None).unwrap_err().to_string();
+        assert!(e.contains("carries no build id"), "{e}");
+    }
 
     #[test]
     fn zeros_are_doubled_and_nothing_else_changes() {

@@ -16,8 +16,8 @@ use serde::{Deserialize, Serialize};
 
 /// Version of the protocol; [`Down::Configure`] and [`Up::Hello`] carry it
 /// and a board refuses another. Version 3 added the baseline controllers
-/// to [`ControllerSetup`].
-pub const VERSION: u16 = 3;
+/// to [`ControllerSetup`]; version 4 the image's build id to [`Hello`].
+pub const VERSION: u16 = 4;
 
 /// Most mission segments a board holds.
 pub const MISSION_CAPACITY: usize = 32;
@@ -132,6 +132,11 @@ pub struct Hello {
     /// is their ratio (exact under QEMU's `-icount`; on silicon the counter
     /// counts cycles, and the ratio is the loop's instructions per cycle).
     pub calibration_counts: u32,
+    /// The build id of the image the board runs, read from its flash: the
+    /// linker's SHA-1 of the image file (`--build-id=sha1`), which the host
+    /// computes from the file it launches and compares. `None`: the image
+    /// carries none.
+    pub build_id: Option<[u8; 20]>,
 }
 
 /// One tick's command: [`Command`]'s fields, its status as bits (a

@@ -321,6 +321,7 @@ fn main() -> ! {
         core_hz: rcc.clocks.sysclk().raw(),
         calibration_instructions,
         calibration_counts,
+        build_id: build_id(),
     }));
 
     // Configuration, in thread mode, until `Start`.
@@ -355,6 +356,29 @@ fn main() -> ! {
     // SAFETY: BOARD is set; the handler is the only other user.
     unsafe { NVIC::unmask(Interrupt::TIM2) };
     idle()
+}
+
+/// The linker's build id of this image, from its GNU note in flash
+/// (memory.x's `.build_id`, build.rs's `--build-id=sha1`); `None` for an
+/// image linked without one.
+fn build_id() -> Option<[u8; 20]> {
+    unsafe extern "C" {
+        static __build_id: u8;
+        static __ebuild_id: u8;
+    }
+    // SAFETY: the linker symbols bound the note's bytes in flash, which
+    // nothing writes.
+    let note = unsafe {
+        let start = &raw const __build_id;
+        let end = &raw const __ebuild_id;
+        core::slice::from_raw_parts(start, (end as usize).saturating_sub(start as usize))
+    };
+    // namesz 4, descsz 20, type 3 (NT_GNU_BUILD_ID), "GNU\0", the id.
+    let header: &[u8] = &[4, 0, 0, 0, 20, 0, 0, 0, 3, 0, 0, 0, b'G', b'N', b'U', 0];
+    let id = note.strip_prefix(header)?.get(..20)?;
+    let mut out = [0; 20];
+    out.copy_from_slice(id);
+    Some(out)
 }
 
 /// Sleeps between interrupts, for good.

@@ -893,3 +893,121 @@ fn a_kill_9_of_a_pil_run_ends_its_emulator() {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
 }
+
+/// The board image and QEMU, or `None` (the test skips) when either is
+/// missing and QUADSIM_REQUIRE_PIL is not set.
+fn pil_image() -> Option<std::path::PathBuf> {
+    let image = workspace().join(quad_pil_host::DEFAULT_IMAGE);
+    let qemu = std::process::Command::new("qemu-system-arm")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if qemu && image.is_file() {
+        return Some(image);
+    }
+    assert!(
+        std::env::var_os("QUADSIM_REQUIRE_PIL").is_none(),
+        "QUADSIM_REQUIRE_PIL is set, but qemu-system-arm or {} is missing",
+        image.display()
+    );
+    eprintln!("skipped: no qemu-system-arm or no {}", image.display());
+    None
+}
+
+/// The file range of the first loadable segment with the permission bits
+/// `flags` (1 execute, 2 write) and file bytes, of a 32-bit little-endian
+/// ELF file: the board's code, or its data's initial values.
+fn segment(elf: &[u8], flags: usize) -> std::ops::Range<usize> {
+    let u16_at = |at: usize| usize::from(u16::from_le_bytes([elf[at], elf[at + 1]]));
+    let u32_at = |at: usize| u32::from_le_bytes(elf[at..at + 4].try_into().unwrap()) as usize;
+    let (phoff, phentsize, phnum) = (u32_at(0x1c), u16_at(0x2a), u16_at(0x2c));
+    (0..phnum)
+        .map(|i| phoff + i * phentsize)
+        .find(|&ph| u32_at(ph) == 1 && u32_at(ph + 24) & flags == flags && u32_at(ph + 16) > 0)
+        .map(|ph| u32_at(ph + 4)..u32_at(ph + 4) + u32_at(ph + 16))
+        .expect("the image has such a PT_LOAD segment")
+}
+
+#[test]
+fn a_pil_image_with_flipped_bytes_is_refused_with_exit_3_naming_both_build_ids() {
+    // Issue 28, item 12: 200 bytes flipped in the board image flew and
+    // exited 0 with other results. The board reports the linker's build id
+    // of its image; the host hashes the file it launches and compares.
+    let Some(image) = pil_image() else { return };
+    let intact = quad_pil_host::image_ids(&image).unwrap();
+    assert_eq!(
+        intact.carried,
+        Some(intact.computed),
+        "the image as the linker wrote it hashes to its own build id (rust-lld's hash changed?)"
+    );
+    let dir = folder_with(&[("hover.toml", HOVER)]);
+    let original = std::fs::read(&image).unwrap();
+    // 200 bytes in the middle of the code; 8 in the data's initial values.
+    let flipped = |range: std::ops::Range<usize>, n: usize| {
+        let mut bytes = original.clone();
+        let middle = range.start + range.len() / 2;
+        for byte in &mut bytes[middle..middle + n] {
+            *byte ^= 0x5a;
+        }
+        bytes
+    };
+    let copies = [
+        ("code.elf", flipped(segment(&original, 1), 200)),
+        ("data.elf", flipped(segment(&original, 2), 8)),
+    ];
+    for (name, bytes) in copies {
+        let copy = dir.path().join(name);
+        std::fs::write(&copy, bytes).unwrap();
+        let ids = quad_pil_host::image_ids(&copy).unwrap();
+        assert_eq!(ids.carried, intact.carried);
+        assert_ne!(ids.computed, intact.computed);
+        let started = std::time::Instant::now();
+        let out = run_in(
+            dir.path(),
+            &[
+                "run",
+                "hover.toml",
+                "--pil",
+                "--pil-image",
+                name,
+                "--out",
+                "o",
+            ],
+        );
+        let err = stderr(&out);
+        assert_eq!(code(&out), 3, "{name}: {err}");
+        assert!(
+            err.contains(&intact.computed.to_string()) && err.contains(&ids.computed.to_string()),
+            "{name}: the message names the image's build id and the hash of the file: {err}"
+        );
+        assert!(err.contains("changed after linking"), "{name}: {err}");
+        assert!(
+            !dir.path().join("o").join("run.csv").exists(),
+            "{name}: nothing flown"
+        );
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(10),
+            "{name}: refused at once"
+        );
+    }
+    // The intact image passes the same check and flies.
+    let out = run_in(
+        dir.path(),
+        &[
+            "run",
+            "hover.toml",
+            "--pil",
+            "--quiet",
+            "--set",
+            "sim.duration=0.2",
+            "--set",
+            "pass.landed=false",
+            "--out",
+            "o",
+            "--pil-image",
+            image.to_str().unwrap(),
+        ],
+    );
+    assert_ne!(code(&out), 3, "{}", stderr(&out));
+    assert!(dir.path().join("o").join("run.csv").is_file());
+}
