@@ -74,3 +74,51 @@ def test_a_billion_run_sweep_starts_at_once_and_ctrl_c_stops_it():
     with pytest.raises(KeyboardInterrupt):
         interrupt_after(0.3)
         quadsim.Sweep(ROBUSTNESS, runs=2**64 - 1).run()
+
+
+def executors():
+    """The executors a sweep runs on: thread and process pools, and a
+    local Dask cluster when distributed is installed."""
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    yield "threads", lambda: ThreadPoolExecutor(max_workers=2)
+    yield "processes", lambda: ProcessPoolExecutor(max_workers=2)
+    try:
+        import distributed
+    except ImportError:
+        return
+
+    class DaskExecutor:
+        def __enter__(self):
+            self.client = distributed.Client(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None)
+            return self.client.get_executor()
+
+        def __exit__(self, *exc):
+            self.client.close()
+
+    yield "dask", DaskExecutor
+
+
+@pytest.mark.parametrize("kind, make", list(executors()), ids=[k for k, _ in executors()])
+def test_ctrl_c_stops_a_sweep_on_an_executor_within_100_ms_and_frees_its_workers(kind, make):
+    # Issue 28, item 11: the batches already running went on (25,000 runs
+    # each) and the `with` block waited; 30 s later the process had not
+    # exited. Each batch polls a flag every 20 ms and stops.
+    with make() as executor:
+        # Workers up first (a process pool forks on its first task).
+        assert len(quadsim.sweep(ROBUSTNESS, runs=4, executor=executor, progress=False)) == 4
+        timer = interrupt_after(0.5)
+        start = time.perf_counter()
+        with pytest.raises(KeyboardInterrupt):
+            quadsim.sweep(ROBUSTNESS, runs=100_000, executor=executor, batch_size=25_000, progress=False)
+        late = time.perf_counter() - start - 0.5
+        timer.cancel()
+        # The running batches have stopped: both workers take new work at once.
+        free = time.perf_counter()
+        assert [f.result(timeout=5) for f in [executor.submit(abs, -i) for i in range(4)]] == [0, 1, 2, 3]
+        free = time.perf_counter() - free
+        closing = time.perf_counter()
+    closing = time.perf_counter() - closing
+    assert late < 0.1, f"{kind}: KeyboardInterrupt {late * 1000:.0f} ms after the signal"
+    assert free < 0.1, f"{kind}: the workers were busy for {free * 1000:.0f} ms more"
+    assert closing < 2.0, f"{kind}: closing the executor took {closing:.1f} s"

@@ -75,7 +75,22 @@ impl VecEnv {
     /// (`len × OBS_DIM`, row-major). `Some(seed)` reseeds sub-environment `i`
     /// with `seed + i`; `None` continues each one's stream.
     pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<(), EnvError> {
+        self.reset_masked(seed, None, obs)
+    }
+
+    /// [`VecEnv::reset`] of the sub-environments where `mask` (`len`
+    /// flags; `None`: all) is true, Gymnasium's `reset_mask`: the others
+    /// keep their episodes and their rows of `obs` are untouched.
+    pub fn reset_masked(
+        &mut self,
+        seed: Option<u64>,
+        mask: Option<&[bool]>,
+        obs: &mut [f32],
+    ) -> Result<(), EnvError> {
         check_len("observations", obs.len(), self.len() * OBS_DIM)?;
+        if let Some(mask) = mask {
+            check_len("reset_mask", mask.len(), self.len())?;
+        }
         let (envs, pending) = (&mut self.envs, &mut self.pending);
         pool::run(|| {
             envs.par_iter_mut()
@@ -84,8 +99,10 @@ impl VecEnv {
                 .enumerate()
                 .with_min_len(MIN_ENVS_PER_TASK)
                 .for_each(|(i, ((env, pending), o))| {
-                    env.reset(seed.map(|s| s.wrapping_add(i as u64)), o);
-                    *pending = false;
+                    if mask.is_none_or(|m| m[i]) {
+                        env.reset(seed.map(|s| s.wrapping_add(i as u64)), o);
+                        *pending = false;
+                    }
                 })
         });
         Ok(())

@@ -360,3 +360,31 @@ fn the_same_step_autoreset_steps_exactly_like_single_envs_reset_at_once() {
         "episodes ended ({ends}, {crashes} terminated)"
     );
 }
+
+#[test]
+fn a_reset_mask_resets_only_its_sub_environments_and_its_length_is_checked() {
+    // Gymnasium's `reset_mask` (issue 28, item 17): the masked envs start
+    // a new episode as a fresh reset would; the others keep theirs.
+    let c = EnvConfig::new(Task::Recover, ActionMode::RotorSpeeds);
+    let mut envs = VecEnv::new(c.clone(), 3, 7).unwrap();
+    let mut first = vec![0.0; 3 * OBS_DIM];
+    envs.reset(Some(7), &mut first).unwrap();
+    let (mut obs, mut r, mut te, mut tr) =
+        (vec![0.0; 3 * OBS_DIM], [0.0; 3], [false; 3], [false; 3]);
+    let actions = [0.2f32; 3 * 4];
+    for _ in 0..10 {
+        envs.step(&actions, &mut obs, &mut r, &mut te, &mut tr)
+            .unwrap();
+    }
+    let moved = obs.clone();
+    envs.reset_masked(Some(7), Some(&[false, true, false]), &mut obs)
+        .unwrap();
+    assert_eq!(obs[..OBS_DIM], moved[..OBS_DIM]);
+    assert_eq!(obs[OBS_DIM..2 * OBS_DIM], first[OBS_DIM..2 * OBS_DIM]);
+    assert_eq!(obs[2 * OBS_DIM..], moved[2 * OBS_DIM..]);
+    let e = envs
+        .reset_masked(None, Some(&[true, false]), &mut obs)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("reset_mask") && e.contains("length 3"), "{e}");
+}

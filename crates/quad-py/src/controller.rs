@@ -5,7 +5,6 @@
 //! conversions of measurements, references and status.
 
 use numpy::PyArray1;
-use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use quad_control::{AttitudeReference, Command, Measurement, PositionReference, Setpoint, Status};
@@ -52,7 +51,7 @@ pub(crate) fn setpoint(value: Option<&Bound<'_, PyAny>>) -> PyResult<Setpoint<f6
         return if s == "off" {
             Ok(Setpoint::MotorsOff)
         } else {
-            Err(PyValueError::new_err(format!(
+            Err(crate::errors::argument(format!(
                 "reference: the only string reference is \"off\", got {s:?}"
             )))
         };
@@ -65,12 +64,12 @@ pub(crate) fn setpoint(value: Option<&Bound<'_, PyAny>>) -> PyResult<Setpoint<f6
         }
         .extract()
         .map_err(|_| {
-            PyTypeError::new_err("reference: expected a dict, (x, y, z[, yaw]), \"off\" or None")
+            crate::errors::argument("reference: expected a dict, (x, y, z[, yaw]), \"off\" or None")
         })?;
         return match v[..] {
             [x, y, z] => Ok(Setpoint::Position(PositionReference::hold([x, y, z], 0.0))),
             [x, y, z, yaw] => Ok(Setpoint::Position(PositionReference::hold([x, y, z], yaw))),
-            _ => Err(PyValueError::new_err(format!(
+            _ => Err(crate::errors::argument(format!(
                 "reference: expected (x, y, z[, yaw]), got {} numbers",
                 v.len()
             ))),
@@ -84,7 +83,7 @@ pub(crate) fn setpoint(value: Option<&Bound<'_, PyAny>>) -> PyResult<Setpoint<f6
     for k in d.keys() {
         let k: String = k.extract()?;
         if !keys.contains(&k.as_str()) {
-            return Err(PyValueError::new_err(format!(
+            return Err(crate::errors::argument(format!(
                 "reference: unknown key {k:?}; a position reference has {POSITION_KEYS:?}, an attitude reference {ATTITUDE_KEYS:?}"
             )));
         }
@@ -94,10 +93,14 @@ pub(crate) fn setpoint(value: Option<&Bound<'_, PyAny>>) -> PyResult<Setpoint<f6
             convert::floats::<3>(&v, &format!("reference[{k:?}]"))
         })
     };
-    let f = |k: &str| -> PyResult<f64> { d.get_item(k)?.map_or(Ok(0.0), |v| v.extract()) };
+    let f = |k: &str| -> PyResult<f64> {
+        d.get_item(k)?.map_or(Ok(0.0), |v| {
+            crate::args::float(&v, &format!("reference[{k:?}]"))
+        })
+    };
     if d.contains("attitude")? {
         if !d.contains("z")? {
-            return Err(PyValueError::new_err(
+            return Err(crate::errors::argument(
                 "reference: an attitude reference needs \"z\" (m)",
             ));
         }
@@ -119,7 +122,7 @@ pub(crate) fn setpoint(value: Option<&Bound<'_, PyAny>>) -> PyResult<Setpoint<f6
             yaw_acceleration: f("yaw_acceleration")?,
         }))
     } else {
-        Err(PyValueError::new_err(
+        Err(crate::errors::argument(
             "reference: a dict reference needs \"position\" or \"attitude\"",
         ))
     }
@@ -175,12 +178,12 @@ impl Controller {
             Some(c) if c.is_instance_of::<PyString>() => table.set_item("preset", c)?,
             Some(c) => {
                 let d = c.cast::<PyDict>().map_err(|_| {
-                    PyTypeError::new_err(format!(
+                    crate::errors::argument(format!(
                         "{origin}: config: expected a dict of `[controller]` keys"
                     ))
                 })?;
                 if d.contains("kind")? {
-                    return Err(PyValueError::new_err(format!(
+                    return Err(crate::errors::argument(format!(
                         "{origin}: config: give the kind as `kind=`, not in the dict"
                     )));
                 }
@@ -253,14 +256,20 @@ pub(crate) fn kind_of(name: &str) -> PyResult<ControllerKind> {
 #[pymethods]
 impl Controller {
     #[new]
-    #[pyo3(signature = (kind = "smc", config = None, vehicle = None))]
+    #[pyo3(signature = (kind = None, config = None, vehicle = None), text_signature = "(kind=\"smc\", config=None, vehicle=None)")]
     fn new(
         py: Python<'_>,
-        kind: &str,
+        kind: Option<&Bound<'_, PyAny>>,
         config: Option<&Bound<'_, PyAny>>,
         vehicle: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        Self::build(py, kind_of(kind)?, config, vehicle)
+        let kind = crate::args::optional_string(kind, "kind")?;
+        Self::build(
+            py,
+            kind_of(kind.as_deref().unwrap_or("smc"))?,
+            config,
+            vehicle,
+        )
     }
 
     /// The `controller.kind`: `"smc"`, `"pid"` or `"se3"`.
@@ -304,8 +313,9 @@ impl Controller {
         py: Python<'py>,
         measurement: &Bound<'_, PyAny>,
         reference: Option<&Bound<'_, PyAny>>,
-        dt: f64,
+        dt: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let dt = crate::args::float(dt, "dt")?;
         let c = self
             .controller
             .update(&self::measurement(measurement)?, &setpoint(reference)?, dt);
@@ -317,8 +327,9 @@ impl Controller {
         &mut self,
         measurement: &Bound<'_, PyAny>,
         reference: Option<&Bound<'_, PyAny>>,
-        dt: f64,
+        dt: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
+        let dt = crate::args::float(dt, "dt")?;
         self.controller
             .update_outer(&self::measurement(measurement)?, &setpoint(reference)?, dt);
         Ok(())
@@ -330,8 +341,9 @@ impl Controller {
         &mut self,
         py: Python<'py>,
         measurement: &Bound<'_, PyAny>,
-        dt: f64,
+        dt: &Bound<'_, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let dt = crate::args::float(dt, "dt")?;
         let c = self
             .controller
             .update_inner(&self::measurement(measurement)?, dt);

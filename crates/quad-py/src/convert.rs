@@ -2,7 +2,7 @@
 //! scenario keys (`vehicle.mass`, `mission[1].altitude`).
 
 use pyo3::IntoPyObjectExt;
-use pyo3::exceptions::{PyKeyError, PyTypeError};
+use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use quad_scenario::Override;
@@ -76,12 +76,12 @@ fn to_toml_at(value: &Bound<'_, PyAny>, what: &str, depth: usize) -> PyResult<to
         }
     }
     if value.is_none() {
-        return Err(PyTypeError::new_err(format!(
+        return Err(crate::errors::argument(format!(
             "{what}: None has no TOML form; leave the key out instead"
         )));
     }
     let ty = value.get_type().name()?;
-    Err(PyTypeError::new_err(format!(
+    Err(crate::errors::argument(format!(
         "{what}: a {ty} has no TOML form (use bool, int, float, str, a list or a dict)"
     )))
 }
@@ -99,7 +99,7 @@ fn dict_to_table_at(dict: &Bound<'_, PyDict>, what: &str, depth: usize) -> PyRes
     let mut table = toml::Table::new();
     for (k, v) in dict.iter() {
         let key: String = k.extract().map_err(|_| {
-            PyTypeError::new_err(format!(
+            crate::errors::argument(format!(
                 "{what}: keys must be str, got {}",
                 k.repr().map_or_else(|_| "?".into(), |r| r.to_string())
             ))
@@ -190,13 +190,13 @@ pub fn overrides(
                 out.push(assignment(&k.extract::<String>()?, &v)?);
             }
         } else if p.is_instance_of::<PyString>() {
-            return Err(PyTypeError::new_err(
+            return Err(crate::errors::argument(
                 "overrides: expected a dict {\"vehicle.mass\": 0.8} or a list of \"KEY=VALUE\" strings, got a str",
             ));
         } else {
             for item in p.try_iter()? {
                 let text = item?.extract::<String>().map_err(|_| {
-                    PyTypeError::new_err(
+                    crate::errors::argument(
                         "overrides: a list of overrides must hold \"KEY=VALUE\" strings",
                     )
                 })?;
@@ -241,15 +241,24 @@ pub fn floats<const N: usize>(value: &Bound<'_, PyAny>, what: &str) -> PyResult<
     } else {
         value.clone()
     };
-    let v: Vec<f64> = plain
-        .extract()
-        .map_err(|_| PyTypeError::new_err(format!("{what}: expected a sequence of {N} numbers")))?;
-    v.try_into().map_err(|v: Vec<f64>| {
-        pyo3::exceptions::PyValueError::new_err(format!(
-            "{what}: expected {N} numbers, got {}",
+    let shape = value
+        .getattr("shape")
+        .ok()
+        .map(|s| format!(" (an array of shape {})", crate::args::shown(&s)))
+        .unwrap_or_default();
+    let v: Vec<f64> = plain.extract().map_err(|_| {
+        crate::errors::argument(format!(
+            "{what} = {}{shape}: expected a sequence of {N} numbers",
+            crate::args::shown(value)
+        ))
+    })?;
+    let v: [f64; N] = v.try_into().map_err(|v: Vec<f64>| {
+        crate::errors::argument(format!(
+            "{what}: expected {N} numbers, got {}{shape}",
             v.len()
         ))
-    })
+    })?;
+    Ok(v)
 }
 
 /// A scenario built from Python values for some of its tables (the dicts
@@ -274,7 +283,7 @@ pub fn partial_plan(
                 to_toml(v, name)?
             } else {
                 let dict = v.cast::<PyDict>().map_err(|_| {
-                    PyTypeError::new_err(format!(
+                    crate::errors::argument(format!(
                         "{name}: expected a dict of `[{name}]` keys of a scenario file"
                     ))
                 })?;
@@ -295,17 +304,14 @@ pub fn seed(value: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Option<u64
     let Some(value) = value.filter(|v| !v.is_none()) else {
         return Ok(None);
     };
-    if value.is_instance_of::<PyBool>() || !value.is_instance_of::<PyInt>() {
-        return Err(crate::errors::scenario(format!(
+    let bad = || {
+        crate::errors::argument(format!(
             "{what} must be an integer from 0 to 2**64 - 1, got {}",
-            value
-                .repr()
-                .map_or_else(|_| "?".to_string(), |r| r.to_string())
-        )));
-    }
-    value.extract::<u64>().map(Some).map_err(|_| {
-        crate::errors::scenario(format!(
-            "{what} must be an integer from 0 to 2**64 - 1, got {value}"
+            crate::args::shown(value)
         ))
-    })
+    };
+    if value.is_instance_of::<PyBool>() || !value.is_instance_of::<PyInt>() {
+        return Err(bad());
+    }
+    value.extract::<u64>().map(Some).map_err(|_| bad())
 }

@@ -4,9 +4,9 @@
 
 use std::sync::Arc;
 
+use numpy::ndarray::{Ix1, Ix2};
 use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadwriteArray, PyReadwriteArray1,
-    PyReadwriteArray2,
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -16,6 +16,7 @@ use quad_env::{
 };
 use quad_sim::sampling::Law;
 
+use crate::args;
 use crate::convert;
 use crate::errors;
 
@@ -308,14 +309,14 @@ pub struct NativeEnv {
 #[pymethods]
 impl NativeEnv {
     #[new]
-    #[pyo3(signature = (task = "hover", action_mode = "rotor", kwargs = None, seed = 0))]
+    #[pyo3(signature = (task = None, action_mode = None, kwargs = None, seed = None), text_signature = "(task=\"hover\", action_mode=\"rotor\", kwargs=None, seed=0)")]
     fn new(
-        task: &str,
-        action_mode: &str,
-        kwargs: Option<&Bound<'_, PyDict>>,
-        seed: u64,
+        task: Option<&Bound<'_, PyAny>>,
+        action_mode: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let c = config(task, action_mode, kwargs)?;
+        let (c, seed) = config_args(task, action_mode, kwargs, seed)?;
         let env = Env::new(Arc::new(c), seed).map_err(|e| env_error(&e))?;
         Ok(Self {
             env,
@@ -326,9 +327,14 @@ impl NativeEnv {
     /// A new episode; `seed` restarts the env's stream (None continues
     /// it). Returns the first observation (float32, 22).
     #[pyo3(signature = (seed = None))]
-    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyArray1<f32>> {
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let seed = convert::seed(seed, "seed")?;
         self.env.reset(seed, &mut self.obs);
-        PyArray1::from_slice(py, &self.obs)
+        Ok(PyArray1::from_slice(py, &self.obs))
     }
 
     /// One step: `(obs, reward, terminated, truncated, info)`.
@@ -416,6 +422,59 @@ fn slice_mut<'a, T: numpy::Element, D: numpy::ndarray::Dimension>(
         .map_err(|_| errors::scenario(format!("{what}: expected a contiguous array")))
 }
 
+/// Most sub-environments of a vector env (a bound on memory, not a
+/// physical limit: 22 floats of observation and an env's state each).
+const MAX_ENVS: usize = 1 << 24;
+
+/// The vector env, mutably: a `BusyError` saying what to do when another
+/// thread is using it (pyo3 would raise `RuntimeError('Already borrowed')`).
+fn busy<'py>(slf: &Bound<'py, NativeVecEnv>) -> PyResult<PyRefMut<'py, NativeVecEnv>> {
+    slf.try_borrow_mut().map_err(|_| {
+        errors::busy(
+            "the vector env is in use by another thread (a step or reset runs there): \
+             a vector env steps all its sub-environments on every core already; call it \
+             from one thread, or give each thread its own env",
+        )
+    })
+}
+
+/// `config`'s arguments as `NativeEnv` and `NativeVecEnv` take them, and
+/// the seed (0 by default).
+fn config_args(
+    task: Option<&Bound<'_, PyAny>>,
+    action_mode: Option<&Bound<'_, PyAny>>,
+    kwargs: Option<&Bound<'_, PyAny>>,
+    seed: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(EnvConfig, u64)> {
+    let task = args::optional_string(task, "task")?.unwrap_or_else(|| "hover".into());
+    let mode = args::optional_string(action_mode, "action_mode")?.unwrap_or_else(|| "rotor".into());
+    let kwargs = match kwargs.filter(|k| !k.is_none()) {
+        Some(k) => Some(k.cast::<PyDict>().map_err(|_| {
+            errors::argument(format!("kwargs = {}: expected a dict", args::shown(k)))
+        })?),
+        None => None,
+    };
+    let seed = convert::seed(seed, "seed")?.unwrap_or(0);
+    Ok((config(&task, &mode, kwargs)?, seed))
+}
+
+/// A buffer the step writes into, borrowed for writing (after the env's
+/// own borrow: a second thread gets the env's `BusyError`, not numpy's
+/// "already borrowed").
+fn buffer<'py, T: numpy::Element, D: numpy::ndarray::Dimension>(
+    value: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<PyReadwriteArray<'py, T, D>> {
+    value.extract::<PyReadwriteArray<'py, T, D>>().map_err(|e| {
+        errors::argument(format!(
+            "{what} = {}: expected a writeable {} array of {} dimension(s) ({e})",
+            args::shown(value),
+            std::any::type_name::<T>(),
+            D::NDIM.unwrap_or(0)
+        ))
+    })
+}
+
 /// The actions (num_envs, 4) as one slice, or the error `slice_mut` gives.
 fn actions_slice<'a>(actions: &'a PyReadonlyArray2<'_, f32>) -> PyResult<&'a [f32]> {
     actions
@@ -426,15 +485,16 @@ fn actions_slice<'a>(actions: &'a PyReadonlyArray2<'_, f32>) -> PyResult<&'a [f3
 #[pymethods]
 impl NativeVecEnv {
     #[new]
-    #[pyo3(signature = (num_envs, task = "hover", action_mode = "rotor", kwargs = None, seed = 0))]
+    #[pyo3(signature = (num_envs, task = None, action_mode = None, kwargs = None, seed = None), text_signature = "(num_envs, task=\"hover\", action_mode=\"rotor\", kwargs=None, seed=0)")]
     fn new(
-        num_envs: usize,
-        task: &str,
-        action_mode: &str,
-        kwargs: Option<&Bound<'_, PyDict>>,
-        seed: u64,
+        num_envs: &Bound<'_, PyAny>,
+        task: Option<&Bound<'_, PyAny>>,
+        action_mode: Option<&Bound<'_, PyAny>>,
+        kwargs: Option<&Bound<'_, PyAny>>,
+        seed: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let c = config(task, action_mode, kwargs)?;
+        let num_envs = args::count(num_envs, "num_envs", 1, MAX_ENVS)?;
+        let (c, seed) = config_args(task, action_mode, kwargs, seed)?;
         let envs = VecEnv::new(c, num_envs, seed).map_err(|e| env_error(&e))?;
         Ok(Self { envs })
     }
@@ -460,39 +520,75 @@ impl NativeVecEnv {
         self.envs.envs()[0].config().dt
     }
 
-    /// Resets every sub-environment into `obs` (float32, (num_envs, 22));
-    /// `seed` reseeds sub-environment `i` with `seed + i`.
-    #[pyo3(signature = (obs, seed = None))]
-    fn reset(
-        &mut self,
-        py: Python<'_>,
-        mut obs: PyReadwriteArray2<'_, f32>,
-        seed: Option<u64>,
+    /// Resets every sub-environment into `obs` (float32, (num_envs, 22)),
+    /// or with `mask` (bool, (num_envs,)) only those where it is true (the
+    /// others' rows untouched); `seed` reseeds sub-environment `i` with
+    /// `seed + i`.
+    #[pyo3(signature = (obs, seed = None, mask = None))]
+    fn reset<'py>(
+        slf: &Bound<'py, Self>,
+        obs: &Bound<'py, PyAny>,
+        seed: Option<&Bound<'py, PyAny>>,
+        mask: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<()> {
+        let seed = convert::seed(seed, "seed")?;
+        let mut this = busy(slf)?;
+        let mut obs = buffer::<f32, Ix2>(obs, "obs")?;
         let o = slice_mut(&mut obs, "obs")?;
-        let envs = &mut self.envs;
-        py.detach(|| envs.reset(seed, o)).map_err(|e| env_error(&e))
+        let mask = match mask.filter(|m| !m.is_none()) {
+            Some(m) => Some(m.extract::<PyReadonlyArray1<'py, bool>>().map_err(|_| {
+                errors::argument(format!(
+                    "reset_mask = {}: expected a bool array",
+                    args::shown(m)
+                ))
+            })?),
+            None => None,
+        };
+        let mask = match &mask {
+            Some(m) => Some(
+                m.as_slice()
+                    .map_err(|_| errors::argument("reset_mask: expected a contiguous array"))?,
+            ),
+            None => None,
+        };
+        let envs = &mut this.envs;
+        slf.py()
+            .detach(|| envs.reset_masked(seed, mask, o))
+            .map_err(|e| env_error(&e))
     }
 
     /// One step of every sub-environment with `actions` (float32,
     /// (num_envs, 4)), written into `obs`, `rewards` (float64), `terminated`
     /// and `truncated` (bool); the GIL is released and the sub-environments
     /// run on every core.
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        actions: PyReadonlyArray2<'_, f32>,
-        mut obs: PyReadwriteArray2<'_, f32>,
-        mut rewards: PyReadwriteArray1<'_, f64>,
-        mut terminated: PyReadwriteArray1<'_, bool>,
-        mut truncated: PyReadwriteArray1<'_, bool>,
+    fn step<'py>(
+        slf: &Bound<'py, Self>,
+        actions: &Bound<'py, PyAny>,
+        obs: &Bound<'py, PyAny>,
+        rewards: &Bound<'py, PyAny>,
+        terminated: &Bound<'py, PyAny>,
+        truncated: &Bound<'py, PyAny>,
     ) -> PyResult<()> {
+        let py = slf.py();
+        let mut this = busy(slf)?;
+        let actions = actions
+            .extract::<PyReadonlyArray2<'py, f32>>()
+            .map_err(|_| {
+                errors::argument(format!(
+                    "actions = {}: expected a float32 array of shape (num_envs, 4)",
+                    args::shown(actions)
+                ))
+            })?;
+        let mut obs = buffer::<f32, Ix2>(obs, "obs")?;
+        let mut rewards = buffer::<f64, Ix1>(rewards, "rewards")?;
+        let mut terminated = buffer::<bool, Ix1>(terminated, "terminated")?;
+        let mut truncated = buffer::<bool, Ix1>(truncated, "truncated")?;
         let a = actions_slice(&actions)?;
         let o = slice_mut(&mut obs, "obs")?;
         let r = slice_mut(&mut rewards, "rewards")?;
         let te = slice_mut(&mut terminated, "terminated")?;
         let tr = slice_mut(&mut truncated, "truncated")?;
-        let envs = &mut self.envs;
+        let envs = &mut this.envs;
         py.detach(|| envs.step(a, o, r, te, tr))
             .map_err(|e| env_error(&e))
     }
@@ -502,23 +598,37 @@ impl NativeVecEnv {
     /// `final_obs` (float32, (num_envs, 22); other rows untouched) and
     /// `obs` holds the first observation of its next episode.
     #[allow(clippy::too_many_arguments)]
-    fn step_same_step(
-        &mut self,
-        py: Python<'_>,
-        actions: PyReadonlyArray2<'_, f32>,
-        mut obs: PyReadwriteArray2<'_, f32>,
-        mut final_obs: PyReadwriteArray2<'_, f32>,
-        mut rewards: PyReadwriteArray1<'_, f64>,
-        mut terminated: PyReadwriteArray1<'_, bool>,
-        mut truncated: PyReadwriteArray1<'_, bool>,
+    fn step_same_step<'py>(
+        slf: &Bound<'py, Self>,
+        actions: &Bound<'py, PyAny>,
+        obs: &Bound<'py, PyAny>,
+        final_obs: &Bound<'py, PyAny>,
+        rewards: &Bound<'py, PyAny>,
+        terminated: &Bound<'py, PyAny>,
+        truncated: &Bound<'py, PyAny>,
     ) -> PyResult<()> {
+        let py = slf.py();
+        let mut this = busy(slf)?;
+        let actions = actions
+            .extract::<PyReadonlyArray2<'py, f32>>()
+            .map_err(|_| {
+                errors::argument(format!(
+                    "actions = {}: expected a float32 array of shape (num_envs, 4)",
+                    args::shown(actions)
+                ))
+            })?;
+        let mut obs = buffer::<f32, Ix2>(obs, "obs")?;
+        let mut rewards = buffer::<f64, Ix1>(rewards, "rewards")?;
+        let mut terminated = buffer::<bool, Ix1>(terminated, "terminated")?;
+        let mut truncated = buffer::<bool, Ix1>(truncated, "truncated")?;
         let a = actions_slice(&actions)?;
         let o = slice_mut(&mut obs, "obs")?;
+        let mut final_obs = buffer::<f32, Ix2>(final_obs, "final_obs")?;
         let f = slice_mut(&mut final_obs, "final_obs")?;
         let r = slice_mut(&mut rewards, "rewards")?;
         let te = slice_mut(&mut terminated, "terminated")?;
         let tr = slice_mut(&mut truncated, "truncated")?;
-        let envs = &mut self.envs;
+        let envs = &mut this.envs;
         py.detach(|| envs.step_same_step(a, o, f, r, te, tr))
             .map_err(|e| env_error(&e))
     }

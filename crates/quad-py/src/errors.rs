@@ -3,8 +3,10 @@
 //! ```text
 //! QuadsimError(Exception)
 //! ├── ScenarioError(QuadsimError, ValueError)   bad scenario, key or override
+//! │   └── ArgumentError(ScenarioError, TypeError)  a bad argument, named
 //! ├── SimulationError(QuadsimError, RuntimeError) a validated run refused at setup
-//! └── OutputError(QuadsimError, OSError)         an output file not written
+//! ├── OutputError(QuadsimError, OSError)         an output file not written
+//! └── BusyError(QuadsimError, RuntimeError)      an object in use by another thread
 //! ```
 //!
 //! `create_exception!` makes types with a single base; the three subclasses
@@ -12,7 +14,7 @@
 //! so they are made once, with both bases, by calling `type(...)`.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -27,6 +29,8 @@ create_exception!(
 static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static SIMULATION_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static OUTPUT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static ARGUMENT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static BUSY_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 /// A subclass of `QuadsimError` and `builtin`, in module `quadsim`.
 fn subclass(
@@ -35,7 +39,17 @@ fn subclass(
     builtin: Bound<'_, PyType>,
     doc: &str,
 ) -> PyResult<Py<PyType>> {
-    let bases = PyTuple::new(py, [py.get_type::<QuadsimError>(), builtin])?;
+    subclass_of(py, name, [py.get_type::<QuadsimError>(), builtin], doc)
+}
+
+/// A subclass of `bases`, in module `quadsim`.
+fn subclass_of(
+    py: Python<'_>,
+    name: &str,
+    bases: [Bound<'_, PyType>; 2],
+    doc: &str,
+) -> PyResult<Py<PyType>> {
+    let bases = PyTuple::new(py, bases)?;
     let dict = PyDict::new(py);
     dict.set_item("__module__", "quadsim")?;
     dict.set_item("__doc__", doc)?;
@@ -87,6 +101,37 @@ fn output_error(py: Python<'_>) -> &Bound<'_, PyType> {
         .bind(py)
 }
 
+fn argument_error(py: Python<'_>) -> &Bound<'_, PyType> {
+    ARGUMENT_ERROR
+        .get_or_init(py, || {
+            subclass_of(
+                py,
+                "ArgumentError",
+                [scenario_error(py).clone(), py.get_type::<PyTypeError>()],
+                "An argument of a quadsim function or method has the wrong type or value. \
+                 The message names the argument, what it got and what is allowed. A \
+                 ScenarioError (so a ValueError) and a TypeError.",
+            )
+            .expect("creating an exception type cannot fail")
+        })
+        .bind(py)
+}
+
+fn busy_error(py: Python<'_>) -> &Bound<'_, PyType> {
+    BUSY_ERROR
+        .get_or_init(py, || {
+            subclass(
+                py,
+                "BusyError",
+                py.get_type::<PyRuntimeError>(),
+                "An object was used by a thread while another thread was using it (a vector \
+                 env stepped from two threads at once): give each thread its own.",
+            )
+            .expect("creating an exception type cannot fail")
+        })
+        .bind(py)
+}
+
 /// Adds the exception types to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -94,6 +139,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", scenario_error(py))?;
     m.add("SimulationError", simulation_error(py))?;
     m.add("OutputError", output_error(py))?;
+    m.add("ArgumentError", argument_error(py))?;
+    m.add("BusyError", busy_error(py))?;
     Ok(())
 }
 
@@ -113,6 +160,18 @@ pub fn simulation(message: impl Into<String>) -> PyErr {
 pub fn output(message: impl Into<String>) -> PyErr {
     let message = message.into();
     Python::attach(|py| PyErr::from_type(output_error(py).clone(), message))
+}
+
+/// An `ArgumentError` with the message `message` (it names the argument).
+pub fn argument(message: impl Into<String>) -> PyErr {
+    let message = message.into();
+    Python::attach(|py| PyErr::from_type(argument_error(py).clone(), message))
+}
+
+/// A `BusyError` with the message `message`.
+pub fn busy(message: impl Into<String>) -> PyErr {
+    let message = message.into();
+    Python::attach(|py| PyErr::from_type(busy_error(py).clone(), message))
 }
 
 /// quad-sim's scenario error, with its `Display` (the CLI's message).

@@ -10,7 +10,7 @@ use std::time::Duration;
 use pyo3::prelude::*;
 
 /// How often the calling thread checks for signals and reports progress.
-pub(crate) const POLL: Duration = Duration::from_millis(20);
+pub(crate) const POLL: Duration = Duration::from_millis(10);
 
 /// Runs `work(stop)` on another thread; calls `tick` (with the GIL) every
 /// [`POLL`] while it runs and once when it is done. A signal or an error of

@@ -7,6 +7,7 @@
 //! The Python package (`python/quadsim`) re-exports this module and adds the
 //! pure-Python plotting and environment helpers.
 
+mod args;
 mod controller;
 mod convert;
 mod env;
@@ -58,9 +59,12 @@ fn smc_layout() -> quad_sim::channels::Layout {
 /// column order: the core channels, then that controller's telemetry after
 /// `wind_z`.
 #[pyfunction]
-#[pyo3(signature = (kind = "smc"))]
-fn channel_info(kind: &str) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
-    let kind = controller::kind_of(kind)?;
+#[pyo3(signature = (kind = None), text_signature = "(kind=\"smc\")")]
+fn channel_info(
+    kind: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<(&'static str, &'static str, &'static str)>> {
+    let kind = args::optional_string(kind, "kind")?;
+    let kind = controller::kind_of(kind.as_deref().unwrap_or("smc"))?;
     Ok(quad_sim::channels::Layout::new(kind.telemetry_channels())
         .channels()
         .map(|c| (c.name, c.unit, c.doc))

@@ -109,15 +109,16 @@ impl Plant {
     fn step(
         &mut self,
         rotor_commands: &Bound<'_, PyAny>,
-        dt: f64,
+        dt: &Bound<'_, PyAny>,
         wind: Option<&Bound<'_, PyAny>>,
         force: Option<&Bound<'_, PyAny>>,
         torque: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
         let command = convert::floats::<4>(rotor_commands, "rotor_commands")?;
+        let dt = crate::args::number(dt, "dt")?;
         let max = quad_scenario::MAX_PLANT_DT;
         if !(dt > 0.0 && dt <= max) {
-            return Err(errors::scenario(format!(
+            return Err(errors::argument(format!(
                 "dt = {dt}: must be in (0, {max}] s (a scenario's sim.plant_dt bound)"
             )));
         }

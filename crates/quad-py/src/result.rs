@@ -124,7 +124,7 @@ impl RunResult {
             .evaluation
             .summary(&self.plan.setup)
             .ok_or_else(|| {
-                PyValueError::new_err(
+                errors::simulation(
                     "the run logged fewer than two rows: it has no metrics and no summary",
                 )
             })
@@ -145,7 +145,7 @@ impl RunResult {
             .map(|n| {
                 layout.index_of(n).ok_or_else(|| {
                     let own: Vec<&str> = layout.controller().iter().map(|c| c.name).collect();
-                    PyValueError::new_err(format!(
+                    errors::argument(format!(
                         "{what}: the `{}` controller logs no `{n}`; its telemetry is {own:?} (Result.telemetry)",
                         self.plan.setup.controller.kind()
                     ))
@@ -281,7 +281,12 @@ impl RunResult {
     }
 
     /// One channel by name, `(rows,)`.
-    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn __getitem__<'py>(
+        &self,
+        py: Python<'py>,
+        name: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let name = &crate::args::string(name, "name")?;
         let layout = self.log().layout();
         let index = layout.index_of(name).ok_or_else(|| {
             PyKeyError::new_err(format!(
@@ -292,8 +297,9 @@ impl RunResult {
         Ok(PyArray1::from_iter(py, self.log().column(index)))
     }
 
-    fn __contains__(&self, name: &str) -> bool {
-        self.log().layout().index_of(name).is_some()
+    fn __contains__(&self, name: &Bound<'_, PyAny>) -> bool {
+        name.extract::<String>()
+            .is_ok_and(|n| self.log().layout().index_of(&n).is_some())
     }
 
     /// The `metrics` object of summary.json (per-axis tracking and step
@@ -413,19 +419,19 @@ impl RunResult {
 
     /// Writes run.csv to `path`, as `quad run` does (the same bytes: the
     /// channels of `output.channels`).
-    fn to_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        self.write(py, Format::Csv, path)
+    fn to_csv(&self, py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.write(py, Format::Csv, crate::args::path(path, "path")?)
     }
 
     /// Writes run.mcap (for Foxglove) to `path`, as `quad run` does (the
     /// same bytes: per-row topics at `output.mcap_rate`).
-    fn to_mcap(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        self.write(py, Format::Mcap, path)
+    fn to_mcap(&self, py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.write(py, Format::Mcap, crate::args::path(path, "path")?)
     }
 
     /// Writes summary.json to `path`, as `quad run` does (the same bytes).
-    fn to_summary(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        self.write(py, Format::Summary, path)
+    fn to_summary(&self, py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.write(py, Format::Summary, crate::args::path(path, "path")?)
     }
 
     /// The log as a pandas DataFrame, one column per channel (needs pandas).

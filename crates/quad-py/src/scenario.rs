@@ -61,7 +61,7 @@ fn source(obj: &Bound<'_, PyAny>) -> PyResult<Source> {
         return Ok(Source::Path(path));
     }
     let ty = obj.get_type().name()?;
-    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+    Err(crate::errors::argument(format!(
         "scenario: expected a path, TOML text, a dict or a quadsim.Scenario, got {ty}"
     )))
 }
@@ -141,24 +141,38 @@ impl Scenario {
 
     /// Reads and parses the scenario file at `path`.
     #[staticmethod]
-    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+    fn load(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let path = crate::args::path(path, "path")?;
         let doc = sc::Document::load(&path).map_err(|e| errors::from_scenario(&e))?;
         Self::typed(py, doc, &[])
     }
 
     /// Parses scenario TOML text; `origin` names it in errors.
     #[staticmethod]
-    #[pyo3(signature = (text, origin = "<string>"))]
-    fn from_toml(py: Python<'_>, text: &str, origin: &str) -> PyResult<Self> {
-        let doc = sc::Document::parse(text, origin).map_err(|e| errors::from_scenario(&e))?;
+    #[pyo3(signature = (text, origin = None), text_signature = "(text, origin=\"<string>\")")]
+    fn from_toml(
+        py: Python<'_>,
+        text: &Bound<'_, PyAny>,
+        origin: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let text = crate::args::string(text, "text")?;
+        let origin =
+            crate::args::optional_string(origin, "origin")?.unwrap_or_else(|| "<string>".into());
+        let doc = sc::Document::parse(&text, &origin).map_err(|e| errors::from_scenario(&e))?;
         Self::typed(py, doc, &[])
     }
 
     /// A scenario from a dict with the file's structure
     /// (`{"name": "x", "sim": {"duration": 5.0}, "mission": [{...}]}`).
     #[staticmethod]
-    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
-        resolve(d.as_any(), &[])
+    fn from_dict(d: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if !d.is_instance_of::<PyDict>() {
+            return Err(errors::argument(format!(
+                "d = {}: expected a dict with a scenario file's structure",
+                crate::args::shown(d)
+            )));
+        }
+        resolve(d, &[])
     }
 
     /// The scenario's name (its output folder).
@@ -168,7 +182,8 @@ impl Scenario {
     }
 
     #[setter]
-    fn set_name(&mut self, py: Python<'_>, name: String) -> PyResult<()> {
+    fn set_name(&mut self, py: Python<'_>, name: &Bound<'_, PyAny>) -> PyResult<()> {
+        let name = crate::args::string(name, "name")?;
         let set = Override::new("name", toml::Value::String(name))
             .map_err(|e| errors::from_scenario(&e))?;
         *self = Self::typed(py, self.doc.clone(), &[set])?;
@@ -213,7 +228,12 @@ impl Scenario {
 
     /// The value at dotted `key` (`"sim.duration"`, `"mission[0].type"`);
     /// KeyError when the key is not set (an optional key left to its preset).
-    fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+    fn __getitem__<'py>(
+        &self,
+        py: Python<'py>,
+        key: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let key = &crate::args::string(key, "key")?;
         let root = self.toml_value()?;
         match convert::lookup(&root, key)? {
             Some(v) => convert::from_toml(py, v),
@@ -228,9 +248,10 @@ impl Scenario {
     fn get<'py>(
         &self,
         py: Python<'py>,
-        key: &str,
+        key: &Bound<'py, PyAny>,
         default: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let key = &crate::args::string(key, "key")?;
         let root = self.toml_value()?;
         match convert::lookup(&root, key)? {
             Some(v) => convert::from_toml(py, v),
@@ -238,14 +259,16 @@ impl Scenario {
         }
     }
 
-    fn __contains__(&self, key: &str) -> PyResult<bool> {
+    fn __contains__(&self, key: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let key = &crate::args::string(key, "key")?;
         Ok(convert::lookup(&self.toml_value()?, key)?.is_some())
     }
 
     /// Sets dotted `key` to `value`, as `--set key=value` does; raises
     /// ScenarioError for an unknown key (with the nearest valid one) or a
     /// value of the wrong type. The scenario is unchanged on error.
-    fn __setitem__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn __setitem__(&mut self, key: &Bound<'_, PyAny>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let key = &crate::args::string(key, "key")?;
         let assignment = convert::assignment(key, value)?;
         *self = Self::typed(value.py(), self.doc.clone(), &[assignment])?;
         Ok(())

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
 use quad_sweep::schema::BoundarySpec;
@@ -25,21 +25,23 @@ pub(crate) fn from_sweep(e: SweepError) -> PyErr {
     match &e {
         SweepError::Setup { .. } | SweepError::Threads { .. } => errors::simulation(e.to_string()),
         SweepError::Output(o) => errors::from_output(o),
-        SweepError::Range { .. } => PyValueError::new_err(e.to_string()),
+        SweepError::Range { .. } => errors::argument(e.to_string()),
         _ => errors::scenario(e.to_string()),
     }
 }
 
-pub(crate) fn threads_arg(threads: Option<usize>) -> PyResult<Option<usize>> {
-    if let Some(n) = threads
-        && !(1..=quad_sweep::MAX_THREADS).contains(&n)
-    {
-        return Err(PyValueError::new_err(format!(
-            "threads must be 1 to {}, got {n} (None: every core)",
-            quad_sweep::MAX_THREADS
+/// `threads`: `None` (every core) or 1 to `quad_sweep::MAX_THREADS`.
+pub(crate) fn threads_arg(threads: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let max = quad_sweep::MAX_THREADS;
+    let Some(n) = crate::args::optional_count(threads, "threads", 0, usize::MAX)? else {
+        return Ok(None);
+    };
+    if !(1..=max).contains(&n) {
+        return Err(errors::argument(format!(
+            "threads must be 1 to {max}, got {n} (None: every core)"
         )));
     }
-    Ok(threads)
+    Ok(Some(n))
 }
 
 /// A validated sweep: a sweep file (`[sweep]`, as `quad sweep` reads it),
@@ -104,7 +106,7 @@ fn load(sweep: &Bound<'_, PyAny>, adjust: &Adjustments) -> PyResult<qs::Sweep> {
         py.detach(|| qs::Sweep::load(&path, adjust))
     } else {
         let ty = sweep.get_type().name()?;
-        return Err(PyTypeError::new_err(format!(
+        return Err(crate::errors::argument(format!(
             "sweep: expected the path of a sweep file, its TOML text or a quadsim.Sweep, got {ty}"
         )));
     }
@@ -120,12 +122,12 @@ impl Sweep {
     #[pyo3(signature = (sweep, *, runs = None, seed = None, overrides = None))]
     fn new(
         sweep: &Bound<'_, PyAny>,
-        runs: Option<usize>,
+        runs: Option<&Bound<'_, PyAny>>,
         seed: Option<&Bound<'_, PyAny>>,
         overrides: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let adjust = Adjustments {
-            runs,
+            runs: crate::args::optional_count(runs, "runs", 1, usize::MAX)?,
             seed: convert::seed(seed, "seed")?,
             overrides: convert::args(&convert::overrides(overrides, None)?),
             boundary: None,
@@ -143,12 +145,12 @@ impl Sweep {
     fn replace(
         &self,
         py: Python<'_>,
-        runs: Option<usize>,
+        runs: Option<&Bound<'_, PyAny>>,
         seed: Option<&Bound<'_, PyAny>>,
         overrides: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let more = Adjustments {
-            runs,
+            runs: crate::args::optional_count(runs, "runs", 1, usize::MAX)?,
             seed: convert::seed(seed, "seed")?,
             overrides: convert::args(&convert::overrides(overrides, None)?),
             boundary: None,
@@ -205,55 +207,18 @@ impl Sweep {
 
     /// Flies runs `start..stop` (every run by default) on `threads` worker
     /// threads (None: every core), without the GIL. `progress`, if given, is
-    /// called as `progress(done, total)` every 20 ms or so and at the end.
+    /// called as `progress(done, total)` every 10 ms or so and at the end.
     /// Ctrl-C stops the sweep (runs in flight finish, the others are
     /// skipped) and raises KeyboardInterrupt.
-    #[pyo3(signature = (threads = None, start = 0, stop = None, progress = None))]
+    #[pyo3(signature = (threads = None, start = None, stop = None, progress = None), text_signature = "($self, threads=None, start=0, stop=None, progress=None)")]
     pub(crate) fn run(
         slf: &Bound<'_, Self>,
-        threads: Option<usize>,
-        start: usize,
-        stop: Option<usize>,
+        threads: Option<&Bound<'_, PyAny>>,
+        start: Option<&Bound<'_, PyAny>>,
+        stop: Option<&Bound<'_, PyAny>>,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<SweepResult> {
-        let threads = threads_arg(threads)?;
-        let this = slf.get();
-        let stop = stop.unwrap_or_else(|| this.inner.runs());
-        let total = stop.saturating_sub(start);
-        let done = AtomicUsize::new(0);
-        let mut reported = None;
-        let runs = interrupt::interruptible(
-            slf.py(),
-            |halt| {
-                let count = || {
-                    done.fetch_add(1, Ordering::Relaxed);
-                };
-                // NOTE: in batches, so that a huge run count starts at once
-                // and grows its memory run by run (a single parallel collect
-                // allocates every result up front and aborts).
-                let mut all = Vec::new();
-                let finished =
-                    this.inner
-                        .run_batches(start..stop, BATCH, threads, &count, halt, |b| {
-                            all.extend(b);
-                            Ok::<_, SweepError>(())
-                        })?;
-                Ok(finished.then_some(all))
-            },
-            |py| {
-                let now = done.load(Ordering::Relaxed);
-                match &progress {
-                    Some(f) if reported != Some(now) => {
-                        reported = Some(now);
-                        f.call1(py, (now, total)).map(|_| ())
-                    }
-                    _ => Ok(()),
-                }
-            },
-        )?
-        .map_err(from_sweep)?
-        .expect("an uninterrupted sweep ends");
-        Ok(SweepResult::new(slf.clone().unbind(), runs))
+        Self::run_until(slf, threads, start, stop, progress, None)
     }
 
     fn __repr__(&self) -> String {
@@ -289,6 +254,73 @@ impl Sweep {
     }
 }
 
+impl Sweep {
+    /// [`Sweep::run`], stopped also when `cancel()` (called with the GIL
+    /// every [`interrupt::POLL`]) returns true: how a batch on an
+    /// executor's worker, where no signal arrives, learns that the sweep
+    /// was interrupted (`quadsim._sweep`; issue 28, item 11). Raises
+    /// `SimulationError` then; runs in flight finish.
+    pub(crate) fn run_until(
+        slf: &Bound<'_, Self>,
+        threads: Option<&Bound<'_, PyAny>>,
+        start: Option<&Bound<'_, PyAny>>,
+        stop: Option<&Bound<'_, PyAny>>,
+        progress: Option<Py<PyAny>>,
+        cancel: Option<Py<PyAny>>,
+    ) -> PyResult<SweepResult> {
+        let threads = threads_arg(threads)?;
+
+        let this = slf.get();
+        let runs = this.inner.runs();
+        let start = crate::args::optional_count(start, "start", 0, usize::MAX)?.unwrap_or(0);
+        let stop = crate::args::optional_count(stop, "stop", 0, usize::MAX)?.unwrap_or(runs);
+        let total = stop.saturating_sub(start);
+        let done = AtomicUsize::new(0);
+        let mut reported = None;
+        let runs = interrupt::interruptible(
+            slf.py(),
+            |halt| {
+                let count = || {
+                    done.fetch_add(1, Ordering::Relaxed);
+                };
+                // NOTE: in batches, so that a huge run count starts at once
+                // and grows its memory run by run (a single parallel collect
+                // allocates every result up front and aborts).
+                let mut all = Vec::new();
+                let finished =
+                    this.inner
+                        .run_batches(start..stop, BATCH, threads, &count, halt, |b| {
+                            all.extend(b);
+                            Ok::<_, SweepError>(())
+                        })?;
+                Ok(finished.then_some(all))
+            },
+            |py| {
+                if let Some(cancelled) = &cancel
+                    && cancelled.call0(py)?.is_truthy(py)?
+                {
+                    // NOTE: an `Exception`, not `KeyboardInterrupt`: a Dask
+                    // worker's thread does not survive a `BaseException`.
+                    return Err(errors::simulation(format!(
+                        "the sweep was interrupted: runs {start}..{stop} of this batch stopped"
+                    )));
+                }
+                let now = done.load(Ordering::Relaxed);
+                match &progress {
+                    Some(f) if reported != Some(now) => {
+                        reported = Some(now);
+                        f.call1(py, (now, total)).map(|_| ())
+                    }
+                    _ => Ok(()),
+                }
+            },
+        )?
+        .map_err(from_sweep)?
+        .expect("an uninterrupted sweep ends");
+        Ok(SweepResult::new(slf.clone().unbind(), runs))
+    }
+}
+
 /// Rebuilds a pickled [`Sweep`] from its texts: reads no file.
 #[pyfunction]
 #[pyo3(name = "_restore_sweep")]
@@ -321,14 +353,29 @@ pub fn restore_sweep(
 pub fn boundary<'py>(
     py: Python<'py>,
     sweep: &Bound<'py, PyAny>,
-    key: Option<String>,
-    from_: Option<f64>,
-    to: Option<f64>,
-    tolerance: Option<f64>,
-    options: Option<Vec<String>>,
+    key: Option<&Bound<'py, PyAny>>,
+    from_: Option<&Bound<'py, PyAny>>,
+    to: Option<&Bound<'py, PyAny>>,
+    tolerance: Option<&Bound<'py, PyAny>>,
+    options: Option<&Bound<'py, PyAny>>,
     seed: Option<&Bound<'py, PyAny>>,
     overrides: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let key = crate::args::optional_string(key, "key")?;
+    let from_ = crate::args::optional_float(from_, "from_")?;
+    let to = crate::args::optional_float(to, "to")?;
+    let tolerance = crate::args::optional_float(tolerance, "tolerance")?;
+    let options = options
+        .filter(|o| !o.is_none())
+        .map(|o| {
+            o.extract::<Vec<String>>().map_err(|_| {
+                errors::argument(format!(
+                    "options = {}: expected a list of str",
+                    crate::args::shown(o)
+                ))
+            })
+        })
+        .transpose()?;
     let spec = match (key, from_, to) {
         (Some(key), Some(from), Some(to)) => Some(BoundarySpec {
             key,
@@ -339,7 +386,7 @@ pub fn boundary<'py>(
         }),
         (None, None, None) if tolerance.is_none() && options.is_none() => None,
         _ => {
-            return Err(PyTypeError::new_err(
+            return Err(crate::errors::argument(
                 "boundary: give key, from_ and to together (and tolerance, options with them), \
                  or none of them to use the sweep file's [sweep.boundary]",
             ));

@@ -15,18 +15,25 @@ use quad_sweep::{self as qs, Law, RunMetrics, RunResult, journal};
 use crate::errors;
 use crate::sweep::{Sweep, json};
 
-/// `_sweep_batch(sweep, start, stop, threads=1) -> SweepResult`: runs
-/// `start..stop` of `sweep`, the unit of work `quadsim.sweep` submits to an
-/// executor (a module-level function, picklable by name).
+/// `_sweep_batch(sweep, start, stop, threads=1, cancelled=None) ->
+/// SweepResult`: runs `start..stop` of `sweep`, the unit of work
+/// `quadsim.sweep` submits to an executor (a module-level function,
+/// picklable by name). `cancelled()`, if given, is asked every 10 ms;
+/// true stops the batch with `SimulationError` (after a Ctrl-C of the
+/// process that submitted it, which no worker receives).
 #[pyfunction]
-#[pyo3(name = "_sweep_batch", signature = (sweep, start, stop, threads = Some(1)), text_signature = "(sweep, start, stop, threads=1)")]
-pub fn sweep_batch(
-    sweep: &Bound<'_, Sweep>,
-    start: usize,
-    stop: usize,
-    threads: Option<usize>,
+#[pyo3(name = "_sweep_batch", signature = (sweep, start, stop, threads = None, cancelled = None), text_signature = "(sweep, start, stop, threads=1, cancelled=None)")]
+pub fn sweep_batch<'py>(
+    sweep: &Bound<'py, Sweep>,
+    start: &Bound<'py, PyAny>,
+    stop: &Bound<'py, PyAny>,
+    threads: Option<&Bound<'py, PyAny>>,
+    cancelled: Option<Py<PyAny>>,
 ) -> PyResult<SweepResult> {
-    Sweep::run(sweep, threads, start, Some(stop), None)
+    let one = 1u32.into_pyobject(sweep.py())?.into_any();
+    let threads = Some(threads.unwrap_or(&one));
+    let cancelled = cancelled.filter(|c| !c.is_none(sweep.py()));
+    Sweep::run_until(sweep, threads, Some(start), Some(stop), None, cancelled)
 }
 
 /// `_sweep_concat(sweep, parts) -> SweepResult`: batches of `sweep`, in
@@ -43,7 +50,7 @@ pub fn sweep_concat(
     }
     let expected = sweep.get().inner.runs();
     if runs.len() != expected || runs.iter().enumerate().any(|(i, r)| r.index != i) {
-        return Err(PyValueError::new_err(format!(
+        return Err(crate::errors::argument(format!(
             "the batches do not hold runs 0..{expected} once each, in order (got {} runs)",
             runs.len()
         )));

@@ -29,6 +29,8 @@ vector env ``quadsim.gym.QuadVectorEnv``.
 
 from ._quadsim import (
     CHANNELS,
+    ArgumentError,
+    BusyError,
     Controller,
     OutputError,
     Pid,
@@ -59,6 +61,8 @@ else:
     _register_envs()
 
 __all__ = [
+    "ArgumentError",
+    "BusyError",
     "CHANNELS",
     "Controller",
     "OutputError",

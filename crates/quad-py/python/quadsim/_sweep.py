@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
+import socket
 import sys
-from concurrent.futures import Executor, as_completed
+import tempfile
+from concurrent.futures import FIRST_COMPLETED, Executor, wait
 from typing import Any, Callable, List, Mapping, Optional, Sequence, Tuple, Union
 
-from ._quadsim import Sweep, SweepResult, _sweep_batch, _sweep_concat
+from ._quadsim import ArgumentError, Sweep, SweepResult, _sweep_batch, _sweep_concat
 
 __all__ = ["sweep", "default_batch_size"]
 
@@ -48,6 +51,30 @@ def default_batch_size(runs: int, executor: Executor) -> int:
 
 
 _Progress = Union[bool, Callable[[int, int], Any], None]
+
+#: How often, s, a sweep on an executor checks for Ctrl-C while it waits.
+_POLL = 0.01
+
+#: Longest wait, s, for the running batches to stop after an interrupt
+#: (they poll their flag every 10 ms; the runs in flight finish first).
+STOP_WAIT = 2.0
+
+
+class _Interrupted:
+    """The flag an executor's batches poll (``_sweep_batch``'s
+    ``cancelled``): true once the file at ``path``, there while the sweep
+    runs, is gone. A Ctrl-C reaches only the process that submitted the
+    batches; the file's removal reaches every worker on this machine
+    (threads, processes, a local Dask cluster), a batch that starts after
+    it included, and the flag pickles as its path and host. A worker on
+    another host cannot see the file and is never told to stop."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.host = socket.gethostname()
+
+    def __call__(self) -> bool:
+        return self.host == socket.gethostname() and not os.path.exists(self.path)
 
 
 def _progress(progress: _Progress, name: str, total: int) -> Tuple[Optional[Callable[[int, int], Any]], Callable[[], None]]:
@@ -121,39 +148,67 @@ def sweep(
     ``True`` always, ``False`` never; a callable is called as
     ``progress(done, total)`` (runs) as they finish. Ctrl-C stops a local
     sweep within a run or two's time (the runs in flight finish) and raises
-    ``KeyboardInterrupt``; on an executor it cancels the batches not started.
+    ``KeyboardInterrupt``; on an executor it cancels the batches not started
+    and stops the running ones within about 10 ms plus their runs in flight
+    (workers on this machine: thread and process pools, a local Dask
+    cluster), then raises ``KeyboardInterrupt``, so a ``with`` block around
+    the executor does not wait for them. Neither keeps the finished runs.
     """
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
-        raise ValueError(f"threads must be a positive integer or None (every core), got {threads!r}")
+        raise ArgumentError(f"threads must be a positive integer or None (every core), got {threads!r}")
     if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1):
-        raise ValueError(f"batch_size must be a positive integer, got {batch_size!r}")
+        raise ArgumentError(f"batch_size must be a positive integer, got {batch_size!r}")
     plan = _plan(sweep, runs, seed, overrides)
     if executor is None:
         if batch_size is not None:
-            raise TypeError("batch_size applies to sweeps on an executor; give executor= too")
+            raise ArgumentError("batch_size applies to sweeps on an executor; give executor= too")
         callback, close = _progress(progress, plan.name, plan.runs)
         try:
             return plan.run(threads=threads, progress=callback)
         finally:
             close()
     if not callable(getattr(executor, "submit", None)):
-        raise TypeError(f"executor must be a concurrent.futures.Executor (with submit), got {type(executor).__name__}")
+        raise ArgumentError(
+            f"executor must be a concurrent.futures.Executor (with submit), got {type(executor).__name__}"
+        )
     n = plan.runs
     size = batch_size or default_batch_size(n, executor)
     per_batch = threads if threads is not None else 1
-    futures = [executor.submit(_sweep_batch, plan, start, min(start + size, n), per_batch) for start in range(0, n, size)]
+    flag = tempfile.mkdtemp(prefix="quadsim-sweep-")
+    interrupted = _Interrupted(os.path.join(flag, "running"))
+    with open(interrupted.path, "w"):
+        pass
+    futures = []
     callback, close = _progress(progress, plan.name, n)
     try:
-        if callback is not None:
-            done = 0
-            for f in as_completed(futures):
+        for start in range(0, n, size):
+            futures.append(executor.submit(_sweep_batch, plan, start, min(start + size, n), per_batch, interrupted))
+        # NOTE: waits of 10 ms, not one wait for all: a signal that lands
+        # on another thread than this one (`signal.raise_signal` from a
+        # timer, or the kernel's pick) raises KeyboardInterrupt here only
+        # when this thread runs Python again; a wait without a timeout
+        # would hold it until every batch had finished.
+        pending = set(futures)
+        done = 0
+        while pending:
+            finished, pending = wait(pending, timeout=_POLL, return_when=FIRST_COMPLETED)
+            for f in finished:
                 done += len(f.result())
+            if callback is not None and finished:
                 callback(done, n)
         parts: List[SweepResult] = [f.result() for f in futures]
     except BaseException:
+        # Ctrl-C (or a batch's error): the batches not started are
+        # cancelled, the running ones see the flag within 10 ms and stop
+        # after their runs in flight, and this returns once they have, so
+        # the executor is free (a `with` block does not wait for them). As
+        # the local sweep, it keeps no runs: the interrupt is raised.
+        shutil.rmtree(flag, ignore_errors=True)
         for f in futures:
             f.cancel()
+        wait(futures, timeout=STOP_WAIT)
         raise
     finally:
         close()
+        shutil.rmtree(flag, ignore_errors=True)
     return _sweep_concat(plan, parts)

@@ -28,7 +28,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ._quadsim import NativeEnv, NativeVecEnv
+from ._quadsim import ArgumentError, NativeEnv, NativeVecEnv
 from ._registry import ENV_IDS, register
 
 __all__ = ["ENV_IDS", "HoverEnv", "QuadEnv", "QuadVectorEnv", "RecoverEnv", "TrackEnv", "make_vec", "register"]
@@ -65,7 +65,7 @@ class QuadEnv(gymnasium.Env):
         **kwargs: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode = {render_mode!r}: allowed: None, 'rgb_array'")
+            raise ArgumentError(f"render_mode = {render_mode!r}: allowed: None, 'rgb_array'")
         self.task = task
         self.action_mode = action_mode
         self.render_mode = render_mode
@@ -197,23 +197,23 @@ class QuadVectorEnv(VectorEnv):
         **kwargs: Any,
     ) -> None:
         if render_mode is not None:
-            raise ValueError("the vector env does not render; make single envs with render_mode='rgb_array'")
+            raise ArgumentError("the vector env does not render; make single envs with render_mode='rgb_array'")
         try:
             mode = AutoresetMode(autoreset_mode)
         except ValueError:
             mode = None
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
-            raise ValueError(
+            raise ArgumentError(
                 f"autoreset_mode = {autoreset_mode!r}: allowed: AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP"
             )
         self.autoreset_mode = mode
         self.metadata = {**self.metadata, "autoreset_mode": mode}
-        self.num_envs = int(num_envs)
+        self._native = NativeVecEnv(num_envs, task, action_mode, kwargs, 0)
+        self.num_envs = self._native.num_envs
         self.task = task
         self.action_mode = action_mode
         self.copy = copy
         self.render_mode = None
-        self._native = NativeVecEnv(self.num_envs, task, action_mode, kwargs, 0)
         self.single_observation_space, self.single_action_space = _spaces(self._native)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
@@ -237,17 +237,38 @@ class QuadVectorEnv(VectorEnv):
         options: Optional[Dict[str, Any]] = None,
     ) -> Tuple[np.ndarray, Dict[str, Any]]:
         """Resets every sub-environment; an int ``seed`` seeds
-        sub-environment ``i`` with ``seed + i``."""
+        sub-environment ``i`` with ``seed + i``. ``options`` may hold
+        Gymnasium's ``reset_mask`` (bool, (num_envs,)): only the
+        sub-environments where it is true reset, the others keep their
+        episodes and rows; any other option is refused by name."""
         if seed is not None and not isinstance(seed, (int, np.integer)):
-            raise ValueError(
+            raise ArgumentError(
                 "seed: the quadsim vector env takes one int (sub-environment i gets seed + i) or None"
             )
+        mask = None
+        if options is not None:
+            if not isinstance(options, dict):
+                raise ArgumentError(f"options = {options!r}: expected a dict or None")
+            unknown = sorted(str(k) for k in options if k != "reset_mask")
+            if unknown:
+                raise ArgumentError(
+                    f"options: unknown option{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}; "
+                    "allowed: 'reset_mask'"
+                )
+            if "reset_mask" in options:
+                mask = np.asarray(options["reset_mask"])
+                if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
+                    raise ArgumentError(
+                        f"options['reset_mask']: expected a bool array of shape ({self.num_envs},), "
+                        f"got dtype {mask.dtype} and shape {mask.shape}"
+                    )
+                mask = np.ascontiguousarray(mask)
         super().reset(seed=seed)
         if seed is None and not self._seeded:
             seed = int(self.np_random.integers(_SEED_LIMIT))
         if seed is not None:
             self._seeded = True
-        self._native.reset(self._obs, None if seed is None else int(seed))
+        self._native.reset(self._obs, None if seed is None else int(seed), mask)
         return (self._obs.copy() if self.copy else self._obs), {}
 
     def step(self, actions: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
@@ -255,7 +276,7 @@ class QuadVectorEnv(VectorEnv):
         [-1, 1], float32)."""
         a = np.ascontiguousarray(actions, dtype=np.float32)
         if a.shape != (self.num_envs, 4):
-            raise ValueError(f"actions: expected shape ({self.num_envs}, 4), got {a.shape}")
+            raise ArgumentError(f"actions: expected shape ({self.num_envs}, 4), got {a.shape}")
         info: Dict[str, Any] = {}
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
             self._native.step_same_step(
