@@ -401,7 +401,8 @@ fn the_board_image_is_found_without_pil_image() {
     assert_eq!(code(&out), 3, "{}", stderr(&out));
     let err = stderr(&out);
     if built.is_file() {
-        assert!(err.contains("cannot start `/nonexistent/qemu`"), "{err}");
+        // Found (whatever then stops the run: here the missing QEMU).
+        assert!(!err.contains("no board image"), "{err}");
     } else {
         assert!(
             err.contains(&format!(
@@ -891,20 +892,9 @@ fn a_kill_9_of_a_pil_run_ends_its_emulator() {
     // after `kill -9` of `quad run --pil`. It has the parent-death signal.
     // Needs qemu-system-arm and the board image (scripts/firmware-test
     // builds it and runs this test with QUADSIM_REQUIRE_PIL=1).
-    let image = workspace().join(quad_pil_host::DEFAULT_IMAGE);
-    let qemu = std::process::Command::new("qemu-system-arm")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !(qemu && image.is_file()) {
-        assert!(
-            std::env::var_os("QUADSIM_REQUIRE_PIL").is_none(),
-            "QUADSIM_REQUIRE_PIL is set, but qemu-system-arm or {} is missing",
-            image.display()
-        );
-        eprintln!("skipped: no qemu-system-arm or no {}", image.display());
+    let Some(image) = pil_image() else {
         return;
-    }
+    };
     let long = HOVER.replace("duration = 3.0", "duration = 600.0");
     let dir = folder_with(&[("hover.toml", &long)]);
     let mut quad = std::process::Command::new(assert_cmd::cargo::cargo_bin!("quad"))
@@ -952,24 +942,29 @@ fn a_kill_9_of_a_pil_run_ends_its_emulator() {
     }
 }
 
-/// The board image and QEMU, or `None` (the test skips) when either is
-/// missing and QUADSIM_REQUIRE_PIL is not set.
+/// The board image, for a test that flies it under QEMU: only when
+/// QUADSIM_REQUIRE_PIL is set, as scripts/firmware-test sets it right after
+/// building the image (under a plain `cargo test` the checkout's image may
+/// be older than the code: the test skips); then QEMU and the image must
+/// be there.
 fn pil_image() -> Option<std::path::PathBuf> {
+    if std::env::var_os("QUADSIM_REQUIRE_PIL").is_none() {
+        eprintln!(
+            "skipped: run by scripts/firmware-test after it builds the board image (QUADSIM_REQUIRE_PIL=1)"
+        );
+        return None;
+    }
     let image = workspace().join(quad_pil_host::DEFAULT_IMAGE);
     let qemu = std::process::Command::new("qemu-system-arm")
         .arg("--version")
         .output()
         .is_ok_and(|o| o.status.success());
-    if qemu && image.is_file() {
-        return Some(image);
-    }
     assert!(
-        std::env::var_os("QUADSIM_REQUIRE_PIL").is_none(),
+        qemu && image.is_file(),
         "QUADSIM_REQUIRE_PIL is set, but qemu-system-arm or {} is missing",
         image.display()
     );
-    eprintln!("skipped: no qemu-system-arm or no {}", image.display());
-    None
+    Some(image)
 }
 
 /// The file range of the first loadable segment with the permission bits
