@@ -475,6 +475,17 @@ fn buffer<'py, T: numpy::Element, D: numpy::ndarray::Dimension>(
     })
 }
 
+/// The `actions` argument as a float32 array, or the `ArgumentError`
+/// naming it.
+fn actions_array<'py>(actions: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f32>> {
+    actions.extract().map_err(|_| {
+        errors::argument(format!(
+            "actions = {}: expected a float32 array of shape (num_envs, 4)",
+            args::shown(actions)
+        ))
+    })
+}
+
 /// The actions (num_envs, 4) as one slice, or the error `slice_mut` gives.
 fn actions_slice<'a>(actions: &'a PyReadonlyArray2<'_, f32>) -> PyResult<&'a [f32]> {
     actions
@@ -571,14 +582,7 @@ impl NativeVecEnv {
     ) -> PyResult<()> {
         let py = slf.py();
         let mut this = busy(slf)?;
-        let actions = actions
-            .extract::<PyReadonlyArray2<'py, f32>>()
-            .map_err(|_| {
-                errors::argument(format!(
-                    "actions = {}: expected a float32 array of shape (num_envs, 4)",
-                    args::shown(actions)
-                ))
-            })?;
+        let actions = actions_array(actions)?;
         let mut obs = buffer::<f32, Ix2>(obs, "obs")?;
         let mut rewards = buffer::<f64, Ix1>(rewards, "rewards")?;
         let mut terminated = buffer::<bool, Ix1>(terminated, "terminated")?;
@@ -609,14 +613,7 @@ impl NativeVecEnv {
     ) -> PyResult<()> {
         let py = slf.py();
         let mut this = busy(slf)?;
-        let actions = actions
-            .extract::<PyReadonlyArray2<'py, f32>>()
-            .map_err(|_| {
-                errors::argument(format!(
-                    "actions = {}: expected a float32 array of shape (num_envs, 4)",
-                    args::shown(actions)
-                ))
-            })?;
+        let actions = actions_array(actions)?;
         let mut obs = buffer::<f32, Ix2>(obs, "obs")?;
         let mut rewards = buffer::<f64, Ix1>(rewards, "rewards")?;
         let mut terminated = buffer::<bool, Ix1>(terminated, "terminated")?;
