@@ -39,6 +39,16 @@ def after(path: str, anchor: str, text: str, count: int = 1) -> None:
     touched.add(path)
 
 
+def replace(path: str, old: str, new: str) -> None:
+    """Replaces `old`, which must occur once in `path`, by `new`."""
+    p = WS / path
+    text = p.read_text()
+    if text.count(old) != 1:
+        sys.exit(f"{path}: anchor {old!r} found {text.count(old)} times, expected 1")
+    p.write_text(text.replace(old, new))
+    touched.add(path)
+
+
 # A flight controller: its crate, its scenario spec, one entry in the list.
 copy("controller/quad-pd", "crates/quad-pd")
 after("Cargo.toml", '    "crates/quad-se3",\n', '    "crates/quad-pd",\n', count=2)
@@ -97,11 +107,11 @@ after(
 )
 after(mod, "        turbulence: None,\n", "        shear: None,\n")
 after(mod, "    turbulence: Option<Dryden>,\n", "    shear: Option<ShearConfig>,\n")
-after(mod, "            turbulence,\n        })", "")  # anchor check only
-text = (WS / mod).read_text().replace(
-    "            turbulence,\n        })", "            turbulence,\n            shear: config.shear,\n        })", 1
+replace(
+    mod,
+    "            turbulence,\n        })",
+    "            turbulence,\n            shear: config.shear,\n        })",
 )
-(WS / mod).write_text(text)
 after(
     mod,
     "        let mut v = self.mean + self.gusts.velocity(t);\n",
@@ -139,12 +149,8 @@ after(
     "    pub shear: Option<ShearSpec>,\n",
 )
 build = "crates/quad-scenario/src/build/environment.rs"
-after(
+replace(
     build,
-    "        turbulence,\n    };\n",
-    "",
-)
-text = (WS / build).read_text().replace(
     "        turbulence,\n    };\n",
     "        turbulence,\n"
     "        shear: w.shear.as_ref().map(|s| quad_model::wind::ShearConfig {\n"
@@ -153,9 +159,7 @@ text = (WS / build).read_text().replace(
     "            exponent: s.exponent,\n"
     "        }),\n"
     "    };\n",
-    1,
 )
-(WS / build).write_text(text)
 
 # An output format: its `Format`, its `[output]` flag, its writer.
 fmt = "crates/quad-scenario/src/format.rs"
@@ -206,12 +210,8 @@ after(
 
 # A mission segment kind: `turn`, hold the position and turn to a yaw.
 mission_rs = "crates/quad-guidance/src/mission.rs"
-after(
+replace(
     mission_rs,
-    "    /// Autonomous landing below the current reference; ends at touchdown with\n",
-    "",
-)
-text = (WS / mission_rs).read_text().replace(
     "    /// Autonomous landing below the current reference; ends at touchdown with\n",
     "    /// Hold the current reference position, turned to `yaw`, for\n"
     "    /// `duration` s.\n"
@@ -222,9 +222,7 @@ text = (WS / mission_rs).read_text().replace(
     "        duration: T,\n"
     "    },\n"
     "    /// Autonomous landing below the current reference; ends at touchdown with\n",
-    1,
 )
-(WS / mission_rs).write_text(text)
 after(
     mission_rs,
     "            Segment::Land(l) => l.validate(),\n",
@@ -245,21 +243,15 @@ after(
     "                },\n"
     "            },\n",
 )
-after(
+replace(
     runner,
-    "            (Segment::GoTo { dwell, .. }, Active::GoTo { t0, path }) => {\n",
-    "",
-)
-text = (WS / runner).read_text().replace(
     "            (Segment::GoTo { dwell, .. }, Active::GoTo { t0, path }) => {\n",
     "            (Segment::Turn { duration, .. }, Active::Hover { t0, hold }) => {\n"
     "                let setpoint = Setpoint::Position(hold.reference());\n"
     "                timed(*t0, *duration, now, setpoint, Phase::Hovering, Some(*hold))\n"
     "            }\n"
     "            (Segment::GoTo { dwell, .. }, Active::GoTo { t0, path }) => {\n",
-    1,
 )
-(WS / runner).write_text(text)
 after(
     "crates/quad-sim/src/metrics/scope.rs",
     "            | Segment::PositionStep { .. }\n",

@@ -37,18 +37,26 @@ fn is_int(value: &Bound<'_, PyAny>) -> bool {
         && (value.is_instance_of::<PyInt>() || value.hasattr("__index__").unwrap_or(false))
 }
 
-/// A float, maybe not finite: an `int`, a `float` or a numpy number (not a
-/// bool or a string); an int too large for a float is refused.
-pub fn number(value: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+/// Refuses, naming `name`, a value that is not an `int`, a `float` or a
+/// numpy number (a bool or a string is not one).
+fn expect_number(value: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
     let number = !value.is_instance_of::<PyBool>()
         && !value.is_instance_of::<PyString>()
         && (value.is_instance_of::<PyFloat>() || is_int(value) || value.hasattr("__float__")?);
-    if !number {
-        return Err(errors::argument(format!(
+    if number {
+        Ok(())
+    } else {
+        Err(errors::argument(format!(
             "{name} = {}: expected a number",
             shown(value)
-        )));
+        )))
     }
+}
+
+/// A float, maybe not finite: an `int`, a `float` or a numpy number (not a
+/// bool or a string); an int too large for a float is refused.
+pub fn number(value: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    expect_number(value, name)?;
     value.extract::<f64>().map_err(|_| {
         errors::argument(format!(
             "{name} = {}: too large for a float (at most about 1.8e308 in magnitude)",
@@ -60,15 +68,7 @@ pub fn number(value: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
 /// A finite float: an `int`, a `float` or a numpy number (not a bool or a
 /// string).
 pub fn float(value: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
-    let number = !value.is_instance_of::<PyBool>()
-        && !value.is_instance_of::<PyString>()
-        && (value.is_instance_of::<PyFloat>() || is_int(value) || value.hasattr("__float__")?);
-    if !number {
-        return Err(errors::argument(format!(
-            "{name} = {}: expected a number",
-            shown(value)
-        )));
-    }
+    expect_number(value, name)?;
     match value.extract::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
         Ok(_) | Err(_) => Err(errors::argument(format!(
