@@ -33,13 +33,25 @@ const BOUNDARY: &str = "boundary.json";
 /// written (exit code 2).
 pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
     let boundary = match (&args.boundary, args.from, args.to) {
-        (Some(key), Some(from), Some(to)) => Some(BoundarySpec {
-            key: key.clone(),
-            from,
-            to,
-            tolerance: args.tolerance,
-            options: args.option.clone(),
-        }),
+        (Some(key), Some(from), Some(to)) => {
+            // Checked here: the sweep file's validation would blame its
+            // `[sweep.boundary]` keys for the arguments' values.
+            if let Err(e) = quad_sweep::boundary::check_bracket(from, to, args.tolerance) {
+                anyhow::bail!(
+                    "--{} {}: {}",
+                    e.field,
+                    quad_sim::text::Short(e.value),
+                    e.message.replace("`from`", "`--from`")
+                );
+            }
+            Some(BoundarySpec {
+                key: key.clone(),
+                from,
+                to,
+                tolerance: args.tolerance,
+                options: args.option.clone(),
+            })
+        }
         (None, None, None) => None,
         _ => anyhow::bail!("--boundary KEY needs --from A and --to B (and the other way round)"),
     };

@@ -128,16 +128,20 @@ pub fn write_all(
     for (format, path) in last {
         written.push(timed(*format, path)?);
     }
+    // NOTE: summary.json is last in `Format::ALL`, so it is moved last:
+    // when it is this run's, every file beside it is this run's too.
     let moves: Vec<(PathBuf, PathBuf)> = files
         .iter()
         .map(|(f, path)| (staging.file(f.file_name()), path.clone()))
         .collect();
-    staging::commit(&moves).map_err(|(path, e)| OutputError::io(&path, e))?;
-    for format in Format::ALL.into_iter().filter(|f| !formats.contains(*f)) {
-        let old = dir.join(format.file_name());
-        if fs::symlink_metadata(&old).is_ok_and(|m| m.is_file()) {
-            fs::remove_file(&old).map_err(|e| OutputError::io(&old, e))?;
-        }
-    }
+    // The files of the formats this run does not write are the previous
+    // run's: removed before any move, not after the summary.
+    let stale: Vec<PathBuf> = Format::ALL
+        .into_iter()
+        .filter(|f| !formats.contains(*f))
+        .map(|f| dir.join(f.file_name()))
+        .filter(|old| fs::symlink_metadata(old).is_ok_and(|m| m.is_file()))
+        .collect();
+    staging::commit(&moves, &stale).map_err(|(path, e)| OutputError::io(&path, e))?;
     Ok(written)
 }

@@ -1,7 +1,13 @@
 //! A run's files as one set: written into a staging folder beside them,
 //! then moved into place together, so that an output folder holds one
-//! run's files or the previous run's, never a mix (a full disk used to
-//! leave a new `run.csv` beside the previous run's `summary.json`).
+//! run's files or the previous run's (a full disk used to leave a new
+//! `run.csv` beside the previous run's `summary.json`). The moves are
+//! renames, one per file, the set's seal (`summary.json`, `sweep.json`)
+//! last: a `kill -9` in the microseconds between them can leave some of
+//! the new files beside the previous seal, never a new seal beside an old
+//! file. An atomic swap of the whole set would need the output folder to
+//! be a link or to be replaced itself, which users' paths and the folder's
+//! lock both forbid.
 //!
 //! The staging folder is `.quad-staging-<pid>-<n>` in the output folder
 //! (the same file system, so each move is a rename); it is removed however
@@ -54,9 +60,11 @@ impl Drop for Staging {
     }
 }
 
-/// Moves each staged file onto its target. Every target is checked first
-/// (it must be absent or a file: a folder in the way would stop the moves
-/// half done); the moves are renames within one file system.
+/// Removes the files `stale` (the previous set's files that the new set
+/// does not have), then moves each staged file onto its target, in order:
+/// the last move is the set's seal. Every target is checked first (it must
+/// be absent or a file: a folder in the way would stop the moves half
+/// done); the moves are renames within one file system.
 ///
 /// # Errors
 ///
@@ -66,7 +74,7 @@ impl Drop for Staging {
 /// A target that is a device, FIFO or socket (or a link to one) is not
 /// replaced: the staged file is copied into it, before any rename, so a
 /// failed copy (ENOSPC on `/dev/full`) leaves the previous files.
-pub fn commit(moves: &[(PathBuf, PathBuf)]) -> Result<(), (PathBuf, io::Error)> {
+pub fn commit(moves: &[(PathBuf, PathBuf)], stale: &[PathBuf]) -> Result<(), (PathBuf, io::Error)> {
     use super::atomic::Target;
     let mut kinds = Vec::with_capacity(moves.len());
     for (_, target) in moves {
@@ -80,6 +88,9 @@ pub fn commit(moves: &[(PathBuf, PathBuf)]) -> Result<(), (PathBuf, io::Error)> 
     }
     // A signal handler removing the temporaries waits for the whole set.
     let _moving = super::temporaries::hold();
+    for old in stale {
+        fs::remove_file(old).map_err(|e| (old.clone(), e))?;
+    }
     for ((staged, target), kind) in moves.iter().zip(&kinds) {
         if *kind == Target::Replace {
             fs::rename(staged, target).map_err(|e| (target.clone(), e))?;
@@ -159,6 +170,47 @@ mod tests {
         assert_eq!(owner("run.csv"), None);
         assert_eq!(owner(".hidden"), None);
         assert_eq!(owner(".x.tmp-abc-1"), None);
+    }
+
+    #[test]
+    fn the_stale_files_go_first_and_the_seal_moves_last() {
+        // Issue 28, item 8: what a kill between the moves can leave. The
+        // seal's move fails here (its staged file is on another file
+        // system, so the rename cannot be made): everything before it has
+        // happened, so a seal in place means the whole set is.
+        use std::os::unix::fs::MetadataExt;
+        let dir = tempfile::tempdir().unwrap();
+        let Ok(other) = tempfile::tempdir_in("/dev/shm") else {
+            return; // no second file system here
+        };
+        let dev = |p: &Path| fs::metadata(p).unwrap().dev();
+        if dev(dir.path()) == dev(other.path()) {
+            return;
+        }
+        let d = dir.path();
+        for (name, text) in [
+            ("run.csv", "old"),
+            ("run.mcap", "old"),
+            ("summary.json", "old"),
+        ] {
+            fs::write(d.join(name), text).unwrap();
+        }
+        fs::write(d.join("new.csv"), "new").unwrap();
+        fs::write(other.path().join("summary.json"), "new").unwrap();
+        let moves = [
+            (d.join("new.csv"), d.join("run.csv")),
+            (other.path().join("summary.json"), d.join("summary.json")),
+        ];
+        let (failed, _) = commit(&moves, &[d.join("run.mcap")]).unwrap_err();
+        assert_eq!(failed, d.join("summary.json"));
+        assert!(!d.join("run.mcap").exists(), "the stale file goes first");
+        assert_eq!(fs::read_to_string(d.join("run.csv")).unwrap(), "new");
+        assert_eq!(fs::read_to_string(d.join("summary.json")).unwrap(), "old");
+        assert_eq!(
+            crate::Format::ALL.last(),
+            Some(&crate::Format::Summary),
+            "write_all's seal is summary.json"
+        );
     }
 
     #[test]

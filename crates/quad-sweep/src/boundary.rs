@@ -36,6 +36,62 @@ pub struct Boundary {
     pub option_sets: Vec<Override>,
 }
 
+/// A bad bracket of a boundary search: which field (`from`, `to`,
+/// `tolerance`), its value and what is allowed. The sweep file names it as
+/// `sweep.boundary.FIELD`, the command line as `--FIELD`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BadBracket {
+    /// `"from"`, `"to"` or `"tolerance"`.
+    pub field: &'static str,
+    /// The value given (for `tolerance`, the default when none was).
+    pub value: f64,
+    /// What was wrong and what is allowed.
+    pub message: String,
+}
+
+/// Checks a bracket and gives its tolerance (`|to - from| / 1000` when
+/// none is given).
+///
+/// # Errors
+///
+/// The first bad field: `from` or `to` not finite, `to == from`, a range
+/// whose width overflows, a tolerance not positive and finite.
+pub fn check_bracket(from: f64, to: f64, tolerance: Option<f64>) -> Result<f64, BadBracket> {
+    let bad = |field, value, message: String| {
+        Err(BadBracket {
+            field,
+            value,
+            message,
+        })
+    };
+    if !from.is_finite() {
+        return bad("from", from, "must be a finite number".into());
+    }
+    if !to.is_finite() || from == to {
+        return bad("to", to, "must be finite and differ from `from`".into());
+    }
+    let width = (to - from).abs();
+    if !width.is_finite() {
+        return bad(
+            "to",
+            to,
+            format!(
+                "is too far from `from` ({}): the width of the range overflows",
+                literal(from)
+            ),
+        );
+    }
+    let tolerance = tolerance.unwrap_or(width / 1000.0);
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return bad(
+            "tolerance",
+            tolerance,
+            "must be a positive, finite number".into(),
+        );
+    }
+    Ok(tolerance)
+}
+
 /// One flight of the search.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Probe {

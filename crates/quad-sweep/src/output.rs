@@ -142,10 +142,13 @@ pub fn write_set<S: RunSource + ?Sized>(
         e => e.at(runs),
     })?;
     write_json(&staged_summary, summary).map_err(|e| e.at(summary_path))?;
-    quad_output::staging::commit(&[
-        (staged_runs, runs.to_owned()),
-        (staged_summary, summary_path.to_owned()),
-    ])
+    quad_output::staging::commit(
+        &[
+            (staged_runs, runs.to_owned()),
+            (staged_summary, summary_path.to_owned()),
+        ],
+        &[],
+    )
     .map_err(|(path, e)| OutputError::io(&path, e))
 }
 

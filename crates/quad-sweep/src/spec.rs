@@ -3,7 +3,7 @@
 //! grid point and the boundary search; every refusal at its line in the
 //! sweep file.
 
-use super::boundary::Boundary;
+use super::boundary::{Boundary, check_bracket};
 use super::law::{Law, Parameter, law, literal};
 use super::schema::SweepSpec;
 use quad_scenario::{Context, KeyPath, Override, ScenarioError, Spans};
@@ -141,39 +141,13 @@ impl Parts {
         let boundary = spec
             .boundary
             .map(|b| -> Result<Boundary, ScenarioError> {
-                if !b.from.is_finite() {
-                    return Err(cx.invalid(
-                        "sweep.boundary.from",
-                        literal(b.from),
-                        "must be a finite number",
-                    ));
-                }
-                if !b.to.is_finite() || b.from == b.to {
-                    return Err(cx.invalid(
-                        "sweep.boundary.to",
-                        literal(b.to),
-                        "must be finite and differ from `from`",
-                    ));
-                }
-                let width = (b.to - b.from).abs();
-                if !width.is_finite() {
-                    return Err(cx.invalid(
-                        "sweep.boundary.to",
-                        literal(b.to),
-                        format!(
-                            "is too far from `from` ({}): the width of the range overflows",
-                            literal(b.from)
-                        ),
-                    ));
-                }
-                let tolerance = b.tolerance.unwrap_or(width / 1000.0);
-                if !(tolerance > 0.0 && tolerance.is_finite()) {
-                    return Err(cx.invalid(
-                        "sweep.boundary.tolerance",
-                        literal(tolerance),
-                        "must be a positive number",
-                    ));
-                }
+                let tolerance = check_bracket(b.from, b.to, b.tolerance).map_err(|e| {
+                    cx.invalid(
+                        format!("sweep.boundary.{}", e.field),
+                        literal(e.value),
+                        e.message,
+                    )
+                })?;
                 let key = b.key.trim().to_string();
                 let path = KeyPath::parse(&key).map_err(|message| {
                     cx.invalid("sweep.boundary.key", format!("{key:?}"), message)

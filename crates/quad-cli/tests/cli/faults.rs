@@ -789,8 +789,11 @@ fn an_output_in_the_way_or_a_negative_tolerance_gets_a_message_that_says_what_is
     );
     let err = stderr(&out);
     assert_eq!(code(&out), 2, "{err}");
+    // The argument is blamed, not the sweep file's `[sweep.boundary]`.
     assert!(
-        err.contains("tolerance") && !err.contains("unexpected argument"),
+        err.contains("--tolerance -1: must be a positive")
+            && !err.contains("sweep.toml")
+            && !err.contains("unexpected argument"),
         "{err}"
     );
 }
