@@ -1,6 +1,7 @@
 """The wheel's smoke test, run by scripts/test in a fresh venv with only
 the wheel and gymnasium installed and no cargo or rustc on the PATH: a
-scenario, a sweep and a Gymnasium env. Usage: wheel_smoke.py CHECKOUT."""
+Gymnasium env made before any import of quadsim, a scenario, a sweep.
+Usage: wheel_smoke.py CHECKOUT."""
 
 from __future__ import annotations
 
@@ -13,6 +14,11 @@ root = Path(sys.argv[1]).resolve()
 assert shutil.which("cargo") is None and shutil.which("rustc") is None, "Rust is on the PATH"
 
 import gymnasium as gym  # noqa: E402
+
+# The ids are there before quadsim is imported (the wheel's .pth hook).
+assert "quadsim" not in sys.modules
+env = gym.make("quadsim/Hover-v0")
+assert env.spec is not None and env.spec.max_episode_steps == 500, env.spec
 
 import quadsim  # noqa: E402
 
@@ -27,7 +33,6 @@ with tempfile.TemporaryDirectory() as out:
 s = quadsim.sweep(str(root / "scenarios" / "sweeps" / "robustness.toml"), runs=4)
 assert len(s) == 4, len(s)
 
-env = gym.make("quadsim/Hover-v0")
 obs, info = env.reset(seed=1)
 for _ in range(50):
     obs, reward, terminated, truncated, info = env.step(env.unwrapped.hover_action)

@@ -259,3 +259,80 @@ def test_an_env_flies_a_scenarios_world_and_refuses_a_bad_one_by_key(tmp_path):
         gym.make("quadsim/Hover-v0", world=str(bad), noise={})
     with pytest.raises(quadsim.ScenarioError, match="world"):
         gym.make("quadsim/Hover-v0", world=3)
+
+
+def test_gym_make_finds_the_ids_in_a_fresh_interpreter_without_importing_quadsim():
+    # Issue 32, item 7: the wheel's .pth hook registers the ids when
+    # gymnasium is imported; quadsim itself is imported only by the make.
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, gymnasium as gym\n"
+        "assert 'quadsim' not in sys.modules, 'imported before any make'\n"
+        "env = gym.make('quadsim/Hover-v0')\n"
+        "print(env.spec.max_episode_steps, type(env.unwrapped).__name__)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["500", "QuadEnv"], out.stdout
+
+
+def test_spec_max_episode_steps_is_the_rust_default_and_time_limit_alone_cuts_episodes():
+    # gym.make cuts at spec.max_episode_steps, or at its own argument even
+    # past the Rust default; gym.make_vec hands it to the Rust vector env.
+    from quadsim.gym import MAX_EPISODE_STEPS
+
+    assert QuadEnv().native.max_episode_steps == MAX_EPISODE_STEPS == 500
+    for env_id in ENV_IDS:
+        assert gym.spec(env_id).max_episode_steps == MAX_EPISODE_STEPS
+
+    def length(env):
+        env.reset(seed=4)
+        for n in range(1, 10_000):
+            _, _, terminated, truncated, _ = env.step(env.unwrapped.hover_action)
+            assert not terminated
+            if truncated:
+                return n
+        raise AssertionError("never truncated")
+
+    calm = dict(init_position=0.0, init_velocity=0.0, init_tilt=0.0, init_body_rate=0.0)
+    assert length(gym.make("quadsim/Hover-v0", **calm)) == 500
+    assert length(gym.make("quadsim/Hover-v0", max_episode_steps=720, **calm)) == 720
+    assert length(gym.make("quadsim/Hover-v0", max_episode_steps=7, **calm)) == 7
+    assert length(QuadEnv(**calm)) == 500
+    envs = gym.make_vec("quadsim/Hover-v0", num_envs=2, max_episode_steps=9)
+    assert envs.unwrapped._native.max_episode_steps == 9
+    assert gym.make_vec("quadsim/Hover-v0", num_envs=2).unwrapped._native.max_episode_steps == 500
+
+
+def test_gym_make_flies_the_same_episodes_as_the_env_it_wraps():
+    made, direct = gym.make("quadsim/Recover-v0"), QuadEnv("recover")
+    a, _ = made.reset(seed=11)
+    b, _ = direct.reset(seed=11)
+    np.testing.assert_array_equal(a, b)
+    made.action_space.seed(1)
+    for _ in range(600):
+        action = made.action_space.sample()
+        x, y = made.step(action), direct.step(action)
+        np.testing.assert_array_equal(x[0], y[0])
+        assert x[1:4] == y[1:4]
+        if x[2] or x[3]:
+            break
+
+
+def test_the_vector_env_takes_a_list_of_seeds_as_gymnasium_allows():
+    envs = QuadVectorEnv(num_envs=3, task="recover")
+    obs, _ = envs.reset(seed=[40, None, np.int64(2)])
+    for i, seed in [(0, 40), (2, 2)]:
+        single, _ = QuadEnv("recover").reset(seed=seed)
+        np.testing.assert_array_equal(obs[i], single)
+    again, _ = envs.reset(seed=[40, 5, 2])
+    np.testing.assert_array_equal(again[0], obs[0])
+    np.testing.assert_array_equal(again[1], QuadEnv("recover").reset(seed=5)[0])
+    with pytest.raises(quadsim.ArgumentError, match="a list of 2 seeds for 3"):
+        envs.reset(seed=[1, 2])
+    with pytest.raises(quadsim.ArgumentError, match=r"seed\[1\]"):
+        envs.reset(seed=[1, -2, 3])
+    with pytest.raises(quadsim.ArgumentError, match="seed = 'abc'"):
+        envs.reset(seed="abc")

@@ -25,6 +25,37 @@ pub struct VecEnv {
     pending: Vec<bool>,
 }
 
+/// The seeds of a [`VecEnv::reset_masked`], as Gymnasium's vector envs
+/// take them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Seeds<'a> {
+    /// Every sub-environment continues its own stream (`seed=None`).
+    Continue,
+    /// Sub-environment `i` is reseeded with `seed + i`, wrapping (an int
+    /// `seed`).
+    From(u64),
+    /// Sub-environment `i` with `seeds[i]`, `None` continuing its stream (a
+    /// list `seed`, one per sub-environment).
+    Each(&'a [Option<u64>]),
+}
+
+impl Seeds<'_> {
+    /// The seed of sub-environment `i` (`None`: it continues).
+    fn of(&self, i: usize) -> Option<u64> {
+        match self {
+            Seeds::Continue => None,
+            Seeds::From(seed) => Some(seed.wrapping_add(i as u64)),
+            Seeds::Each(seeds) => seeds[i],
+        }
+    }
+}
+
+impl From<Option<u64>> for Seeds<'_> {
+    fn from(seed: Option<u64>) -> Self {
+        seed.map_or(Seeds::Continue, Seeds::From)
+    }
+}
+
 /// A buffer of the wrong length.
 fn check_len(what: &str, got: usize, want: usize) -> Result<(), EnvError> {
     if got == want {
@@ -75,21 +106,25 @@ impl VecEnv {
     /// (`len × OBS_DIM`, row-major). `Some(seed)` reseeds sub-environment `i`
     /// with `seed + i`; `None` continues each one's stream.
     pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Result<(), EnvError> {
-        self.reset_masked(seed, None, obs)
+        self.reset_masked(Seeds::from(seed), None, obs)
     }
 
     /// [`VecEnv::reset`] of the sub-environments where `mask` (`len`
     /// flags; `None`: all) is true, Gymnasium's `reset_mask`: the others
-    /// keep their episodes and their rows of `obs` are untouched.
+    /// keep their episodes and their rows of `obs` are untouched; `seeds`
+    /// as [`Seeds`] says.
     pub fn reset_masked(
         &mut self,
-        seed: Option<u64>,
+        seeds: Seeds<'_>,
         mask: Option<&[bool]>,
         obs: &mut [f32],
     ) -> Result<(), EnvError> {
         check_len("observations", obs.len(), self.len() * OBS_DIM)?;
         if let Some(mask) = mask {
             check_len("reset_mask", mask.len(), self.len())?;
+        }
+        if let Seeds::Each(each) = seeds {
+            check_len("seed", each.len(), self.len())?;
         }
         let (envs, pending) = (&mut self.envs, &mut self.pending);
         pool::run(|| {
@@ -100,7 +135,7 @@ impl VecEnv {
                 .with_min_len(MIN_ENVS_PER_TASK)
                 .for_each(|(i, ((env, pending), o))| {
                     if mask.is_none_or(|m| m[i]) {
-                        env.reset(seed.map(|s| s.wrapping_add(i as u64)), o);
+                        env.reset(seeds.of(i), o);
                         *pending = false;
                     }
                 })

@@ -23,7 +23,7 @@ mod single;
 mod task;
 
 pub use action::{ActionMode, Actuator};
-pub use batch::VecEnv;
+pub use batch::{Seeds, VecEnv};
 pub use config::{EnvConfig, EnvError, InitialSpread, Trajectory};
 pub use observation::{OBS_DIM, observation_bounds};
 pub use randomize::Randomization;

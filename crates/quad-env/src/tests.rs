@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use super::*;
-use crate::{ActionMode, EnvConfig, InitialSpread, OBS_DIM, Outcome, Task, VecEnv};
+use crate::{ActionMode, EnvConfig, InitialSpread, OBS_DIM, Outcome, Seeds, Task, VecEnv};
 use quad_sim::sampling::Stream;
 
 const STILL: InitialSpread = InitialSpread {
@@ -377,14 +377,43 @@ fn a_reset_mask_resets_only_its_sub_environments_and_its_length_is_checked() {
             .unwrap();
     }
     let moved = obs.clone();
-    envs.reset_masked(Some(7), Some(&[false, true, false]), &mut obs)
+    envs.reset_masked(Seeds::From(7), Some(&[false, true, false]), &mut obs)
         .unwrap();
     assert_eq!(obs[..OBS_DIM], moved[..OBS_DIM]);
     assert_eq!(obs[OBS_DIM..2 * OBS_DIM], first[OBS_DIM..2 * OBS_DIM]);
     assert_eq!(obs[2 * OBS_DIM..], moved[2 * OBS_DIM..]);
     let e = envs
-        .reset_masked(None, Some(&[true, false]), &mut obs)
+        .reset_masked(Seeds::Continue, Some(&[true, false]), &mut obs)
         .unwrap_err()
         .to_string();
     assert!(e.contains("reset_mask") && e.contains("length 3"), "{e}");
+}
+
+#[test]
+fn a_list_of_seeds_seeds_each_sub_environment_as_a_single_env_is_seeded() {
+    // Gymnasium's `reset(seed=[...])` (issue 32, item 7): sub-environment
+    // `i` is the single env reset with `seeds[i]`; `None` continues its
+    // stream, as an unseeded reset of that env does.
+    let c = EnvConfig::new(Task::Recover, ActionMode::RotorSpeeds);
+    let mut envs = VecEnv::new(c.clone(), 3, 7).unwrap();
+    let mut obs = vec![0.0; 3 * OBS_DIM];
+    envs.reset_masked(Seeds::Each(&[Some(40), None, Some(2)]), None, &mut obs)
+        .unwrap();
+    let single = |seed| {
+        let mut env = Env::new(Arc::new(c.clone()), 0).unwrap();
+        let mut o = vec![0.0; OBS_DIM];
+        env.reset(Some(seed), &mut o);
+        o
+    };
+    assert_eq!(obs[..OBS_DIM], single(40)[..]);
+    assert_eq!(obs[2 * OBS_DIM..], single(2)[..]);
+    let mut fresh = VecEnv::new(c.clone(), 3, 7).unwrap();
+    let mut continued = vec![0.0; 3 * OBS_DIM];
+    fresh.reset(None, &mut continued).unwrap();
+    assert_eq!(obs[OBS_DIM..2 * OBS_DIM], continued[OBS_DIM..2 * OBS_DIM]);
+    let e = envs
+        .reset_masked(Seeds::Each(&[Some(1)]), None, &mut obs)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("seed") && e.contains("length 3"), "{e}");
 }

@@ -11,7 +11,7 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use quad_env::{
-    ActionMode, Env, EnvConfig, EnvError, OBS_DIM, Randomization, Task, Trajectory, VecEnv,
+    ActionMode, Env, EnvConfig, EnvError, OBS_DIM, Randomization, Seeds, Task, Trajectory, VecEnv,
     observation_bounds,
 };
 use quad_sim::sampling::Law;
@@ -376,6 +376,13 @@ impl NativeEnv {
         self.env.steps()
     }
 
+    /// The episode length in env steps (the step that reaches it is
+    /// truncated).
+    #[getter]
+    fn max_episode_steps(&self) -> usize {
+        self.env.config().max_episode_steps
+    }
+
     /// The true pose: `(position (3,) m, rotation body to world (3, 3),
     /// reference position (3,) m)`, float64.
     fn pose<'py>(&self, py: Python<'py>) -> PyResult<Pose<'py>> {
@@ -516,6 +523,12 @@ impl NativeVecEnv {
         self.envs.len()
     }
 
+    /// The episode length in env steps of every sub-environment.
+    #[getter]
+    fn max_episode_steps(&self) -> usize {
+        self.envs.envs()[0].config().max_episode_steps
+    }
+
     /// The observation box of one sub-environment `(low, high)`.
     #[getter]
     fn observation_bounds<'py>(
@@ -533,8 +546,9 @@ impl NativeVecEnv {
 
     /// Resets every sub-environment into `obs` (float32, (num_envs, 22)),
     /// or with `mask` (bool, (num_envs,)) only those where it is true (the
-    /// others' rows untouched); `seed` reseeds sub-environment `i` with
-    /// `seed + i`.
+    /// others' rows untouched); an int `seed` reseeds sub-environment `i`
+    /// with `seed + i`, a sequence of `num_envs` ints or Nones each one
+    /// with its own (None: it continues its stream).
     #[pyo3(signature = (obs, seed = None, mask = None))]
     fn reset<'py>(
         slf: &Bound<'py, Self>,
@@ -542,7 +556,23 @@ impl NativeVecEnv {
         seed: Option<&Bound<'py, PyAny>>,
         mask: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<()> {
-        let seed = convert::seed(seed, "seed")?;
+        // NOTE: a list of seeds is read into a Vec: a reset, not a step.
+        let (base, each) = match seed.filter(|s| !s.is_none()) {
+            Some(s) if !s.is_instance_of::<pyo3::types::PyInt>() && s.hasattr("__len__")? => {
+                let list = s.try_iter()?.collect::<PyResult<Vec<_>>>()?;
+                let each = list
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| convert::seed(Some(v), &format!("seed[{i}]")))
+                    .collect::<PyResult<Vec<_>>>()?;
+                (None, Some(each))
+            }
+            other => (convert::seed(other, "seed")?, None),
+        };
+        let seeds = match &each {
+            Some(each) => Seeds::Each(each),
+            None => Seeds::from(base),
+        };
         let mut this = busy(slf)?;
         let mut obs = buffer::<f32, Ix2>(obs, "obs")?;
         let o = slice_mut(&mut obs, "obs")?;
@@ -564,7 +594,7 @@ impl NativeVecEnv {
         };
         let envs = &mut this.envs;
         slf.py()
-            .detach(|| envs.reset_masked(seed, mask, o))
+            .detach(|| envs.reset_masked(seeds, mask, o))
             .map_err(|e| env_error(&e))
     }
 

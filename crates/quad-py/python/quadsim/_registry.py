@@ -1,33 +1,11 @@
 """Registration of quadsim's Gymnasium ids (``import quadsim`` calls
-:func:`register` when gymnasium is installed; the environments themselves
-are imported only when made)."""
+:func:`register` when gymnasium is installed; the wheel's
+``quadsim-gymnasium.pth`` does it on any ``import gymnasium``). One list:
+the top-level ``_quadsim_gymnasium`` module, which the ``.pth`` hook imports
+without importing quadsim."""
 
 from __future__ import annotations
 
-from typing import List
+from _quadsim_gymnasium import ENV_IDS, MAX_EPISODE_STEPS, register
 
-#: Registered ids and their tasks.
-ENV_IDS = {
-    "quadsim/Hover-v0": "hover",
-    "quadsim/Track-v0": "track",
-    "quadsim/Recover-v0": "recover",
-}
-
-
-def register() -> List[str]:
-    """Registers the ids of :data:`ENV_IDS` with ``quadsim.gym.QuadEnv`` as
-    entry point and ``quadsim.gym.make_vec`` (the Rust vector env) as
-    vector entry point; returns them. Ids already registered are kept."""
-    from gymnasium.envs.registration import register as gym_register
-    from gymnasium.envs.registration import registry
-
-    for env_id, task in ENV_IDS.items():
-        if env_id in registry:
-            continue
-        gym_register(
-            id=env_id,
-            entry_point="quadsim.gym:QuadEnv",
-            vector_entry_point="quadsim.gym:make_vec",
-            kwargs={"task": task},
-        )
-    return list(ENV_IDS)
+__all__ = ["ENV_IDS", "MAX_EPISODE_STEPS", "register"]

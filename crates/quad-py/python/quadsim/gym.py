@@ -2,13 +2,13 @@
 
 ``QuadEnv`` is a :class:`gymnasium.Env`, ``QuadVectorEnv`` a
 :class:`gymnasium.vector.VectorEnv` that steps every sub-environment in one
-call to Rust (the GIL released, on every core). ``import quadsim`` registers
-``quadsim/Hover-v0``, ``quadsim/Track-v0`` and ``quadsim/Recover-v0`` (when
-gymnasium is installed), each with this module's vector env as its
-``vector_entry_point``::
+call to Rust (the GIL released, on every core). ``quadsim/Hover-v0``,
+``quadsim/Track-v0`` and ``quadsim/Recover-v0`` are registered as soon as
+gymnasium is imported (the wheel's ``quadsim-gymnasium.pth`` hook; ``import
+quadsim`` does it too), each with :func:`make_env` as entry point, this
+module's vector env as ``vector_entry_point`` and ``max_episode_steps=500``::
 
     import gymnasium as gym
-    import quadsim
     env = gym.make("quadsim/Hover-v0", action_mode="attitude")
     envs = gym.make_vec("quadsim/Hover-v0", num_envs=4096)
 
@@ -29,9 +29,20 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ._quadsim import ArgumentError, NativeEnv, NativeVecEnv
-from ._registry import ENV_IDS, register
+from ._registry import ENV_IDS, MAX_EPISODE_STEPS, register
 
-__all__ = ["ENV_IDS", "HoverEnv", "QuadEnv", "QuadVectorEnv", "RecoverEnv", "TrackEnv", "make_vec", "register"]
+__all__ = [
+    "ENV_IDS",
+    "MAX_EPISODE_STEPS",
+    "HoverEnv",
+    "QuadEnv",
+    "QuadVectorEnv",
+    "RecoverEnv",
+    "TrackEnv",
+    "make_env",
+    "make_vec",
+    "register",
+]
 
 TASKS = ("hover", "track", "recover")
 ACTION_MODES = ("rotor", "rates", "attitude")
@@ -237,14 +248,25 @@ class QuadVectorEnv(VectorEnv):
         options: Optional[Dict[str, Any]] = None,
     ) -> Tuple[np.ndarray, Dict[str, Any]]:
         """Resets every sub-environment; an int ``seed`` seeds
-        sub-environment ``i`` with ``seed + i``. ``options`` may hold
+        sub-environment ``i`` with ``seed + i``, a sequence of ``num_envs``
+        ints or Nones (Gymnasium's list) sub-environment ``i`` with
+        ``seed[i]`` (None: it continues its stream). ``options`` may hold
         Gymnasium's ``reset_mask`` (bool, (num_envs,)): only the
         sub-environments where it is true reset, the others keep their
         episodes and rows; any other option is refused by name."""
+        seeds: Optional[list] = None
         if seed is not None and not isinstance(seed, (int, np.integer)):
-            raise ArgumentError(
-                "seed: the quadsim vector env takes one int (sub-environment i gets seed + i) or None"
-            )
+            if isinstance(seed, (str, bytes)) or not isinstance(seed, Sequence) and not isinstance(seed, np.ndarray):
+                raise ArgumentError(
+                    f"seed = {seed!r}: expected None, an int (sub-environment i gets seed + i) "
+                    f"or a sequence of {self.num_envs} ints or Nones"
+                )
+            seeds = [None if s is None else int(s) if isinstance(s, np.integer) else s for s in seed]
+            if len(seeds) != self.num_envs:
+                raise ArgumentError(
+                    f"seed: a list of {len(seeds)} seeds for {self.num_envs} sub-environments; "
+                    f"give one per sub-environment (None keeps its stream)"
+                )
         mask = None
         if options is not None:
             if not isinstance(options, dict):
@@ -263,6 +285,16 @@ class QuadVectorEnv(VectorEnv):
                         f"got dtype {mask.dtype} and shape {mask.shape}"
                     )
                 mask = np.ascontiguousarray(mask)
+        if seeds is not None:
+            # Gymnasium's list of seeds: sub-environment i reset with
+            # seeds[i]; on the first reset a None draws its seed as an
+            # unseeded int reset would.
+            super().reset(seed=None)
+            if not self._seeded:
+                seeds = [int(self.np_random.integers(_SEED_LIMIT)) if s is None else s for s in seeds]
+            self._seeded = True
+            self._native.reset(self._obs, seeds, mask)
+            return (self._obs.copy() if self.copy else self._obs), {}
         super().reset(seed=seed)
         if seed is None and not self._seeded:
             seed = int(self.np_random.integers(_SEED_LIMIT))
@@ -303,6 +335,24 @@ class QuadVectorEnv(VectorEnv):
         return self._obs, self._rewards, self._terminated, self._truncated, info
 
 
+#: The Rust env's own episode length under ``gym.make``, where Gymnasium's
+#: ``TimeLimit`` cuts the episodes: never reached.
+_NO_TIME_LIMIT = 2**64 - 1
+
+
+def make_env(task: str = "hover", **kwargs: Any) -> QuadEnv:
+    """The entry point of ``gym.make`` for the registered ids: a
+    :class:`QuadEnv` whose episodes Gymnasium's ``TimeLimit`` wrapper cuts,
+    at ``spec.max_episode_steps`` (500) or at ``make``'s own
+    ``max_episode_steps`` (``-1``: never), so the Rust env's limit is off
+    and the two never disagree. ``gym.make`` consumes
+    ``max_episode_steps``; it never reaches this function."""
+    kwargs["max_episode_steps"] = _NO_TIME_LIMIT
+    return QuadEnv(task, **kwargs)
+
+
 def make_vec(num_envs: int = 1, task: str = "hover", **kwargs: Any) -> QuadVectorEnv:
-    """The vector entry point of the registered ids."""
+    """The vector entry point of the registered ids (``gym.make_vec`` passes
+    ``max_episode_steps``, the spec's 500 unless given, to the Rust vector
+    env, which cuts the episodes itself)."""
     return QuadVectorEnv(num_envs=num_envs, task=task, **kwargs)
