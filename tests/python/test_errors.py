@@ -58,10 +58,22 @@ def test_bad_overrides():
         quadsim.run(FIG5, overrides=["vehicle.mass"])
     with pytest.raises(quadsim.ScenarioError, match=r"mission\[9\]"):
         quadsim.run(FIG5, **{"mission[9].duration": 1.0})
-    with pytest.raises(quadsim.ScenarioError, match="unknown key `vehicle.mas`"):
+    # The override holds the mistake, not the file (issue 32, item 6).
+    with pytest.raises(quadsim.ScenarioError, match="^override vehicle.mas=1.0: unknown key `vehicle.mas`"):
         quadsim.run(FIG5, **{"vehicle.mas": 1.0})
+    with pytest.raises(quadsim.ScenarioError, match=r"^override vehicle.mass=-1.0: invalid value for `vehicle\.mass`"):
+        quadsim.run(FIG5, overrides=["vehicle.mass=-1.0"])
     with pytest.raises(TypeError, match="no TOML form"):
         quadsim.run(FIG5, **{"vehicle.mass": object()})
+
+
+def test_a_scenario_without_a_mission_says_so_and_tables_alone_need_none():
+    with pytest.raises(quadsim.ScenarioError, match="`mission` has no entries"):
+        quadsim.run({"name": "x"})
+    # A vehicle, a controller or an env world is a scenario's tables: no
+    # mission needed there.
+    quadsim.Plant(params={"mass": 0.7})
+    quadsim.Smc()
 
 
 def test_missing_file():

@@ -28,7 +28,7 @@ pub struct Loaded {
 /// [`CliError::Scenario`] or [`CliError::Setup`].
 pub fn load(path: &Path, sets: &[String]) -> Result<Loaded, CliError> {
     let origin = path.display().to_string();
-    let doc = quad_scenario::document(path, sets)?;
+    let doc = quad_scenario::document(path, sets)?.overrides_called("--set");
     let scenario = doc.scenario()?;
     let plan = doc.plan_of(&scenario)?;
     Simulation::new(plan.setup.clone()).map_err(|source| CliError::Setup { origin, source })?;

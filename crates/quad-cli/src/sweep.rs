@@ -40,7 +40,11 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
                 anyhow::bail!(
                     "--{} {}: {}",
                     e.field,
-                    quad_sim::text::Short(e.value),
+                    if e.value.is_finite() {
+                        quad_sim::text::Short(e.value).to_string()
+                    } else {
+                        quad_sweep::literal(e.value) // nan, inf, -inf
+                    },
                     e.message.replace("`from`", "`--from`")
                 );
             }

@@ -293,7 +293,7 @@ pub fn partial_plan(
         }
     }
     quad_scenario::Document::from_table(root, origin)
-        .plan()
+        .plan_tables()
         .map_err(|e| crate::errors::from_scenario(&e))
 }
 

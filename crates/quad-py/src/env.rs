@@ -227,12 +227,15 @@ pub(crate) fn config(
         // the file, line and column).
         if !given.is_empty() {
             return Err(errors::scenario(format!(
-                "world and {}: the world's scenario file gives its [vehicle], [noise], [wind]                  and [[disturbance]]; give either `world` or those tables",
+                "world and {}: the world's scenario file gives its [vehicle], [noise], [wind] \
+                 and [[disturbance]]; give either `world` or those tables",
                 given.join(", ")
             )));
         }
-        let plan =
-            quad_scenario::plan_file(&path, &[]).map_err(|e| crate::errors::from_scenario(&e))?;
+        // A world file may be a whole scenario or only its tables.
+        let plan = quad_scenario::Document::load(&path)
+            .and_then(|d| d.plan_tables())
+            .map_err(|e| crate::errors::from_scenario(&e))?;
         c.fly_in(&plan.setup);
     } else if !given.is_empty() {
         // The scenario's tables, validated as a scenario's (errors name

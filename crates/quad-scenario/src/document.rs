@@ -15,6 +15,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::Plan;
+use super::build::Needs;
 use super::classify::{classify, syntax};
 use super::error::{ScenarioError, Tagged};
 use super::key::KeyPath;
@@ -29,6 +30,11 @@ pub struct Document {
     table: toml::Table,
     spans: Spans,
     origin: String,
+    /// The key and the argument of every override set, in order: an error
+    /// at one of these keys is the override's.
+    overridden: Vec<(String, String)>,
+    /// What an override is called in errors (`--set` on the command line).
+    override_label: &'static str,
 }
 
 impl Document {
@@ -44,6 +50,8 @@ impl Document {
             table,
             spans: Spans::of(source),
             origin: origin.to_string(),
+            overridden: Vec::new(),
+            override_label: "override",
         })
     }
 
@@ -68,6 +76,8 @@ impl Document {
             table,
             spans: Spans::default(),
             origin: origin.to_string(),
+            overridden: Vec::new(),
+            override_label: "override",
         }
     }
 
@@ -90,6 +100,37 @@ impl Document {
     /// Where the document came from.
     pub fn origin(&self) -> &str {
         &self.origin
+    }
+
+    /// Names the overrides `label` in errors (`"--set"` for the command
+    /// line's; `"override"` by default): `--set vehicle.mass=-1: invalid
+    /// value for ...`.
+    #[must_use]
+    pub fn overrides_called(mut self, label: &'static str) -> Self {
+        self.override_label = label;
+        self
+    }
+
+    /// `e` blamed on the override that set its key, if one did and the key
+    /// is not (or no longer) in the file: its origin is `--set ARG`.
+    fn blame(&self, e: ScenarioError) -> ScenarioError {
+        if e.location().is_some() {
+            return e;
+        }
+        let Some(key) = e.key() else { return e };
+        let set_it = |k: &String| {
+            key == k
+                || key
+                    .strip_prefix(k.as_str())
+                    .is_some_and(|rest| rest.starts_with(['.', '[']))
+        };
+        match self.overridden.iter().rev().find(|(k, _)| set_it(k)) {
+            Some((_, arg)) => {
+                let origin = format!("{} {arg}", self.override_label);
+                e.from_origin(&origin)
+            }
+            None => e,
+        }
     }
 
     /// The parsed table.
@@ -129,7 +170,9 @@ impl Document {
                 arg: o.arg.clone(),
                 message,
             })?;
-        self.spans.forget(&o.key.to_string());
+        let key = o.key.to_string();
+        self.spans.forget(&key);
+        self.overridden.push((key, o.arg.clone()));
         Ok(())
     }
 
@@ -213,7 +256,7 @@ impl Document {
             }
             (root, controller, mission) => {
                 let errors = [root.err(), controller.err(), mission.err()];
-                Err(first_in_file(errors.into_iter().flatten()))
+                Err(self.blame(first_in_file(errors.into_iter().flatten())))
             }
         }
     }
@@ -234,7 +277,23 @@ impl Document {
     ///
     /// See [`Scenario::plan`].
     pub fn plan_of(&self, scenario: &Scenario) -> Result<Plan, ScenarioError> {
-        scenario.plan_located(&self.origin, &self.spans)
+        scenario
+            .plan_located(&self.origin, &self.spans, Needs::Mission)
+            .map_err(|e| self.blame(e))
+    }
+
+    /// The validated plan of a document that gives only some tables of a
+    /// scenario (a vehicle, a controller, noise, a world: what Python's
+    /// `Plant`, `Controller` and env `world=` take), so no mission is
+    /// needed; everything else as [`Document::plan`].
+    ///
+    /// # Errors
+    ///
+    /// See [`Document::scenario`] and [`Scenario::plan`].
+    pub fn plan_tables(&self) -> Result<Plan, ScenarioError> {
+        self.scenario()?
+            .plan_located(&self.origin, &self.spans, Needs::Tables)
+            .map_err(|e| self.blame(e))
     }
 
     /// `value`, the value at `prefix` (dotted), as a `T`.

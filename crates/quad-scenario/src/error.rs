@@ -149,6 +149,20 @@ impl ScenarioError {
             _ => None,
         }
     }
+
+    /// The error with its origin replaced by `origin`: a key an override
+    /// set is the override's, not the file's.
+    #[must_use]
+    pub(crate) fn from_origin(mut self, new: &str) -> Self {
+        match &mut self {
+            ScenarioError::Syntax { origin, .. }
+            | ScenarioError::UnknownKey { origin, .. }
+            | ScenarioError::Type { origin, .. }
+            | ScenarioError::Invalid { origin, .. } => *origin = new.to_string(),
+            ScenarioError::Io { .. } | ScenarioError::Override { .. } => {}
+        }
+        self
+    }
 }
 
 fn write_place(

@@ -150,8 +150,10 @@ fn set_of_a_missing_array_entry_is_rejected() {
 #[test]
 fn set_of_an_unknown_key_suggests_the_nearest() {
     let message = rejected(Some(HOVER), &["--set", "vehicle.mas=0.8"]);
+    // Issue 32, item 6: the argument holds the typo, not the file.
     assert!(
-        message.contains("vehicle.mas") && message.contains("vehicle.mass"),
+        message.starts_with("error: --set vehicle.mas=0.8: unknown key `vehicle.mas`")
+            && message.contains("vehicle.mass"),
         "{message}"
     );
     insta::assert_snapshot!("error_set_unknown_key", message);
@@ -160,7 +162,41 @@ fn set_of_an_unknown_key_suggests_the_nearest() {
 #[test]
 fn set_of_an_invalid_value_is_rejected() {
     let message = rejected(Some(HOVER), &["--set", "vehicle.mass=-1"]);
-    assert!(message.contains("vehicle.mass"), "{message}");
+    assert!(
+        message.starts_with("error: --set vehicle.mass=-1: invalid value for `vehicle.mass`"),
+        "{message}"
+    );
+    // Every kind of error at a key a --set gave names the --set: a mistyped
+    // value, a key below it, a cross-key check.
+    for (set, says) in [
+        ("wind.mean=[1,2]", "bad value for `wind.mean`"),
+        ("wind={ mean = [1, 2, 3], gust = 3 }", "`wind.gust`"),
+        ("vehicle.mass=650", "cannot lift"),
+        ("mission[0].altitude=-3", "`mission[0].altitude` = -3"),
+    ] {
+        let message = rejected(Some(HOVER), &["--set", set]);
+        assert!(
+            message.starts_with(&format!("error: --set {set}: ")) && message.contains(says),
+            "{set}: {message}"
+        );
+    }
+    // A key the --set did not touch is still the file's, located.
+    let message = rejected(
+        Some(&hover_with("duration = 3.0", "duration = -3.0")),
+        &["--set", "vehicle.mass=0.7"],
+    );
+    assert!(message.starts_with("error: bad.toml:"), "{message}");
+}
+
+#[test]
+fn a_scenario_without_a_mission_says_so() {
+    let message = rejected(Some("name = \"e\"\n[sim]\nduration = 2.0\n"), &[]);
+    assert!(
+        message
+            .contains("`mission` has no entries: a scenario to fly needs at least one [[mission]]")
+            && message.contains("quad init"),
+        "{message}"
+    );
 }
 
 #[test]

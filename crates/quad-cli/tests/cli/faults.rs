@@ -113,7 +113,7 @@ fn a_loop_rate_too_small_to_count_is_refused_and_numbers_print_short() {
 }
 
 #[test]
-fn boundary_bounds_are_blamed_on_the_right_key() {
+fn boundary_bounds_are_blamed_on_the_right_argument() {
     let sweep = crate::common::workspace().join("scenarios/sweeps/robustness.toml");
     let sweep = sweep.display().to_string();
     let dir = folder_with(&[]);
@@ -137,7 +137,7 @@ fn boundary_bounds_are_blamed_on_the_right_key() {
     let out = args("nan", "5");
     assert_eq!(code(&out), 2);
     assert!(
-        stderr(&out).contains("`sweep.boundary.from` = nan: must be a finite number"),
+        stderr(&out).contains("--from nan: must be a finite number"),
         "{}",
         stderr(&out)
     );
@@ -145,8 +145,7 @@ fn boundary_bounds_are_blamed_on_the_right_key() {
     assert_eq!(code(&out), 2);
     let err = stderr(&out);
     assert!(
-        err.contains("`sweep.boundary.to` = 1e308: is too far from `from`")
-            && !err.contains("tolerance"),
+        err.contains("--to 1e308: is too far from `--from` (-1e308)") && !err.contains("tolerance"),
         "{err}"
     );
 }

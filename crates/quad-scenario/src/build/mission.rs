@@ -25,6 +25,7 @@ pub(super) fn mission(
     let mut mission = RunMission::new();
     let mut entries = Vec::new();
     for (i, spec) in segments.iter().enumerate() {
+        above_ground(cx, i, spec)?;
         let mut push = |mission: &mut RunMission, segment: Segment<f64>| {
             entries.push(i);
             mission.push(segment).map_err(|e| mission_error(cx, i, e))
@@ -69,6 +70,34 @@ pub(super) fn mission(
         }
     }
     Ok((mission, entries))
+}
+
+/// Every height a segment references is at or above the ground (z = 0, z
+/// up), as `initial.position` must be: a reference below it flies the
+/// vehicle into the ground. (A value that is not finite is quad-guidance's
+/// to refuse.)
+fn above_ground(cx: &Context, i: usize, spec: &SegmentSpec) -> Result<(), ScenarioError> {
+    let heights: Vec<(String, f64)> = match spec {
+        SegmentSpec::Takeoff(s) => vec![("altitude".into(), s.altitude)],
+        SegmentSpec::Waypoints(s) => s
+            .points
+            .iter()
+            .enumerate()
+            .map(|(j, p)| (format!("points[{j}][2]"), p[2]))
+            .collect(),
+        SegmentSpec::Trajectory(s) => vec![("altitude".into(), s.altitude)],
+        SegmentSpec::AttitudeStep(s) => vec![("z".into(), s.z)],
+        SegmentSpec::PositionStep(s) => vec![("position[2]".into(), s.position[2])],
+        SegmentSpec::Idle(_) | SegmentSpec::Hover(_) | SegmentSpec::Land(_) => Vec::new(),
+    };
+    match heights.into_iter().find(|(_, z)| *z < 0.0) {
+        Some((field, z)) => Err(cx.invalid(
+            format!("mission[{i}].{field}"),
+            z,
+            "must be ≥ 0 m: the ground is z = 0 and z points up (a reference below it flies the vehicle into the ground)",
+        )),
+        None => Ok(()),
+    }
 }
 
 fn takeoff(s: &TakeoffSpec) -> TakeOff<f64> {
@@ -299,6 +328,27 @@ mod tests {
             "mission[0].position[0]",
             "finite",
         );
+    }
+
+    #[test]
+    fn every_reference_height_below_the_ground_is_refused_by_key() {
+        for (segment, key) in [
+            ("type = \"takeoff\"\naltitude = -3.0", "mission[0].altitude"),
+            (
+                "type = \"waypoints\"\npoints = [[0.0, 0.0, 1.0], [1.0, 0.0, -0.5]]",
+                "mission[0].points[1][2]",
+            ),
+            (
+                "type = \"trajectory\"\nshape = \"circle\"\naltitude = -1.0\nradius = 1.0\nperiod = 8.0\nduration = 8.0",
+                "mission[0].altitude",
+            ),
+            (
+                "type = \"position_step\"\nposition = [0.0, 0.0, -2.0]\nduration = 1.0",
+                "mission[0].position[2]",
+            ),
+        ] {
+            refused_mission(segment, key, "the ground is z = 0");
+        }
     }
 
     #[test]

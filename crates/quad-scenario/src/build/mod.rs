@@ -131,6 +131,16 @@ pub struct OutputPlan {
     pub mcap_decimation: usize,
 }
 
+/// Whether a plan needs a mission.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Needs {
+    /// A scenario to fly: an empty mission is refused.
+    Mission,
+    /// Some tables of a scenario (a vehicle, a controller, a world) that
+    /// are used without a flight: no mission needed.
+    Tables,
+}
+
 impl Scenario {
     /// Validates the scenario and builds the run. `origin` names it in
     /// errors.
@@ -139,22 +149,33 @@ impl Scenario {
     ///
     /// [`ScenarioError::Invalid`] naming the first invalid key.
     pub fn plan(&self, origin: &str) -> Result<Plan, ScenarioError> {
-        self.plan_in(&Context {
-            origin,
-            spans: None,
-        })
+        self.plan_in(
+            &Context {
+                origin,
+                spans: None,
+            },
+            Needs::Mission,
+        )
     }
 
     /// [`Scenario::plan`], with the errors located in the file `spans`
-    /// indexes.
-    pub(crate) fn plan_located(&self, origin: &str, spans: &Spans) -> Result<Plan, ScenarioError> {
-        self.plan_in(&Context {
-            origin,
-            spans: Some(spans),
-        })
+    /// indexes; `needs` says whether an empty mission is refused.
+    pub(crate) fn plan_located(
+        &self,
+        origin: &str,
+        spans: &Spans,
+        needs: Needs,
+    ) -> Result<Plan, ScenarioError> {
+        self.plan_in(
+            &Context {
+                origin,
+                spans: Some(spans),
+            },
+            needs,
+        )
     }
 
-    fn plan_in(&self, cx: &Context) -> Result<Plan, ScenarioError> {
+    fn plan_in(&self, cx: &Context, needs: Needs) -> Result<Plan, ScenarioError> {
         if self.name.trim().is_empty() {
             return Err(cx.invalid(
                 "name",
@@ -193,6 +214,17 @@ impl Scenario {
         let scope = quad_sim::metrics::Scope::of_mission(mission.iter(), &mission_entries);
         criteria::check_applicable(cx, &pass, &scope)?;
         let output = output::output(cx, &self.output, &self.sim, &controller)?;
+        // NOTE: last: any other mistake in the file is the more specific.
+        if needs == Needs::Mission && self.mission.is_empty() {
+            return Err(cx.invalid(
+                "mission",
+                "",
+                "has no entries: a scenario to fly needs at least one [[mission]] segment \
+                 (without one the vehicle sits where [initial] puts it for all of sim.duration); \
+                 `quad init NAME --template hover` writes a scenario with one, \
+                 docs/scenario-format.md lists the segment types",
+            ));
+        }
         let setup = Setup {
             name: self.name.clone(),
             seed: self.sim.seed,

@@ -136,7 +136,8 @@ pub struct HoverSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TakeoffSpec {
-    /// Target altitude, m.
+    /// Target altitude, m (≥ 0: the ground is z = 0).
+    #[schemars(range(min = 0))]
     pub altitude: f64,
     /// Largest climb rate, m/s (> 0); default 0.5.
     #[schemars(extend("exclusiveMinimum" = 0))]
@@ -192,7 +193,7 @@ pub struct LandSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WaypointsSpec {
-    /// `[[x, y, z], ...]`, m, world frame (at least one).
+    /// `[[x, y, z], ...]`, m, world frame (at least one; each z ≥ 0).
     #[schemars(length(min = 1))]
     pub points: Vec<[f64; 3]>,
     /// Yaw at the points, rad: one angle for all, one per point, or `"keep"`
@@ -222,7 +223,8 @@ pub struct TrajectorySpec {
     pub shape: Shape,
     /// Centre `[x, y]`, m; default the origin.
     pub centre: Option<[f64; 2]>,
-    /// Altitude, m (the helix's start).
+    /// Altitude, m (the helix's start; ≥ 0).
+    #[schemars(range(min = 0))]
     pub altitude: f64,
     /// Radius (circle, helix) or half width (lemniscate), m (> 0).
     #[schemars(extend("exclusiveMinimum" = 0))]
@@ -273,7 +275,8 @@ pub enum Shape {
 pub struct AttitudeStepSpec {
     /// `[roll, pitch, yaw]`, rad (Z-Y-X).
     pub attitude: [f64; 3],
-    /// Altitude, m.
+    /// Altitude, m (≥ 0).
+    #[schemars(range(min = 0))]
     pub z: f64,
     /// How long, s (> 0).
     #[schemars(extend("exclusiveMinimum" = 0))]
@@ -285,7 +288,7 @@ pub struct AttitudeStepSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PositionStepSpec {
-    /// `[x, y, z]`, m, world frame.
+    /// `[x, y, z]`, m, world frame (z ≥ 0).
     pub position: [f64; 3],
     /// Yaw, rad; default 0.
     pub yaw: Option<f64>,
