@@ -127,7 +127,7 @@ impl Document {
         match self.overridden.iter().rev().find(|(k, _)| set_it(k)) {
             Some((_, arg)) => {
                 let origin = format!("{} {arg}", self.override_label);
-                e.from_origin(&origin)
+                e.with_origin(&origin)
             }
             None => e,
         }

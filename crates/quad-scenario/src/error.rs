@@ -153,7 +153,7 @@ impl ScenarioError {
     /// The error with its origin replaced by `origin`: a key an override
     /// set is the override's, not the file's.
     #[must_use]
-    pub(crate) fn from_origin(mut self, new: &str) -> Self {
+    pub(crate) fn with_origin(mut self, new: &str) -> Self {
         match &mut self {
             ScenarioError::Syntax { origin, .. }
             | ScenarioError::UnknownKey { origin, .. }
