@@ -208,3 +208,110 @@ def glob_match(rel: Path, pattern: str) -> bool:
             regex += re.escape(pattern[i])
             i += 1
     return re.fullmatch(regex, rel.as_posix()) is not None
+
+
+# Taplo itself (`@taplo/cli` from npm, which scripts/test installs into
+# target/npm): each mistake is reported on its own line with a message that
+# names it (issue 32, item 6), never Taplo's "not valid under any of the
+# schemas listed in the 'oneOf'".
+TAPLO = ROOT / "target" / "npm" / "node_modules" / ".bin" / "taplo"
+
+TAPLO_MISTAKES = [
+    # (what, the scenario's text with the mistake on the line marked `# <-`,
+    #  what the message says, the marked line mended)
+    ("a typo in [vehicle]", '[vehicle]\nmas = 0.8  # <-\ngravity = 9.81\n', '"mas" is not one of', "mass = 0.8"),
+    (
+        "a typo in the PID's [controller]",
+        '[controller]\nkind = "pid"\ngainz = 3  # <-\n',
+        '"gainz" is not one of',
+        "",
+    ),
+    (
+        "a value out of range in the SMC's [controller]",
+        '[controller]\nkind = "smc"\ntilt_max = 3.0  # <-\n',
+        "maximum",
+        "tilt_max = 0.5",
+    ),
+    (
+        "an unknown controller kind",
+        '[controller]\nkind = "lqr"  # <-\n',
+        '"lqr" is not one of ["smc","pid","se3"]',
+        'kind = "se3"',
+    ),
+    (
+        "a key of another segment type",
+        '[[mission]]\ntype = "takeoff"\naltitude = 1.0\nduration = 1.0  # <-\n',
+        '"duration" is not one of',
+        "",
+    ),
+    (
+        "a mistyped segment value",
+        '[[mission]]\ntype = "takeoff"\naltitude = "high"  # <-\n',
+        'is not of type "number"',
+        "altitude = 1.0",
+    ),
+    (
+        "an unknown segment type",
+        '[[mission]]\ntype = "hoverr"  # <-\nduration = 1.0\n',
+        '"hoverr" is not one of',
+        'type = "hover"',
+    ),
+    (
+        "a take-off below the ground",
+        '[[mission]]\ntype = "takeoff"\naltitude = -1.0  # <-\n',
+        "minimum of 0",
+        "altitude = 1.0",
+    ),
+]
+
+
+@pytest.fixture(scope="module")
+def taplo_report(tmp_path_factory) -> Dict[str, list]:
+    """Taplo's `check` of every mistake's file and of its mended twin, in
+    one run (each run starts Taplo's WebAssembly, seconds): the (line,
+    message) pairs per file name."""
+    import os
+    import re
+    import subprocess
+
+    if not TAPLO.exists():
+        if os.environ.get("QUADSIM_REQUIRE_TAPLO"):
+            pytest.fail(f"{TAPLO} is missing (scripts/test installs @taplo/cli there)")
+        pytest.skip("@taplo/cli not installed (scripts/test installs it into target/npm)")
+    folder = tmp_path_factory.mktemp("taplo")
+    files = []
+    for n, (_, text, _, mend) in enumerate(TAPLO_MISTAKES):
+        body = 'name = "x"\n\n' + text
+        (folder / f"bad{n}.toml").write_text(body)
+        lines = [mend if l.endswith("# <-") else l for l in body.splitlines()]
+        (folder / f"good{n}.toml").write_text("\n".join(l for l in lines if l) + "\n")
+        files += [folder / f"bad{n}.toml", folder / f"good{n}.toml"]
+    schema = (ROOT / "schemas" / "scenario.schema.json").as_uri()
+    out = subprocess.run(
+        [str(TAPLO), "check", "--no-auto-config", "--colors", "never", "--schema", schema, *map(str, files)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "RUST_LOG": "warn"},
+    )
+    report: Dict[str, list] = {f.name: [] for f in files}
+    message = None
+    for line in (out.stdout + out.stderr).splitlines():
+        if line.startswith("error: "):
+            message = line[len("error: ") :]
+        m = re.search(r"┌─ (.*):(\d+):\d+$", line)
+        if m and message is not None:
+            report.setdefault(Path(m.group(1)).name, []).append((int(m.group(2)), message))
+            message = None
+    return report
+
+
+@pytest.mark.parametrize("n", range(len(TAPLO_MISTAKES)), ids=[m[0] for m in TAPLO_MISTAKES])
+def test_taplo_reports_each_mistake_on_its_line_with_a_specific_message(taplo_report, n):
+    what, text, says, _ = TAPLO_MISTAKES[n]
+    body = 'name = "x"\n\n' + text
+    line = next(i for i, l in enumerate(body.splitlines(), 1) if l.endswith("# <-"))
+    errors = taplo_report[f"bad{n}.toml"]
+    assert any(k == line and says in m for k, m in errors), f"{what}: line {line}, {says!r} not in {errors}"
+    assert not any("any of the schemas" in m for _, m in errors), errors
+    assert taplo_report[f"good{n}.toml"] == [], f"{what}, mended: {taplo_report[f'good{n}.toml']}"

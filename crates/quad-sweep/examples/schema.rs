@@ -17,7 +17,10 @@ fn main() -> std::io::Result<()> {
         (json_schema::SWEEP_FILE, &sweep),
     ] {
         let path = root.join("schemas").join(file);
-        std::fs::write(&path, json_schema::to_text(schema))?;
+        std::fs::write(
+            &path,
+            json_schema::to_text(&json_schema::for_editors(schema)),
+        )?;
         println!("{}", path.display());
     }
     let page = root.join("docs/scenario-format.md");

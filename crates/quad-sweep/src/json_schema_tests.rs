@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::{SCENARIO_FILE, SWEEP_FILE, reference, scenario, sweep, to_text};
+use super::{SCENARIO_FILE, SWEEP_FILE, for_editors, reference, scenario, sweep, to_text};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -26,9 +26,12 @@ fn assert_committed(path: &Path, generated: &str) {
 fn the_committed_schemas_are_the_generated_ones() {
     assert_committed(
         &root().join("schemas").join(SCENARIO_FILE),
-        &to_text(&scenario()),
+        &to_text(&for_editors(&scenario())),
     );
-    assert_committed(&root().join("schemas").join(SWEEP_FILE), &to_text(&sweep()));
+    assert_committed(
+        &root().join("schemas").join(SWEEP_FILE),
+        &to_text(&for_editors(&sweep())),
+    );
 }
 
 #[test]

@@ -32,6 +32,140 @@ pub fn scenario() -> Value {
     generate::<Scenario>("quadsim scenario")
 }
 
+/// The schema as it is published for editors (`schemas/*.schema.json`):
+/// the same files accepted and refused as by `schema`, said where the
+/// mistake is.
+///
+/// - A table tagged by `kind` or `type` (a `oneOf` of one table per tag)
+///   becomes one branch per tag, `if` the tag is that value `then` that
+///   table (the untagged default's branch also when the tag is absent),
+///   and the tag an `enum`: an editor (Taplo, which validates with the
+///   `jsonschema` crate) reports the mistake in the one table the tag
+///   selects (`"gainz" is not one of [...]`) instead of "not valid under
+///   any of the schemas listed in the 'oneOf'". The table also lists
+///   every key of every tag with its description, for completion.
+/// - `additionalProperties: false` becomes `propertyNames` (the keys of
+///   the table): the message names the unknown key and lists the allowed
+///   ones (`"mas" is not one of ["air_density", ...]`) instead of
+///   "Additional properties are not allowed".
+pub fn for_editors(schema: &Value) -> Value {
+    let mut schema = schema.clone();
+    editors(&mut schema);
+    schema
+}
+
+fn editors(value: &mut Value) {
+    match value {
+        Value::Object(map) => {
+            for v in map.values_mut() {
+                editors(v);
+            }
+            if map.get("additionalProperties") == Some(&Value::Bool(false)) {
+                let keys: Vec<Value> = map
+                    .get("properties")
+                    .and_then(Value::as_object)
+                    .map(|p| p.keys().cloned().map(Value::String).collect())
+                    .unwrap_or_default();
+                map.remove("additionalProperties");
+                map.insert("propertyNames".into(), serde_json::json!({ "enum": keys }));
+            }
+            discriminate(map);
+        }
+        Value::Array(items) => items.iter_mut().for_each(editors),
+        _ => {}
+    }
+}
+
+/// The tag every table of `variants` fixes with a `const`, and its values.
+fn tag_of(variants: &[Value]) -> Option<(String, Vec<Value>)> {
+    let consts = |v: &Value| -> Vec<(String, Value)> {
+        v.get("properties")
+            .and_then(Value::as_object)
+            .map(|p| {
+                p.iter()
+                    .filter_map(|(k, s)| s.get("const").map(|c| (k.clone(), c.clone())))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let first = consts(variants.first()?);
+    let tag = first.iter().map(|(k, _)| k).find(|k| {
+        variants
+            .iter()
+            .all(|v| consts(v).iter().any(|(name, _)| name == *k))
+    })?;
+    let values = variants
+        .iter()
+        .map(|v| v.pointer(&format!("/properties/{tag}/const")).cloned())
+        .collect::<Option<Vec<_>>>()?;
+    Some((tag.clone(), values))
+}
+
+/// A tagged `oneOf` of tables as `if`/`then` branches (see [`for_editors`]).
+fn discriminate(map: &mut serde_json::Map<String, Value>) {
+    let Some(Value::Array(variants)) = map.get("oneOf") else {
+        return;
+    };
+    if !variants
+        .iter()
+        .all(|v| v.get("type") == Some(&Value::String("object".into())))
+    {
+        return;
+    }
+    let Some((tag, values)) = tag_of(variants) else {
+        return;
+    };
+    let mut keys = serde_json::Map::new();
+    let mut branches = Vec::new();
+    let mut always = true;
+    for (variant, value) in variants.iter().zip(&values) {
+        let tag_required = variant
+            .get("required")
+            .and_then(Value::as_array)
+            .is_some_and(|r| r.iter().any(|k| k.as_str() == Some(tag.as_str())));
+        always &= tag_required;
+        let mut when = serde_json::json!({ "properties": { &tag: { "const": value } } });
+        if tag_required {
+            when["required"] = serde_json::json!([&tag]);
+        }
+        branches.push(serde_json::json!({ "if": when, "then": variant }));
+        for (k, p) in variant
+            .get("properties")
+            .and_then(Value::as_object)
+            .into_iter()
+            .flatten()
+        {
+            if *k != tag {
+                let description = p.get("description").cloned().unwrap_or(Value::Null);
+                keys.entry(k.clone())
+                    .or_insert_with(|| serde_json::json!({ "description": description }));
+            }
+        }
+    }
+    let default = variants
+        .iter()
+        .find_map(|v| v.pointer(&format!("/properties/{tag}/default")).cloned());
+    let names: Vec<String> = values.iter().map(ToString::to_string).collect();
+    let mut tag_schema = serde_json::json!({
+        "enum": values,
+        "description": format!(
+            "One of {}: the table's other keys depend on it.",
+            names.join(", ")
+        ),
+    });
+    if let Some(d) = default {
+        tag_schema["default"] = d;
+    }
+    keys.insert(tag.clone(), tag_schema);
+    map.remove("oneOf");
+    map.insert("type".into(), Value::String("object".into()));
+    map.insert("properties".into(), Value::Object(keys));
+    if always {
+        map.insert("required".into(), serde_json::json!([&tag]));
+    }
+    map.insert("allOf".into(), Value::Array(branches));
+}
+
 /// A schema as pretty JSON with a final newline: the committed files' text.
 pub fn to_text(schema: &Value) -> String {
     let mut text = serde_json::to_string_pretty(schema).expect("a JSON value serializes");
