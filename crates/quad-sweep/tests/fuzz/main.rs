@@ -227,11 +227,13 @@ fn mutated_scenarios_and_sweeps_never_panic_or_hang() {
         failures.join("\n")
     );
     // Many mutations leave a valid file (a changed number within its
-    // bounds, a duplicated comment): a quarter of the cases reach the run,
-    // not only the parser.
+    // bounds, a duplicated comment): about one case in six reaches the
+    // run, not only the parser (518 of the 3000 on 2026-12-25; 90 more
+    // lost every [[mission]] to a mutation and are refused as having no
+    // mission since the reader says so).
     if cases >= 200 {
-        assert!(planned * 5 > cases, "{planned} of {cases} planned");
-        assert!(flown * 6 > cases, "{flown} of {cases} flown");
+        assert!(planned * 7 > cases, "{planned} of {cases} planned");
+        assert!(flown * 7 > cases, "{flown} of {cases} flown");
         assert!(swept * 64 > cases, "{swept} of {cases} sweeps run");
     }
 }
