@@ -440,6 +440,25 @@ def se3_fig3() -> str:
     return "\n".join(out) + "\n"
 
 
+def trade_cost() -> str:
+    """What the tuned preset's yaw/thrust trade costs the altitude loop
+    (docs/control-law.md, section 7): Figs. 3 and 4's altitude settling
+    and the 25 cm plant-mass boundary of docs/comparison.md, with the
+    trade and without it."""
+    q = quadsim()
+    off = ["controller.yaw_trade_lower=0", "controller.yaw_trade_raise=0"]
+    key, lo, hi, tol, err = BOUNDARIES["plant mass, kg (25 cm)"]
+    out = ["   | yaw/thrust trade | Fig. 3 altitude | Fig. 4 altitude | plant mass boundary, 25 cm |", "   |---|---|---|---|"]
+    for label, sets in (("0.2 m g down, 0.05 m g up (tuned)", []), ("none", off)):
+        tuned = ['controller.preset="tuned"', *sets]
+        z3 = settling(run(FIGURES["Fig. 3"][0], tuned).metrics, "z")
+        z4 = settling(run(FIGURES["Fig. 4"][0], tuned).metrics, "z")
+        (b,) = q.boundary(path(SWEEP), key, from_=lo, to=hi, tolerance=tol, overrides=[*sets, f"pass.max_position_error={err}"])
+        mass = f"{b['passing']:.3f} .. {b['failing']:.3f} kg" if b["status"] == "found" else b["status"].replace("_", " ")
+        out.append(f"   | {label} | {secs(z3)} | {secs(z4)} | {mass} |")
+    return "\n".join(out) + "\n"
+
+
 def se3_grid(columns: List[Tuple[str, List[str]]], bold: str) -> str:
     """One row of Fig. 5 settling (x / y) and one of overshoot per column."""
     head, settle, over = [], [], []
@@ -505,6 +524,7 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "pid-figures": pid_figures,
     "se3-circle": se3_circle,
     "se3-fig3": se3_fig3,
+    "trade-cost": trade_cost,
     "se3-position": se3_position,
     "se3-integral": se3_integral,
     "index": index,

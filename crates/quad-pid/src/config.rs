@@ -60,7 +60,9 @@ pub struct Gains<T> {
     /// Default p 3.0, i 0.4, d 0, limit 3 m/s².
     pub velocity_xy: Pid<T>,
     /// Vertical velocity PID, same units (PX4 `MPC_Z_VEL_P_ACC`, `_I_ACC`,
-    /// `_D_ACC`). Default p 4.0, i 2.0, d 0, limit 5 m/s².
+    /// `_D_ACC`). Default p 8.0, i 8.0, d 0, limit 5 m/s² (with
+    /// `position_z`, the smallest with which the 30 % mass error of
+    /// `scenarios/mass-uncertainty.toml` passes, docs/comparison.md).
     pub velocity_z: Pid<T>,
     /// Roll attitude P, 1/s: body rate per radian of error (PX4
     /// `MC_ROLL_P`). Default 6.5 1/s.
@@ -89,8 +91,22 @@ impl<T: Real> Gains<T> {
     /// The default tuning for the paper's vehicle with the inner loop at
     /// 1 kHz and the outer at 200 Hz: rate loops 25 rad/s (yaw 12 rad/s),
     /// attitude 6.5 1/s (PX4's defaults; critically damped with the rate
-    /// loop), velocity 3-4 1/s, position 1.2-1.5 1/s, D terms off.
-    /// Derivation: docs/pid.md.
+    /// loop), velocity 3 1/s horizontal and 8 1/s vertical, position
+    /// 1.1 1/s horizontal and 3 1/s vertical, D terms off. Derivation and
+    /// the closed-loop table generated from these values: docs/pid.md.
+    ///
+    /// The figures stated on the fields above, checked:
+    ///
+    /// ```
+    /// let g = quad_pid::Gains::<f64>::tuned();
+    /// assert_eq!((g.position_xy, g.position_z), (1.1, 3.0));
+    /// assert_eq!((g.velocity_xy.p, g.velocity_xy.i, g.velocity_xy.integral_limit), (3.0, 0.4, 3.0));
+    /// assert_eq!((g.velocity_z.p, g.velocity_z.i, g.velocity_z.integral_limit), (8.0, 8.0, 5.0));
+    /// assert_eq!((g.roll, g.pitch, g.yaw), (6.5, 6.5, 2.8));
+    /// assert_eq!((g.roll_rate.p, g.roll_rate.i, g.roll_rate.integral_limit), (25.0, 20.0, 40.0));
+    /// assert_eq!((g.pitch_rate.p, g.pitch_rate.i, g.pitch_rate.integral_limit), (25.0, 20.0, 40.0));
+    /// assert_eq!((g.yaw_rate.p, g.yaw_rate.i, g.yaw_rate.integral_limit), (12.0, 3.0, 4.0));
+    /// ```
     pub fn tuned() -> Self {
         Self {
             position_xy: T::lit(1.1),
