@@ -2,7 +2,7 @@
 """Env steps per second of PPO training on quadsim/Hover-v0 (attitude
 actions), for the old and the new recipe of scripts/train_hover.py, in one
 process, interleaved, so the host's load moves them alike; opt-in, it needs
-torch (docs/rl.md, "Where a training second goes"):
+torch (docs/rl-training.md, "Where a training second goes"):
 
     .venv-sb3/bin/python scripts/bench_train_hover.py --steps 65536 --repeats 2
     .venv-sb3/bin/python scripts/bench_train_hover.py --profile new

@@ -2,7 +2,7 @@
 """Plots the training curves written by scripts/train_hover.py (one
 ``seed-S.json`` per finished seed in DIR; a seed with only its printed log
 ``log-S.txt``, one JSON evaluation per line, is a run stopped before it
-finished and is shown as such) and prints the table of docs/rl.md:
+finished and is shown as such) and prints the table of docs/rl-training.md:
 
     python3 scripts/plot_hover.py runs/hover docs/rl-hover-ppo.png
 

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Stable-Baselines3 PPO learns hover on quadsim's Rust vector env
 (``gymnasium.make_vec("quadsim/Hover-v0", ...)`` through
-``quadsim.sb3.QuadSB3VecEnv``); opt-in, it needs torch (docs/rl.md,
+``quadsim.sb3.QuadSB3VecEnv``); opt-in, it needs torch (docs/rl-training.md,
 "Training"):
 
     .venv-sb3/bin/python scripts/train_hover.py --seed 0 --out runs/hover
 
-The hover criterion (docs/rl.md): an evaluation episode succeeds if it runs
+The hover criterion (docs/rl-training.md): an evaluation episode succeeds if it runs
 its 5 s (500 env steps of 10 ms) without terminating and the mean distance
 to the target over its last second (the last 100 observations) is below
 0.1 m; a trained policy reaches hover if at least 95 of 100 evaluation
@@ -17,7 +17,7 @@ curve, the wall time and the final figures go to ``OUT/seed-S.json``.
 Single-threaded on purpose (torch and rayon one thread each), so that two
 seeds can run side by side on a 2-core host.
 
-The defaults are the recipe of docs/rl.md: 256 sub-environments x 64 steps
+The defaults are the recipe of docs/rl-training.md: 256 sub-environments x 64 steps
 per rollout, minibatch 1,024, 10 epochs, Adam 1e-3 decayed linearly to 1e-4
 over the budget, initial log std -1.5 (yaw -3), actions relative to the
 hover action (`HoverOffset`) and the precision term 3 exp(-|e_p| / 0.05 m)
@@ -191,8 +191,8 @@ class Curve:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    # The defaults are the recipe of docs/rl.md ("The recipe"); the other
-    # values were candidates (docs/rl.md, "Candidates tried").
+    # The defaults are the recipe of docs/rl-training.md ("The recipe"); the other
+    # values were candidates (docs/rl-training.md, "Candidates tried").
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--timesteps", type=int, default=2_097_152, help="env steps of training (the budget)")
     p.add_argument("--num-envs", type=int, default=256)

@@ -336,3 +336,26 @@ def test_the_vector_env_takes_a_list_of_seeds_as_gymnasium_allows():
         envs.reset(seed=[1, -2, 3])
     with pytest.raises(quadsim.ArgumentError, match="seed = 'abc'"):
         envs.reset(seed="abc")
+
+
+def test_max_episode_steps_goes_where_docs_rl_md_says_for_the_other_entry_points():
+    # docs/rl.md, "Termination and truncation" (the test above covers
+    # gym.make and gym.make_vec's vector entry point): the classes take it
+    # as the Rust env's own limit, with no wrapper; make_vec's "sync" mode
+    # is a SyncVectorEnv of gym.make envs, each cut by its TimeLimit.
+    calm = dict(init_position=0.0, init_velocity=0.0, init_tilt=0.0, init_body_rate=0.0)
+
+    def length(env, action):
+        env.reset(seed=4)
+        for n in range(1, 10_000):
+            _, _, terminated, truncated, _ = env.step(action)
+            assert not np.any(terminated)
+            if np.any(truncated):
+                return n
+        raise AssertionError("never truncated")
+
+    direct = QuadEnv(task="hover", max_episode_steps=7, **calm)
+    assert length(direct, direct.hover_action) == 7
+    sync = gym.make_vec("quadsim/Hover-v0", num_envs=2, vectorization_mode="sync", max_episode_steps=7, **calm)
+    assert type(sync.envs[0]).__name__ == "TimeLimit" and sync.envs[0].spec.max_episode_steps == 7
+    assert length(sync, np.tile(direct.hover_action, (2, 1))) == 7

@@ -53,7 +53,7 @@ pub struct Env {
     plant: Plant,
     // NOTE: boxed: 512 B (its random generator's buffer) read only with
     // noise; inline, it made an env 1.5 KB and 4,096 of them overflow the
-    // cores' L2 caches further (docs/rl.md, "Speed").
+    // cores' L2 caches further (docs/rl-training.md, "Speed").
     sensors: Box<Sensors>,
     noisy: bool,
     /// What acts on the vehicle over the current plant step: constant over
