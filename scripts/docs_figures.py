@@ -213,6 +213,38 @@ def comparison_tables(results: dict, runs: int) -> str:
     return "\n".join(out) + "\n"
 
 
+MASS = "scenarios/mass-uncertainty.toml"
+
+
+def verdict(passed: bool) -> str:
+    return "passes with the defaults" if passed else "FAILS with the defaults"
+
+
+def comparison_z() -> str:
+    """The z bullet of the tuning rule: the vertical defaults, and what
+    the mass-uncertainty scenario gives with them and without the SE(3)
+    integral."""
+    q = quadsim()
+    pid, se3 = defaults("pid")["gains"], defaults("se3")["gains"]
+    scenario = q.Scenario(path(MASS))
+    ratio = scenario["vehicle.mass"] / scenario["controller.model.mass"]
+    passed = {k: run(MASS, [f"controller.kind={k}"]).passed for k in ("pid", "se3")}
+    off = run(MASS, ["controller.kind=se3", "controller.gains.integral_z=0"])
+    failed = ", ".join(f"`{f['criterion']}`" for f in off.failures) or "none"
+    sag = (ratio - 1) * q.Plant().params["gravity"] / se3["position_z"]  # the paper's vehicle
+    vz = pid["velocity_z"]
+    return (f"- **z**: the vertical gains are the smallest, on a coarse grid, with which\n"
+            f"  the shipped `{MASS}` (plant {100 * (ratio - 1):.0f} % heavier than the\n"
+            f"  controller's model, take-off to landing) passes its altitude\n"
+            f"  criterion: PID `position_z = {pid['position_z']:g}`, `velocity_z = {{ p = {vz['p']:g}, i = {vz['i']:g} }}`\n"
+            f"  ({verdict(passed['pid'])}); SE(3) `position_z = {se3['position_z']:g}`, `velocity_z = {se3['velocity_z']:g}`,\n"
+            f"  `integral_z = {se3['integral_z']:g}` ({verdict(passed['se3'])}). Lee's 2010 law has no integral: with\n"
+            f"  it off (`quad run {MASS} --set controller.kind=se3 --set\n"
+            f"  controller.gains.integral_z=0`) the SE(3) controller hovers\n"
+            f"  `(m_plant/m_model − 1) g / k_z` = {100 * sag:.0f} cm low (closed form, tested in quad-se3) and the run\n"
+            f"  fails {failed} (exit 1).\n")
+
+
 # Master seeds of the ranking table: the sweep's own (42) and four more
 # (kept few: the test command regenerates the table).
 RANKING_SEEDS = [42, *range(1, 5)]
@@ -459,6 +491,71 @@ def trade_cost() -> str:
     return "\n".join(out) + "\n"
 
 
+def qemu_reports() -> Path:
+    """The reports of scripts/firmware-test's emulator runs
+    ($QUADSIM_QEMU_OUT, default firmware/target/qemu)."""
+    out = Path(os.environ.get("QUADSIM_QEMU_OUT", ROOT / "firmware/target/qemu"))
+    if not (out / "sizes.txt").is_file():
+        sys.exit(f"docs_figures: no emulator reports in {out}: run scripts/firmware-test (it checks these blocks itself)")
+    return out
+
+
+def cost(report: Path, name: str) -> int:
+    m = re.search(rf"^cost {name} mean=(\d+)", report.read_text(), re.M)
+    if m is None:
+        sys.exit(f"docs_figures: {report} has no `cost {name}` line")
+    return int(m[1])
+
+
+def stack(report: Path) -> int:
+    return int(re.search(r"^stack used=(\d+)", report.read_text(), re.M)[1])
+
+
+def sizes(out: Path) -> Dict[str, Dict[str, int]]:
+    """`image text=… data=… bss=…` lines of sizes.txt."""
+    found = {}
+    for line in (out / "sizes.txt").read_text().splitlines():
+        image, *fields = line.split()
+        found[image] = {k: int(v) for k, v in (f.split("=") for f in fields)}
+    return found
+
+
+def thin(n: int) -> str:
+    """1 234 (the pages' thin thousands)."""
+    return f"{n:,}".replace(",", " ")
+
+
+EMULATED = {"SMC": ("controller-only", "cost-f32"), "PID": ("pid-only", "cost-pid"), "SE(3)": ("se3-only", "cost-se3")}
+
+
+def emulator_table() -> str:
+    out = qemu_reports()
+    size = sizes(out)
+    rows = ["| controller (f32) | full update | outer | inner | tick with outer / inner only | flash | static RAM | stack |",
+            "|---|---|---|---|---|---|---|---|"]
+    for name, (image, bench) in EMULATED.items():
+        c, i, s = out / f"{bench}.txt", out / f"{image}.txt", size[image]
+        rows.append(f"| {name} (`{image}`, `{bench}`) | {thin(cost(c, 'full_update'))} | {thin(cost(c, 'outer_update'))} "
+                    f"| {thin(cost(c, 'inner_update'))} | {thin(cost(i, 'tick_with_outer'))} / {thin(cost(i, 'tick_inner_only'))} "
+                    f"| {thin(s['text'] + s['data'])} B | {thin(s['data'] + s['bss'])} B | {thin(stack(i))} B |")
+    return "\n".join(rows) + "\n"
+
+
+def emulator_readme() -> str:
+    out = qemu_reports()
+    s = sizes(out)["controller-only"]
+    only = out / "controller-only.txt"
+    head = only.read_text().splitlines()[0]
+    every = int(re.search(r"outer every (\d+)", head)[1])
+    per_tick = (cost(only, "tick_with_outer") + (every - 1) * cost(only, "tick_inner_only")) / every
+    full = {name: cost(out / f"{bench}.txt", "full_update") for name, (_, bench) in EMULATED.items()}
+    return (f"- the controller in a 1 kHz SysTick interrupt (the tuned SMC, `controller-only`):"
+            f" {(s['text'] + s['data']) / 1000:.1f} KB flash, {s['data'] + s['bss']} B static RAM, {stack(only)} B of stack, no heap;\n"
+            f"- {thin(full['SMC'])} instructions per full f32 update through the `FlightController` trait"
+            f" ({thin(round(per_tick))} per 1 kHz tick on average; {thin(cost(out / 'cost-f64.txt', 'full_update'))} in f64,"
+            f" which is soft-float there); the PID {thin(full['PID'])}, SE(3) {thin(full['SE(3)'])}.\n")
+
+
 def se3_grid(columns: List[Tuple[str, List[str]]], bold: str) -> str:
     """One row of Fig. 5 settling (x / y) and one of overshoot per column."""
     head, settle, over = [], [], []
@@ -512,10 +609,15 @@ def index() -> str:
     return "\n".join(out) + "\n"
 
 
+# Blocks from scripts/firmware-test's emulator reports: checked by it, after
+# its runs, not by the check of every block (which runs before it).
+AFTER_FIRMWARE = {"emulator-readme", "emulator-table"}
+
 GENERATORS: Dict[str, Callable[[], str]] = {
     "comparison-tuning": comparison_tuning,
     "comparison": comparison,
     "comparison-rankings": comparison_rankings,
+    "comparison-z": comparison_z,
     "reproduction": reproduction,
     "claims": claims_cache,
     "claims-summary": claims_summary,
@@ -527,6 +629,8 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "trade-cost": trade_cost,
     "se3-position": se3_position,
     "se3-integral": se3_integral,
+    "emulator-readme": emulator_readme,
+    "emulator-table": emulator_table,
     "index": index,
 }
 
@@ -586,7 +690,7 @@ def check(names: Optional[List[str]] = None, write: bool = False, root: Path = R
         new = text
         for m in reversed(list(BLOCK.finditer(text))):
             name = name_of(m["command"])
-            if name is None or (names and name not in names):
+            if name is None or (names and name not in names) or (not names and name in AFTER_FIRMWARE):
                 continue
             seen.add(name)
             t0 = time.monotonic()
@@ -601,7 +705,7 @@ def check(names: Optional[List[str]] = None, write: bool = False, root: Path = R
         if write and new != text:
             file.write_text(new)
             log(f"wrote {page}")
-    missing = set(names or GENERATORS) - seen
+    missing = set(names or set(GENERATORS) - AFTER_FIRMWARE) - seen
     if missing:
         stale.append(f"no page has a block of {', '.join(sorted(missing))} (`<!-- generated by {SELF} NAME: begin -->`)")
     if stale and not write:

@@ -8,8 +8,8 @@ Usage: .venv/bin/python scripts/plot_comparison.py [--runs N] [OUT_DIR]
 (pip install ./crates/quad-py) and matplotlib.
 
 The sweep is `quadsim.Sweep`, the code `quad sweep` runs (tests/python/
-test_parity.py), so the maps are the runs that scripts/compare-controllers'
-table counts.
+test_parity.py), so the maps are the runs that docs/comparison.md's
+generated table counts (scripts/docs_figures.py, block `comparison`).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from quadsim import plot  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = ROOT / "scenarios/sweeps/robustness.toml"
 
-# The controllers of scripts/compare-controllers, as overrides.
+# The controllers of scripts/docs_figures.py's comparison, as overrides.
 CONTROLLERS = {
     "SMC, Table 2": ["controller.preset=paper"],
     "SMC, tuned": [],

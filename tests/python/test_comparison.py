@@ -1,7 +1,9 @@
 """The orderings docs/comparison.md reports, on a smaller sample: the
 same shipped sweep and scenarios, the same seeds, the same code path as
-`scripts/compare-controllers` (the sweep and the runs of the CLI). Exact
-numbers are the page's; these are the conclusions drawn from them."""
+the page's generated tables (`scripts/docs_figures.py`, through quadsim,
+the code of the CLI's sweeps and runs). Exact numbers are the page's
+blocks, checked by scripts/test; these are the conclusions drawn from
+them."""
 
 from pathlib import Path
 
