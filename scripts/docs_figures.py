@@ -699,8 +699,10 @@ def check(names: Optional[List[str]] = None, write: bool = False, root: Path = R
             if body != m["body"]:
                 diff = "".join(difflib.unified_diff(
                     m["body"].splitlines(True), body.splitlines(True), f"{page} ({name}, on the page)", f"{page} ({name}, generated)"))
-                stale.append(f"{page}, block {name}: differs from what the code gives; "
-                             f"rerun `python {SELF} --write {name}`\n{diff}")
+                rerun = f"python {SELF} --write {name}"
+                if name in AFTER_FIRMWARE:
+                    rerun = f"QUADSIM_QEMU_OUT=firmware/target/qemu {rerun}` after `scripts/firmware-test"
+                stale.append(f"{page}, block {name}: differs from what the code gives; rerun `{rerun}`\n{diff}")
             new = new[:m.start("body")] + body + new[m.end("body"):]
         if write and new != text:
             file.write_text(new)
