@@ -354,6 +354,126 @@ def claims_cache(seeds: int = CLAIM_SEEDS) -> str:
     return _claims[seeds]
 
 
+SWITCHING = {
+    "`sign`": 'controller.switching.attitude={kind="sign"}',
+    "`sat`, 0.2 rad/s": 'controller.switching.attitude={kind="sat", boundary_layer=0.2}',
+    "super-twisting": 'controller.switching.attitude={kind="super_twisting", alpha=10.0, beta=50.0}',
+}
+
+
+SIGN_ALL = [SWITCHING["`sign`"], 'controller.switching.altitude={kind="sign"}', 'controller.switching.position={kind="sign"}']
+ROBUSTNESS_ROWS = {
+    "attitude `sign`": [SWITCHING["`sign`"]],
+    "attitude `sat`, boundary layer 0.2 rad/s (the tuned preset)": [SWITCHING["`sat`, 0.2 rad/s"]],
+    "attitude super-twisting, α = 10, β = 50": [SWITCHING["super-twisting"]],
+    "`sign` in every loop": SIGN_ALL,
+}
+ROBUSTNESS_RUNS = 1000
+_robustness: Dict[str, dict] = {}
+
+
+def robustness_sweeps() -> Dict[str, dict]:
+    """The four 1000-run sweeps of docs/reproduction.md, "Robustness sweep"
+    (flown once for the table and the sentences after it)."""
+    if not _robustness:
+        q = quadsim()
+        for label, sets in ROBUSTNESS_ROWS.items():
+            t0 = time.monotonic()
+            _robustness[label] = q.sweep(path(SWEEP), runs=ROBUSTNESS_RUNS, overrides=sets).summary
+            log(f"robustness sweep: {label}, {ROBUSTNESS_RUNS} runs in {time.monotonic() - t0:.1f} s")
+    return _robustness
+
+
+def robustness_sweep() -> str:
+    out = ["| switching | passed | position error after settling, p50 / p95 / max | chattering u2 / u3 / u4, p50 "
+           "| chattering u1, p50 | rotors saturated, p50 |", "|---|---|---|---|---|---|"]
+    for label, s in robustness_sweeps().items():
+        m = s["metrics"]
+        e, p = m["position_max_error"], {k: v["p50"] for k, v in m.items()}
+        out.append(f"| {label} | {s['passed']} / {s['runs']} ({100 * s['success_rate']:.1f} %) "
+                   f"| {e['p50']:.4f} / {e['p95']:.4f} / {e['max']:.4f} m "
+                   f"| {p['chattering_u2']:.1f} / {p['chattering_u3']:.1f} / {p['chattering_u4']:.1f} N·m/s "
+                   f"| {p['chattering_u1']:.0f} N/s | {100 * p['saturated_fraction']:.1f} % |")
+    return "\n".join(out) + "\n"
+
+
+def robustness_reading() -> str:
+    """The sentences read from the robustness table."""
+    s = robustness_sweeps()
+    attitude = list(s.values())[:3]
+    rates = [100 * x["success_rate"] for x in attitude]
+    p50 = [100 * x["metrics"]["position_max_error"]["p50"] for x in attitude]
+    p95 = [100 * x["metrics"]["position_max_error"]["p95"] for x in attitude]
+    u4 = [x["metrics"]["chattering_u4"]["p50"] for x in attitude]
+    sat = [100 * x["metrics"]["saturated_fraction"]["p50"] for x in attitude]
+    every = s["`sign` in every loop"]["metrics"]
+    sat_row = attitude[1]["metrics"]
+    u1_more = 100 * (every["chattering_u1"]["p50"] / sat_row["chattering_u1"]["p50"] - 1)
+    return (f"- The claim holds for {min(rates):.1f}-{max(rates):.1f} % of the runs with any attitude switching\n"
+            f"  function: the median error after settling is {min(p50):.1f}-{max(p50):.1f} cm, 95 % of the runs\n"
+            f"  stay within {max(p95):.1f} cm. `sweep.json` lists the worst runs with the `--set`\n"
+            f"  overrides that replay each one alone\n"
+            f"  (`quad run scenarios/fig6-outer-loop-disturbed.toml --set ...`).\n"
+            f"- The attitude loop's switching function decides the chattering, not the\n"
+            f"  tracking: `sign` drives the yaw torque's total variation to {u4[0]:.0f} N·m/s\n"
+            f"  (against {u4[1]:.0f} with the boundary layer and {u4[2]:.0f} with super-twisting) and keeps\n"
+            f"  the rotors at a limit {sat[0]:.0f} % of the time, against {sat[1]:.1f} % with the\n"
+            f"  boundary layer and {sat[2]:.1f} % with super-twisting.\n"
+            f"- `sign` in the altitude and position loops too gives a p95 error of\n"
+            f"  {100 * every['position_max_error']['p95']:.1f} cm (against {100 * sat_row['position_max_error']['p95']:.1f} cm with the tuned preset) at the price of\n"
+            f"  {u1_more:.0f} % more thrust chattering and rotors at a limit\n"
+            f"  {100 * every['saturated_fraction']['p50']:.0f} % of the time.\n")
+
+
+def switching_boundary() -> str:
+    """The mean wind the Fig. 6 plant survives, per attitude switching
+    function (docs/reproduction.md, "Robustness sweep")."""
+    found = quadsim().boundary(path(SWEEP), "wind.mean[0]", from_=0.0, to=20.0, tolerance=0.01, options=list(SWITCHING.values()))
+    out = ["| switching (attitude) | passes at | fails at |", "|---|---|---|"]
+    for (label, option), b in zip(SWITCHING.items(), found):
+        assert b["option"] == option, (b["option"], option)
+        if b["status"] != "found":
+            out.append(f"| {label} | {b['status'].replace('_', ' ')} | |")
+        else:
+            out.append(f"| {label} | {b['passing']:.2f} m/s | {b['failing']:.2f} m/s |")
+    probes = sum(len(b["probes"]) for b in found)
+    return "\n".join(out) + f"\n\n({probes} runs in all.)\n"
+
+
+def chattering() -> str:
+    """The attitude switching functions on the noisy, mismatched Fig. 4
+    (the runs of tests/closed_loop/robustness.rs's chattering test)."""
+    base = ['controller.preset="tuned"', "controller.model.mass=0.75", "controller.model.inertia=[0.0085, 0.008, 0.015]"]
+    labels = {"`sign`": "sign (the paper)", "`sat`, 0.2 rad/s": "sat, boundary layer 0.2 rad/s",
+              "super-twisting": "super-twisting, α = 10, β = 50"}
+    out = ["| switching | torque total variation | roll + pitch RMSE |", "|---|---|---|"]
+    for key, option in SWITCHING.items():
+        m = run(FIGURES["Fig. 4"][0], [*base, option]).metrics
+        c = m["chattering"]
+        rmse = m["axes"]["roll"]["rmse"] + m["axes"]["pitch"]["rmse"]
+        out.append(f"| {labels[key]} | {c['u2'] + c['u3'] + c['u4']:.1f} N·m/s | {rmse:.4f} rad |")
+    return "\n".join(out) + "\n"
+
+
+def table2_measured() -> str:
+    """Table 2's measured settling, per loop, against ln 50 / λ."""
+    groups = [("attitude, λ = 10", ["Fig. 3", "Fig. 4"], ["roll", "pitch", "yaw"], 10.0, "The\n  0.5 s claim holds."),
+              ("altitude, λ = 1", ["Fig. 3"], ["z"], 1.0, "The 0.5 s claim\n  cannot hold with k7 = 1: it is eight times too slow, by the slope alone."),
+              ("x, y, λ = 1", ["Fig. 5", "Fig. 6"], ["x", "y"], 1.0, "\"Within\n  approximately 3 s\" is missed by the same margin.")]
+    out = []
+    for label, figs, axes, lam, verdict_ in groups:
+        times = []
+        for fig in figs:
+            m = run(FIGURES[fig][0], ['controller.preset="paper"']).metrics
+            times += [settling(m, a) for a in axes]
+        known = [t for t in times if t is not None]
+        span = f"{min(known):.2f}-{max(known):.2f} s" if len(set(f"{t:.2f}" for t in known)) > 1 else f"{known[0]:.2f} s"
+        never = " (and never within 2 % in Fig. 4, where the mass error is rejected only to a band)" if None in times else ""
+        out.append(f"- **{label}**: {math.log(50) / lam:.2f} s on the surface; measured {span} in\n"
+                   f"  {' and '.join(figs)}{never}. {verdict_}")
+    return "\n".join(out) + "\n"
+
+
 def defaults(kind: str) -> dict:
     """The `[controller]` section of `quad init --controller KIND` with every
     commented key uncommented: the controller's defaults, from the code."""
@@ -620,6 +740,11 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "comparison-z": comparison_z,
     "reproduction": reproduction,
     "claims": claims_cache,
+    "table2-measured": table2_measured,
+    "switching-boundary": switching_boundary,
+    "robustness-sweep": robustness_sweep,
+    "robustness-reading": robustness_reading,
+    "chattering": chattering,
     "claims-summary": claims_summary,
     "pid-gains": pid_gains,
     "pid-fig5": pid_fig5,
