@@ -474,6 +474,48 @@ def table2_measured() -> str:
     return "\n".join(out) + "\n"
 
 
+ESTIMATOR_ROWS = [
+    ("none (no estimator)", ['estimator.kind="none"']),
+    ("τ = 0 (position filter only)", ["estimator.velocity_time_constant=0.0"]),
+    ("τ = 0.003 s", ["estimator.velocity_time_constant=0.003"]),
+    ("**τ = 0.005 s, k = 2 1/s** (the mission's)", []),
+    ("τ = 0.01 s", ["estimator.velocity_time_constant=0.01"]),
+    ("τ = 0.02 s", ["estimator.velocity_time_constant=0.02"]),
+    ("k = 1 1/s", ["estimator.position_gain=1.0"]),
+    ("k = 8 1/s", ["estimator.position_gain=8.0"]),
+]
+
+
+def above(x, dt: float, cutoff: float = 20.0) -> float:
+    """RMS of the Fourier components of `x` above `cutoff` Hz."""
+    import numpy as np
+
+    spectrum = np.fft.rfft(x - x.mean())
+    spectrum[np.fft.rfftfreq(len(x), dt) < cutoff] = 0.0
+    return float(np.sqrt(np.mean(np.fft.irfft(spectrum, len(x)) ** 2)))
+
+
+def estimator_gains() -> str:
+    """docs/estimator.md's table: the full mission with and without the
+    state estimator, and over its gains; over the airborne rows (z > 2 cm)
+    of the mission's 100 Hz log, the rotor floor, the attitude references'
+    content above 20 Hz and the tracking error."""
+    import numpy as np
+
+    out = ["| estimator | rotor floor | roll / pitch reference above 20 Hz | position error RMS / max |", "|---|---|---|---|"]
+    for name, sets in ESTIMATOR_ROWS:
+        r = run("scenarios/full-mission.toml", sets)
+        air = r["z"] > 0.02
+        dt = float(r["t"][1] - r["t"][0])
+        rotors = np.stack([r[f"w{i}_cmd"] for i in range(1, 5)], axis=1)[air]
+        floor = float(np.mean((rotors <= 0.0).any(axis=1)))
+        jitter = [np.degrees(above(r[c][air], dt)) for c in ("roll_ref", "pitch_ref")]
+        e = np.sqrt(sum((r[f"{a}_ref"] - r[a]) ** 2 for a in "xyz"))[air]
+        out.append(f"| {name} | {100 * floor:.2f} % | {jitter[0]:.2f}° / {jitter[1]:.2f}° "
+                   f"| {1000 * np.sqrt(np.mean(e ** 2)):.1f} / {1000 * e.max():.1f} mm |")
+    return "\n".join(out) + "\n"
+
+
 def defaults(kind: str) -> dict:
     """The `[controller]` section of `quad init --controller KIND` with every
     commented key uncommented: the controller's defaults, from the code."""
@@ -745,6 +787,7 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "robustness-sweep": robustness_sweep,
     "robustness-reading": robustness_reading,
     "chattering": chattering,
+    "estimator-gains": estimator_gains,
     "claims-summary": claims_summary,
     "pid-gains": pid_gains,
     "pid-fig5": pid_fig5,
