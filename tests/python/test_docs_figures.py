@@ -39,7 +39,7 @@ def test_every_block_names_a_generator_or_a_file_that_exists(figures):
         if command.startswith(figures.SELF):
             assert command.split()[1] in figures.GENERATORS, (page, command)
         else:
-            assert (ROOT / command).is_file(), (page, command)
+            assert (ROOT / command.split()[0]).is_file(), (page, command)
 
 
 def test_a_changed_figure_fails_the_check_naming_page_block_and_command(figures, tmp_path, capsys):
