@@ -703,6 +703,46 @@ def emulator_table() -> str:
     return "\n".join(rows) + "\n"
 
 
+def report_value(text: str, key: str) -> float:
+    return float(re.search(rf"^report {key} (\S+)", text, re.M)[1])
+
+
+def emulator_results() -> str:
+    """docs/embedded.md, "Results": the closed-loop image's landing, the
+    controller-only image's size and every update's instruction count."""
+    out = qemu_reports()
+    loop = (out / "closed-loop.txt").read_text()
+    s = sizes(out)["controller-only"]
+    only = out / "controller-only.txt"
+    every = int(re.search(r"outer every (\d+)", only.read_text().splitlines()[0])[1])
+    f32, f64 = out / "cost-f32.txt", out / "cost-f64.txt"
+    with_outer, inner_only = cost(only, "tick_with_outer"), cost(only, "tick_inner_only")
+    flash, ram = s["text"] + s["data"], s["data"] + s["bss"]
+    rows = [
+        ("full: `update_outer` + `update_inner`", f"**{thin(cost(f32, 'full_update'))}**", thin(cost(f64, "full_update"))),
+        ("outer only (position, altitude, tilt inversion)", thin(cost(f32, "outer_update")), thin(cost(f64, "outer_update"))),
+        ("inner only (attitude, allocation)", thin(cost(f32, "inner_update")), thin(cost(f64, "inner_update"))),
+        (f"average per 1 kHz tick (inner every tick, outer every {every}th; `controller-only`)",
+         f"**{thin(round((with_outer + (every - 1) * inner_only) / every))}**", ""),
+    ]
+    return (f"**Closed loop on the MCU.** The image lands after {thin(int(report_value(loop, 'steps')))} steps\n"
+            f"(touchdown {report_value(loop, 'touchdown_time_s'):.3f} s), {report_value(loop, 'final_position_error_m'):.1e} m from the landing point;\n"
+            f"{1000 * report_value(loop, 'step_error_m'):.2f} mm from the step target when the step ended; largest tilt\n"
+            f"{report_value(loop, 'max_tilt_deg'):.2f}° (the step is at the 30° tilt limit); stack {stack(out / 'closed-loop.txt') / 1024:.1f} KiB.\n\n"
+            f"**Size of `controller-only`** (`llvm-size`, release): text {thin(s['text'])} B, data\n"
+            f"{thin(s['data'])} B, bss {thin(s['bss'])} B: **flash {thin(flash)} B** (text + data; goal < 32 KiB, met with\n"
+            f"{(32768 - flash) / 1024:.1f} KiB to spare), **static RAM {thin(ram)} B** (goal < 4 KiB), **no allocator**.\n"
+            f"Stack high-water mark (painted at boot, scanned at the end, main plus\n"
+            f"interrupt) **{thin(stack(only))} B**.\n\n"
+            f"**Instructions per update** (mean of 1000, synthetic hover measurement,\n"
+            f"nominal path: no status flag set; the tuned preset through the `FlightController` trait):\n\n"
+            "| update | f32 | f64 (soft-float) |\n|---|---|---|\n"
+            + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
+            + f"\n(`controller-only` times its SysTick handler as it runs: {thin(with_outer)} instructions\n"
+            f"on the ticks with the outer loop, {thin(inner_only)} on the others, interrupt entry\n"
+            f"included.)\n")
+
+
 def emulator_readme() -> str:
     out = qemu_reports()
     s = sizes(out)["controller-only"]
@@ -774,7 +814,7 @@ def index() -> str:
 
 # Blocks from scripts/firmware-test's emulator reports: checked by it, after
 # its runs, not by the check of every block (which runs before it).
-AFTER_FIRMWARE = {"emulator-readme", "emulator-table"}
+AFTER_FIRMWARE = {"emulator-readme", "emulator-table", "emulator-results"}
 
 GENERATORS: Dict[str, Callable[[], str]] = {
     "comparison-tuning": comparison_tuning,
@@ -800,6 +840,7 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "se3-integral": se3_integral,
     "emulator-readme": emulator_readme,
     "emulator-table": emulator_table,
+    "emulator-results": emulator_results,
     "index": index,
 }
 
