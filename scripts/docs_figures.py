@@ -36,7 +36,6 @@ import subprocess
 import sys
 import tempfile
 import time
-import tomllib
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Tuple
 
@@ -525,6 +524,10 @@ def defaults(kind: str) -> dict:
         if r.returncode != 0:
             sys.exit(f"docs_figures: {' '.join(cmd)} exited {r.returncode}: {r.stderr}")
         text = (Path(d) / "x.toml").read_text()
+    try:
+        import tomllib
+    except ImportError:
+        sys.exit("docs_figures: reading `quad init`'s defaults needs Python 3.11 or later (tomllib)")
     section = text[text.index("[controller]\n"):text.index("[initial]\n")]
     on = "\n".join(re.sub(r"^# (\w+ = )", r"\1", line) for line in section.splitlines())
     return tomllib.loads(on)["controller"]
