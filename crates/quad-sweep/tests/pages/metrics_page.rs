@@ -70,7 +70,7 @@ fn docs_metrics_md_documents_every_key_of_summary_metrics() {
     }
     assert!(
         page == want,
-        "docs/metrics.md is not what the code gives: run QUADSIM_BLESS=1 cargo test -p quad-output --test output"
+        "docs/metrics.md, block of crates/quad-sweep/tests/pages/metrics_page.rs: not what the code gives; rerun `QUADSIM_BLESS=1 cargo test -p quad-sweep --test pages`"
     );
     // The stated thresholds are the code's.
     assert_eq!(quad_sim::metrics::scope::STEP_MIN_POSITION, 0.01);
