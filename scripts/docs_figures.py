@@ -323,7 +323,8 @@ def claims(seeds: int = CLAIM_SEEDS) -> str:
         shipped = q.run(base).metrics
         for a in axes:
             met = sum(t is not None and t < claim for t in times[a])
-            worst = None if any(t is None for t in times[a]) else max(times[a])
+            known = [t for t in times[a] if t is not None]
+            worst = max(known) if len(known) == len(times[a]) else None
             own = settling(shipped, a)
             out.append(f"| {fig} | < {claim:g} s | {a} | {met} / {seeds} | {secs(worst, 3)} | {secs(own, 3)} |")
         log(f"claims: {fig}, {seeds} seeds, {time.monotonic() - t0:.1f} s so far")
@@ -665,15 +666,20 @@ def qemu_reports() -> Path:
     return out
 
 
-def cost(report: Path, name: str) -> int:
-    m = re.search(rf"^cost {name} mean=(\d+)", report.read_text(), re.M)
+def find(pattern: str, text: str, where: Path) -> str:
+    """The first group of `pattern` in a report, or a clear exit."""
+    m = re.search(pattern, text, re.M)
     if m is None:
-        sys.exit(f"docs_figures: {report} has no `cost {name}` line")
-    return int(m[1])
+        sys.exit(f"docs_figures: {where} has no line matching {pattern!r}: rerun scripts/firmware-test")
+    return m[1]
+
+
+def cost(report: Path, name: str) -> int:
+    return int(find(rf"^cost {name} mean=(\d+)", report.read_text(), report))
 
 
 def stack(report: Path) -> int:
-    return int(re.search(r"^stack used=(\d+)", report.read_text(), re.M)[1])
+    return int(find(r"^stack used=(\d+)", report.read_text(), report))
 
 
 def sizes(out: Path) -> Dict[str, Dict[str, int]]:
@@ -707,7 +713,7 @@ def emulator_table() -> str:
 
 
 def report_value(text: str, key: str) -> float:
-    return float(re.search(rf"^report {key} (\S+)", text, re.M)[1])
+    return float(find(rf"^report {key} (\S+)", text, qemu_reports() / "closed-loop.txt"))
 
 
 def emulator_results() -> str:
@@ -717,7 +723,7 @@ def emulator_results() -> str:
     loop = (out / "closed-loop.txt").read_text()
     s = sizes(out)["controller-only"]
     only = out / "controller-only.txt"
-    every = int(re.search(r"outer every (\d+)", only.read_text().splitlines()[0])[1])
+    every = int(find(r"outer every (\d+)", only.read_text(), only))
     f32, f64 = out / "cost-f32.txt", out / "cost-f64.txt"
     with_outer, inner_only = cost(only, "tick_with_outer"), cost(only, "tick_inner_only")
     flash, ram = s["text"] + s["data"], s["data"] + s["bss"]
@@ -750,8 +756,7 @@ def emulator_readme() -> str:
     out = qemu_reports()
     s = sizes(out)["controller-only"]
     only = out / "controller-only.txt"
-    head = only.read_text().splitlines()[0]
-    every = int(re.search(r"outer every (\d+)", head)[1])
+    every = int(find(r"outer every (\d+)", only.read_text(), only))
     per_tick = (cost(only, "tick_with_outer") + (every - 1) * cost(only, "tick_inner_only")) / every
     full = {name: cost(out / f"{bench}.txt", "full_update") for name, (_, bench) in EMULATED.items()}
     return (f"- the controller in a 1 kHz SysTick interrupt (the tuned SMC, `controller-only`):"
@@ -761,7 +766,7 @@ def emulator_readme() -> str:
             f" which is soft-float there); the PID {thin(full['PID'])}, SE(3) {thin(full['SE(3)'])}.\n")
 
 
-def se3_grid(columns: List[Tuple[str, List[str]]], bold: str) -> str:
+def se3_grid(columns: List[Tuple[str, List[str]]], bold: str) -> Tuple[List[str], List[str], List[str]]:
     """One row of Fig. 5 settling (x / y) and one of overshoot per column."""
     head, settle, over = [], [], []
     for label, sets in columns:
