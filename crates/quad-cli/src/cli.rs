@@ -63,6 +63,15 @@ Examples:
 Prints one line on success, e.g.
   OK full-mission: 60 s, plant 1000 Hz, inner 1000 Hz, outer 200 Hz, 6 mission segments";
 
+const PRESETS_EXAMPLES: &str = "\
+Examples:
+  quad presets
+  quad run scenarios/full-mission.toml --set vehicle.preset=x500 --set controller.kind=se3
+  quad run scenarios/crazyflie-mission.toml
+
+A scenario picks one with `vehicle.preset = \"NAME\"`; keys beside it override
+it. docs/vehicles.md gives every value's source.";
+
 const SWEEP_EXAMPLES: &str = "\
 Examples:
   quad sweep scenarios/sweeps/robustness.toml
@@ -126,6 +135,9 @@ pub enum Command {
     /// Run a Monte Carlo sweep (or a failure-boundary search) over a scenario
     #[command(after_help = format!("{SWEEP_EXAMPLES}\n\n{EXIT_CODES}"))]
     Sweep(SweepArgs),
+    /// List the vehicle library's presets with their key figures
+    #[command(after_help = format!("{PRESETS_EXAMPLES}\n\n{EXIT_CODES}"))]
+    Presets,
 }
 
 /// `--set KEY=VALUE`, repeatable.

@@ -92,5 +92,9 @@ fn dispatch(cli: Cli) -> anyhow::Result<Verdict> {
             init::init(&args)?
         }
         Command::Sweep(args) => sweep::sweep(&args)?,
+        Command::Presets => {
+            stdout::print(&quad_scenario::vehicles::table())?;
+            Verdict::Success
+        }
     })
 }

@@ -122,7 +122,8 @@ pub fn drag_force(params: &Params, velocity: &Vector3<f64>, wind: &Vector3<f64>)
 /// - Attitude: `q̇ = ½ q ⊗ (0, ω)`.
 /// - Rotation (eqs. 4, 6, 9 as Euler's equation): `I ω̇ = τ + τ_dist −
 ///   ω × (I ω) − ω × h_r`, `h_r = −J_r Ω_r z_b`.
-/// - Motors: `ω̇_i = (ω_cmd,i − ω_i) / τ_m`, or 0 for ideal motors
+/// - Motors: `ω̇_i = (ω_cmd,i − ω_i) / τ_m` (`τ_m` rising where the command
+///   is above the speed, falling below), or 0 for ideal motors
 ///   (`τ_m = 0`; the caller then sets the rotor speeds to the clamped
 ///   command, as [`Plant::step`](crate::Plant::step) does).
 ///
@@ -165,8 +166,9 @@ pub(crate) struct Model {
     pitch_gain: f64,
     yaw_gain: f64,
     inv_inertia: Vector3<f64>,
-    /// `1 / τ_m`, or 0 for ideal motors.
+    /// `1 / τ_m` rising and falling, or 0 for ideal motors.
     inv_tau: f64,
+    inv_tau_falling: f64,
     ground_effect: bool,
     ge_max: f64,
     rotor_radius_sq: f64,
@@ -201,6 +203,11 @@ impl Model {
             yaw_gain: p.torque_coefficient / i.z,
             inv_inertia: i.map(|v| 1.0 / v),
             inv_tau: if tau > 0.0 { 1.0 / tau } else { 0.0 },
+            inv_tau_falling: if tau > 0.0 {
+                1.0 / p.falling_time_constant()
+            } else {
+                0.0
+            },
             ground_effect: p.ground_effect && p.ground_effect_max_gain > 1.0,
             ge_max: p.ground_effect_max_gain,
             rotor_radius_sq: p.rotor_radius * p.rotor_radius,
@@ -276,15 +283,16 @@ impl Model {
             qw * h.z + qx * h.y - qy * h.x,
         );
 
-        // Motors: first-order lag towards the held command.
-        let t = self.inv_tau;
+        // Motors: first-order lag towards the held command, with the rising
+        // or the falling time constant (the same value unless the vehicle
+        // sets `motor_time_constant_falling`).
+        let (up, down) = (self.inv_tau, self.inv_tau_falling);
         let cmd = &held.command;
-        let rotor_rate = [
-            (cmd[0] - w[0]) * t,
-            (cmd[1] - w[1]) * t,
-            (cmd[2] - w[2]) * t,
-            (cmd[3] - w[3]) * t,
-        ];
+        let lag = |i: usize| {
+            let e = cmd[i] - w[i];
+            e * if e > 0.0 { up } else { down }
+        };
+        let rotor_rate = [lag(0), lag(1), lag(2), lag(3)];
 
         StateDerivative {
             position: state.velocity,

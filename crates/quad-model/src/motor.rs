@@ -1,5 +1,7 @@
 //! Motors: rotor-speed command limits and the first-order lag
-//! `ω̇ = (ω_cmd − ω) / τ_m`.
+//! `ω̇ = (ω_cmd − ω) / τ_m`, with `τ_m` the rising time constant where the
+//! command is above the rotor speed and the falling one where it is below
+//! (equal unless `motor_time_constant_falling` is set).
 
 use crate::Params;
 
@@ -26,18 +28,20 @@ pub fn clamp_speed(params: &Params, speed: f64) -> f64 {
     if below_hi >= lo { below_hi } else { lo }
 }
 
-/// Rotor accelerations of the lag, rad/s²: `(clamp(ω_cmd) − ω) / τ_m`, or
-/// zero for ideal motors (`motor_time_constant = 0`).
+/// Rotor accelerations of the lag, rad/s²: `(clamp(ω_cmd) − ω) / τ_m`
+/// (`τ_m` rising or falling by the sign of `ω_cmd − ω`), or zero for ideal
+/// motors (`motor_time_constant = 0`).
 #[inline]
 pub fn lag_rate(params: &Params, rotor_speed: &[f64; 4], rotor_command: &[f64; 4]) -> [f64; 4] {
     let tau = params.motor_time_constant;
     if tau <= 0.0 {
         return [0.0; 4];
     }
-    let inv_tau = 1.0 / tau;
+    let (up, down) = (1.0 / tau, 1.0 / params.falling_time_constant());
     let mut out = [0.0; 4];
     for ((o, &w), &c) in out.iter_mut().zip(rotor_speed).zip(rotor_command) {
-        *o = (clamp_speed(params, c) - w) * inv_tau;
+        let e = clamp_speed(params, c) - w;
+        *o = e * if e > 0.0 { up } else { down };
     }
     out
 }
@@ -60,9 +64,15 @@ pub(crate) fn lag_step(
         *rotor_speed = *rotor_command;
         return;
     }
-    let z = -dt / tau;
-    let p = 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0))));
+    let factor = |tau: f64| {
+        let z = -dt / tau;
+        1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0))))
+    };
+    // NOTE: the direction of a linear lag does not change within a step, so
+    // the time constant of the step's start applies to the whole step.
+    let (up, down) = (factor(tau), factor(params.falling_time_constant()));
     for (w, &c) in rotor_speed.iter_mut().zip(rotor_command) {
+        let p = if c > *w { up } else { down };
         *w = clamp_speed(params, c + (*w - c) * p);
     }
 }

@@ -81,7 +81,15 @@ pub struct Params {
     pub rotor_speed_max: f64,
     /// First-order motor time constant, s; 0 means ideal motors (the rotor
     /// speed follows the command at once). Default 0: the paper models none.
+    /// With [`motor_time_constant_falling`](Params::motor_time_constant_falling)
+    /// set, this is the rising one (command above the rotor speed; Gazebo's
+    /// `timeConstantUp`).
     pub motor_time_constant: f64,
+    /// Motor time constant while the rotor slows down (command below the
+    /// rotor speed; Gazebo's `timeConstantDown`), s. `None` (default): the
+    /// same as [`motor_time_constant`](Params::motor_time_constant). Must be
+    /// 0 exactly when that one is.
+    pub motor_time_constant_falling: Option<f64>,
     /// Translational drag coefficients `[c_x, c_y, c_z]` of the paper's
     /// `½ c A_c ρ v|v|` terms (eq. 5), dimensionless. Not given by the paper;
     /// default 1.0 on each axis (a bluff body), an assumption.
@@ -122,6 +130,7 @@ impl Params {
             rotor_speed_min: 0.0,
             rotor_speed_max: 400.0,
             motor_time_constant: 0.0,
+            motor_time_constant_falling: None,
             drag_coefficient: Vector3::new(1.0, 1.0, 1.0),
             drag_area: 0.02,
             air_density: 1.225,
@@ -138,6 +147,17 @@ impl Params {
             inertia: Vector3::new(0.0075, 0.0075, 0.013),
             rotor_inertia: 6e-5,
             ..Self::paper()
+        }
+    }
+
+    /// The motor time constant while the rotor slows down, s:
+    /// [`motor_time_constant_falling`](Params::motor_time_constant_falling)
+    /// or, where that is `None`, [`motor_time_constant`](Params::motor_time_constant).
+    #[inline]
+    pub fn falling_time_constant(&self) -> f64 {
+        match self.motor_time_constant_falling {
+            Some(t) => t,
+            None => self.motor_time_constant,
         }
     }
 
@@ -159,7 +179,7 @@ impl Params {
     /// highest, what is allowed)`, wide enough for any multicopter from a
     /// gram to ten tonnes, so that together they keep every term of one
     /// step finite.
-    fn sane_ranges(&self) -> [(&'static str, f64, f64, f64, &'static str); 19] {
+    fn sane_ranges(&self) -> [(&'static str, f64, f64, f64, &'static str); 20] {
         let i = self.inertia;
         let c = self.drag_coefficient;
         const INERTIA: &str = "from 1e-9 to 1e6 kg·m²";
@@ -250,6 +270,13 @@ impl Params {
                 100.0,
                 "0 (ideal motors) or from 1e-4 s to 100 s",
             ),
+            (
+                "motor_time_constant_falling",
+                self.falling_time_constant(),
+                0.0,
+                100.0,
+                "0 (ideal motors) or from 1e-4 s to 100 s",
+            ),
         ]
     }
 
@@ -272,6 +299,7 @@ impl Params {
             ("rotor_inertia", self.rotor_inertia),
             ("rotor_speed_min", self.rotor_speed_min),
             ("motor_time_constant", self.motor_time_constant),
+            ("motor_time_constant_falling", self.falling_time_constant()),
             ("drag_coefficient.x", self.drag_coefficient.x),
             ("drag_coefficient.y", self.drag_coefficient.y),
             ("drag_coefficient.z", self.drag_coefficient.z),
@@ -319,12 +347,23 @@ impl Params {
                 return Err(ParamError::OutOfRange { field, value, rule });
             }
         }
-        let tau = self.motor_time_constant;
-        if tau != 0.0 && !(MIN_MOTOR_TIME_CONSTANT..=100.0).contains(&tau) {
-            return Err(ParamError::OutOfRange {
-                field: "motor_time_constant",
-                value: tau,
-                rule: "0 (ideal motors) or from 1e-4 s to 100 s (real motors take 10 to 100 ms)",
+        for (field, tau) in [
+            ("motor_time_constant", self.motor_time_constant),
+            ("motor_time_constant_falling", self.falling_time_constant()),
+        ] {
+            if tau != 0.0 && !(MIN_MOTOR_TIME_CONSTANT..=100.0).contains(&tau) {
+                return Err(ParamError::OutOfRange {
+                    field,
+                    value: tau,
+                    rule: "0 (ideal motors) or from 1e-4 s to 100 s (real motors take 10 to 100 ms)",
+                });
+            }
+        }
+        if (self.motor_time_constant == 0.0) != (self.falling_time_constant() == 0.0) {
+            return Err(ParamError::Inconsistent {
+                field: "motor_time_constant_falling",
+                value: self.falling_time_constant(),
+                reason: "must be 0 (ideal motors) exactly when motor_time_constant is",
             });
         }
         if self.rotor_speed_min >= self.rotor_speed_max {
@@ -332,6 +371,13 @@ impl Params {
                 field: "rotor_speed_min",
                 value: self.rotor_speed_min,
                 reason: "must be below rotor_speed_max",
+            });
+        }
+        if self.hover_rotor_speed() <= self.rotor_speed_min {
+            return Err(ParamError::Inconsistent {
+                field: "rotor_speed_min",
+                value: self.rotor_speed_min,
+                reason: "is at or above the hover rotor speed sqrt(m g / 4 b): the vehicle cannot descend",
             });
         }
         let max_thrust =

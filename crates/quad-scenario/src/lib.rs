@@ -19,6 +19,7 @@ mod overrides;
 mod parse;
 pub mod schema;
 mod spans;
+pub mod vehicles;
 
 use std::path::Path;
 

@@ -1,45 +1,22 @@
 //! `[vehicle]` to the plant's [`Params`]: the preset, the overrides, and
 //! quad-model's validation, reported by TOML key.
 
-use nalgebra::Vector3;
 use quad_model::{ParamError, Params};
 
 use super::check::Context;
 use crate::error::ScenarioError;
-use crate::schema::{Vehicle, VehiclePreset};
+use crate::schema::Vehicle;
+use crate::vehicles;
 
-/// The plant's parameters, for a plant step of `plant_dt` s.
+/// The plant's parameters, for a plant step of `plant_dt` s: the preset
+/// of the vehicle library, then the scenario's keys.
 pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params, ScenarioError> {
-    let preset = match v.preset {
-        VehiclePreset::Paper => Params::paper(),
-        VehiclePreset::Os4 => Params::os4(),
-    };
+    let name = v.preset.name();
+    let preset = vehicles::find(name)
+        .map_err(|why| cx.invalid("vehicle.preset", format!("{name:?}"), why))?
+        .params;
     let mut p = preset;
-    macro_rules! set {
-        ($($field:ident),*) => { $( if let Some(x) = v.$field { p.$field = x.into(); } )* };
-    }
-    set!(
-        mass,
-        gravity,
-        arm_length,
-        rotor_inertia,
-        thrust_coefficient,
-        torque_coefficient,
-        rotor_speed_min,
-        rotor_speed_max,
-        motor_time_constant,
-        drag_area,
-        air_density,
-        rotor_radius,
-        ground_effect,
-        ground_effect_max_gain
-    );
-    if let Some(i) = v.inertia {
-        p.inertia = Vector3::from(i);
-    }
-    if let Some(c) = v.drag_coefficient {
-        p.drag_coefficient = Vector3::from(c);
-    }
+    vehicles::apply(&mut p, v);
     p.validate().map_err(|e| {
         if let ParamError::Inconsistent {
             field: "rotor_speed_max",
@@ -51,30 +28,46 @@ pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params
                 return cannot_lift(cx, v, &preset, &p);
             }
         }
-        let (field, value) = match e {
-            ParamError::NotFinite { field, value }
-            | ParamError::OutOfRange { field, value, .. }
-            | ParamError::Inconsistent { field, value, .. } => (field, value),
-            _ => ("", f64::NAN),
-        };
-        cx.invalid(
-            format!("vehicle.{}", toml_field(field)),
-            value,
-            e.to_string(),
-        )
+        let (field, value) = vehicles::param_field(&e);
+        let key = vehicles::toml_field(field);
+        let mut message = e.to_string();
+        // A value the scenario does not set is the preset's: say so, and
+        // name the keys the scenario does set (the likely cause).
+        let top = key.split('[').next().unwrap_or(&key);
+        if !set_keys(v).contains(&top) {
+            message.push_str(&format!(
+                " (the value of preset `{name}`; the scenario sets {})",
+                match set_keys(v).as_slice() {
+                    [] => "no other [vehicle] key".to_string(),
+                    keys => keys
+                        .iter()
+                        .map(|k| format!("vehicle.{k}"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                }
+            ));
+        }
+        cx.invalid(format!("vehicle.{key}"), value, message)
     })?;
     // NOTE: RK4 on the motor lag is unstable once the step exceeds about
     // 2.8 time constants; half a step keeps the lag's factor positive.
-    let tau = p.motor_time_constant;
-    if tau > 0.0 && tau < plant_dt / 2.0 {
-        return Err(cx.invalid(
-            "vehicle.motor_time_constant",
+    for (key, tau) in [
+        ("vehicle.motor_time_constant", p.motor_time_constant),
+        (
+            "vehicle.motor_time_constant_falling",
+            p.falling_time_constant(),
+        ),
+    ] {
+        if tau > 0.0 && tau < plant_dt / 2.0 {
+            return Err(cx.invalid(
+            key,
             format!("{tau} s"),
             format!(
                 "must be 0 (ideal motors) or at least half of sim.plant_dt, {} s: a faster lag than the plant step is unstable under RK4 (real motors take 10 to 100 ms)",
                 plant_dt / 2.0
             ),
         ));
+        }
     }
     Ok(p)
 }
@@ -141,19 +134,21 @@ fn cannot_lift(cx: &Context, v: &Vehicle, preset: &Params, p: &Params) -> Scenar
     cx.invalid(format!("vehicle.{key}"), value, message)
 }
 
-/// Maps a library field name (`inertia.x`) to its TOML form (`inertia[0]`).
-fn toml_field(field: &str) -> String {
-    field
-        .replace(".x", "[0]")
-        .replace(".y", "[1]")
-        .replace(".z", "[2]")
+/// The `[vehicle]` keys (but `preset`) that `v` sets.
+fn set_keys(v: &Vehicle) -> Vec<&'static str> {
+    let table = toml::Table::try_from(v).unwrap_or_default();
+    vehicles::KEYS
+        .iter()
+        .copied()
+        .filter(|k| table.contains_key(*k))
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     //! quad-model's refusals come back under the `[vehicle]` key.
 
-    use super::super::testing::{accepted, refused};
+    use super::super::testing::{accepted, plan, refused};
 
     #[test]
     fn plant_parameters_are_refused_by_key() {
@@ -219,5 +214,81 @@ mod tests {
             "vehicle.mass=0.8",
             "vehicle.ground_effect=false",
         ]);
+    }
+
+    /// Issue 27: every preset of the library by name; an unknown name
+    /// lists them with a did-you-mean; keys beside a preset override it,
+    /// and a preset plus overrides that break a consistency check are
+    /// refused naming the keys.
+    #[test]
+    fn presets_by_name_overridden_and_refused_by_key() {
+        for name in crate::vehicles::names() {
+            let p = plan(&[&format!("vehicle.preset=\"{name}\"")]).setup.plant;
+            assert_eq!(p, crate::vehicles::find(name).unwrap().params, "{name}");
+        }
+        let e = refused(
+            &["vehicle.preset=\"crazyflie-21\""],
+            "vehicle.preset",
+            "did you mean `crazyflie-2.1`?",
+        )
+        .to_string();
+        assert!(e.contains("`x500`") && e.contains("`hummingbird`"), "{e}");
+        // An override keeps the rest of the preset.
+        let p = plan(&["vehicle.preset=\"x500\"", "vehicle.mass=2.5"])
+            .setup
+            .plant;
+        assert_eq!(p.mass, 2.5);
+        assert_eq!(p.motor_time_constant_falling, Some(0.025));
+        // `motor_time_constant` alone makes the motors symmetric.
+        let p = plan(&[
+            "vehicle.preset=\"x500\"",
+            "vehicle.motor_time_constant=0.02",
+        ])
+        .setup
+        .plant;
+        assert_eq!(p.falling_time_constant(), 0.02);
+        // The Crazyflie's rotors cannot lift a 70 g vehicle.
+        refused(
+            &["vehicle.preset=\"crazyflie-2.1\"", "vehicle.mass=0.07"],
+            "vehicle.mass",
+            "cannot lift",
+        );
+        // A value of the preset made inconsistent by an override: refused
+        // under the preset's key, naming the override.
+        let e = refused(
+            &[
+                "vehicle.preset=\"hummingbird\"",
+                "vehicle.inertia=[3.65e-3, 3.68e-3, 8e-3]",
+            ],
+            "vehicle.inertia[2]",
+            "inconsistent",
+        )
+        .to_string();
+        assert!(!e.contains("the value of preset"), "{e}");
+        let e = refused(
+            &["vehicle.preset=\"x500\"", "vehicle.rotor_speed_min=800"],
+            "vehicle.rotor_speed_min",
+            "hover rotor speed",
+        );
+        let _ = e;
+        refused(
+            &[
+                "vehicle.preset=\"x500\"",
+                "vehicle.motor_time_constant_falling=0",
+            ],
+            "vehicle.motor_time_constant_falling",
+            "exactly when motor_time_constant",
+        );
+        // A time constant below half the plant step, from the preset.
+        refused(
+            &[
+                "vehicle.preset=\"hummingbird\"",
+                "sim.plant_dt=0.02",
+                "sim.inner_rate=50.0",
+                "sim.outer_rate=50.0",
+            ],
+            "vehicle.motor_time_constant",
+            "at least half of sim.plant_dt",
+        );
     }
 }

@@ -4,24 +4,59 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-/// A named parameter set.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum VehiclePreset {
-    /// Table 1 of the paper with b, d of the OS4 (quad-model `Params::paper`).
-    #[default]
-    Paper,
-    /// The OS4 as its own publications give it (Iyy = 0.0075, Jr = 6e-5).
-    Os4,
+/// The name of a vehicle of the library (`crate::vehicles`, one file per
+/// preset under `crates/quad-scenario/presets/`); checked against the
+/// library when the scenario is validated (an unknown name lists the known
+/// ones, with a did-you-mean).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct VehiclePreset(pub String);
+
+impl Default for VehiclePreset {
+    fn default() -> Self {
+        Self(crate::vehicles::DEFAULT.to_string())
+    }
 }
 
-/// `[vehicle]`: the plant's parameters: a preset, then any overrides; an
-/// absent key keeps the preset's value (quad-model's `Params::paper` and
-/// `Params::os4`, their values and sources on each field).
+impl VehiclePreset {
+    /// The name, as written.
+    pub fn name(&self) -> &str {
+        &self.0
+    }
+}
+
+impl JsonSchema for VehiclePreset {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "VehiclePreset".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let one_of: Vec<serde_json::Value> = crate::vehicles::presets()
+            .iter()
+            .map(|p| {
+                serde_json::json!({
+                    "const": p.name,
+                    "description": p.summary,
+                    "type": "string",
+                })
+            })
+            .collect();
+        schemars::json_schema!({
+            "description": "A vehicle of the library (docs/vehicles.md).",
+            "oneOf": one_of,
+        })
+    }
+}
+
+/// `[vehicle]`: the plant's parameters: a preset of the vehicle library
+/// (docs/vehicles.md, every value with its source), then any overrides; an
+/// absent key keeps the preset's value.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Vehicle {
-    /// `"paper"` (default) or `"os4"`.
+    /// A vehicle of the library: `"paper"` (default; Table 1 of the paper),
+    /// `"os4"`, `"crazyflie-2.1"`, `"crazyflie-2.1-brushless"`,
+    /// `"hummingbird"`, `"x500"` (`quad presets` lists them).
     #[serde(default)]
     pub preset: VehiclePreset,
     /// Mass, kg.
@@ -52,9 +87,15 @@ pub struct Vehicle {
     /// Highest rotor speed, rad/s.
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub rotor_speed_max: Option<f64>,
-    /// Motor time constant, s (0 = ideal).
+    /// Motor time constant, s (0 = ideal); rising and falling alike
+    /// unless `motor_time_constant_falling` is set (setting this key alone
+    /// makes the motors symmetric).
     #[schemars(range(min = 0))]
     pub motor_time_constant: Option<f64>,
+    /// Motor time constant while the rotor slows down, s (Gazebo's
+    /// `timeConstantDown`); 0 exactly when `motor_time_constant` is.
+    #[schemars(range(min = 0))]
+    pub motor_time_constant_falling: Option<f64>,
     /// Translational drag coefficients `[c_x, c_y, c_z]`, dimensionless.
     #[schemars(inner(range(min = 0)))]
     pub drag_coefficient: Option<[f64; 3]>,
