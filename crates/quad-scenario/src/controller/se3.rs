@@ -101,6 +101,7 @@ impl Se3Spec {
             &mut c.feedforward_time_constant,
             self.feedforward_time_constant,
         );
+        limit_attitude_bandwidth(&mut c.gains, plant);
         let (g, k) = (&self.gains, &mut c.gains);
         set(&mut k.position_xy, g.position_xy);
         set(&mut k.position_z, g.position_z);
@@ -121,5 +122,72 @@ impl Se3Spec {
             )
         })?;
         Ok(c)
+    }
+}
+
+/// The slowest motor the default attitude gains fly as they are, times
+/// their natural frequency: `ω_n τ_m ≤ 0.72` (20 rad/s needs motors of 36
+/// ms or faster).
+pub const ATTITUDE_BANDWIDTH_LAG: f64 = 0.72;
+
+/// The default tuning's rule for a vehicle (issue 27, docs/vehicles.md):
+/// the gains are per unit mass and inertia, so the model of the preset
+/// carries them to any size; but the attitude loop's natural frequency
+/// (20 rad/s roll and pitch) must stay below the motors' corner
+/// frequency. With the slower of the motor time constants `τ_m`, the
+/// frequencies of the attitude loops are scaled by `s = min(1, 0.72 / (20
+/// rad/s · τ_m))`: the attitude gains by `s²`, the rate gains by `s` (the
+/// damping ratio kept). `s = 1`, the defaults bit for bit, for ideal
+/// motors and for motors of 36 ms or faster (paper, os4, hummingbird,
+/// x500); the Crazyflie 2.1's 72 ms motors get `s = 0.5`.
+fn limit_attitude_bandwidth(k: &mut quad_se3::Gains<f64>, plant: &Params) {
+    let tau = plant.motor_time_constant.max(plant.falling_time_constant());
+    let omega = k.attitude_roll_pitch.sqrt();
+    if tau <= 0.0 || omega * tau <= ATTITUDE_BANDWIDTH_LAG {
+        return;
+    }
+    let s = ATTITUDE_BANDWIDTH_LAG / (omega * tau);
+    k.attitude_roll_pitch *= s * s;
+    k.attitude_yaw *= s * s;
+    k.rate_roll_pitch *= s;
+    k.rate_yaw *= s;
+}
+
+#[cfg(test)]
+mod tests {
+    //! The default gains follow the preset's motors by the stated rule.
+
+    use quad_sim::controller::ControllerConfig;
+
+    use crate::testing::plan;
+
+    fn gains(sets: &[&str]) -> quad_se3::Gains<f64> {
+        let mut all = vec!["controller.kind=\"se3\""];
+        all.extend_from_slice(sets);
+        match plan(&all).setup.controller {
+            ControllerConfig::Se3(c) => c.gains,
+            other => panic!("{}", other.kind()),
+        }
+    }
+
+    #[test]
+    fn attitude_gains_follow_the_motor_lag_and_overrides_win() {
+        let tuned = quad_se3::Config::<f64>::tuned().gains;
+        for preset in ["paper", "os4", "hummingbird", "x500"] {
+            let g = gains(&[&format!("vehicle.preset=\"{preset}\"")]);
+            assert_eq!(g, tuned, "{preset}");
+        }
+        // 72 ms motors: s = 0.72 / (20 rad/s × 0.072 s) = 0.5.
+        let g = gains(&["vehicle.preset=\"crazyflie-2.1\""]);
+        assert!((g.attitude_roll_pitch - 100.0).abs() < 1e-9, "{g:?}");
+        assert!((g.rate_roll_pitch - 18.0).abs() < 1e-9, "{g:?}");
+        assert!((g.attitude_yaw - 25.0).abs() < 1e-9, "{g:?}");
+        assert!((g.rate_yaw - 9.0).abs() < 1e-9, "{g:?}");
+        assert_eq!(g.position_xy, tuned.position_xy);
+        let g = gains(&[
+            "vehicle.preset=\"crazyflie-2.1\"",
+            "controller.gains.attitude_roll_pitch=150.0",
+        ]);
+        assert_eq!(g.attitude_roll_pitch, 150.0);
     }
 }
