@@ -13,3 +13,4 @@ mod outputs;
 mod scenarios;
 mod stdout;
 mod sweep;
+mod vehicles;
