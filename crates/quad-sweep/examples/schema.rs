@@ -23,5 +23,13 @@ fn main() -> std::io::Result<()> {
     let page = root.join("docs/scenario-format.md");
     std::fs::write(&page, json_schema::reference(&scenario, &sweep))?;
     println!("{}", page.display());
+    // docs/vehicles.md: the presets' values and sources, between its marks.
+    let page = root.join("docs/vehicles.md");
+    let text = std::fs::read_to_string(&page)?;
+    let new = quad_scenario::vehicles::with_generated_part(&text).ok_or_else(|| {
+        std::io::Error::other("docs/vehicles.md lacks the marks of its generated part")
+    })?;
+    std::fs::write(&page, new)?;
+    println!("{}", page.display());
     Ok(())
 }
