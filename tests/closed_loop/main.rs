@@ -4,6 +4,7 @@
 
 mod allocation;
 mod common;
+mod env_presets;
 mod env_world;
 mod every_kind;
 mod lyapunov;

@@ -27,7 +27,9 @@ pub struct Randomization {
     /// Translational drag coefficients scale factor, one draw for all axes
     /// (≥ 0).
     pub drag_coefficient: Option<Law>,
-    /// Motor time constant, s (≥ 0), replacing the nominal one.
+    /// Motor time constant, s (≥ 0), replacing the nominal (rising) one;
+    /// a vehicle with asymmetric motors keeps its falling-to-rising ratio
+    /// (an ideal nominal motor becomes symmetric).
     pub motor_time_constant: Option<Law>,
     /// Speed of a constant horizontal wind, m/s (≥ 0), blowing from a
     /// direction drawn uniformly in [0, 2π).
@@ -183,7 +185,12 @@ impl Randomization {
             p.drag_coefficient *= s;
         }
         if let Some(t) = k(&self.motor_time_constant, stream) {
+            let rising = vehicle.motor_time_constant;
             p.motor_time_constant = t;
+            p.motor_time_constant_falling = match vehicle.motor_time_constant_falling {
+                Some(f) if rising > 0.0 && t > 0.0 => Some(f * (t / rising)),
+                _ => None,
+            };
         }
         let wind = match k(&self.wind_speed, stream) {
             Some(speed) => {

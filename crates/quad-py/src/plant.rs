@@ -54,6 +54,7 @@ pub(crate) fn params_dict<'py>(py: Python<'py>, p: &Params) -> PyResult<Bound<'p
     d.set_item("rotor_speed_min", p.rotor_speed_min)?;
     d.set_item("rotor_speed_max", p.rotor_speed_max)?;
     d.set_item("motor_time_constant", p.motor_time_constant)?;
+    d.set_item("motor_time_constant_falling", p.falling_time_constant())?;
     let c = p.drag_coefficient;
     d.set_item("drag_coefficient", [c.x, c.y, c.z])?;
     d.set_item("drag_area", p.drag_area)?;
