@@ -30,24 +30,7 @@ pub(super) fn vehicle(cx: &Context, v: &Vehicle, plant_dt: f64) -> Result<Params
         }
         let (field, value) = vehicles::param_field(&e);
         let key = vehicles::toml_field(field);
-        let mut message = e.to_string();
-        // A value the scenario does not set is the preset's: say so, and
-        // name the keys the scenario does set (the likely cause).
-        let top = key.split('[').next().unwrap_or(&key);
-        if !set_keys(v).contains(&top) {
-            message.push_str(&format!(
-                " (the value of preset `{name}`; the scenario sets {})",
-                match set_keys(v).as_slice() {
-                    [] => "no other [vehicle] key".to_string(),
-                    keys => keys
-                        .iter()
-                        .map(|k| format!("vehicle.{k}"))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                }
-            ));
-        }
-        cx.invalid(format!("vehicle.{key}"), value, message)
+        cx.invalid(format!("vehicle.{key}"), value, e.to_string())
     })?;
     // NOTE: RK4 on the motor lag is unstable once the step exceeds about
     // 2.8 time constants; half a step keeps the lag's factor positive.
@@ -132,16 +115,6 @@ fn cannot_lift(cx: &Context, v: &Vehicle, preset: &Params, p: &Params) -> Scenar
         ));
     }
     cx.invalid(format!("vehicle.{key}"), value, message)
-}
-
-/// The `[vehicle]` keys (but `preset`) that `v` sets.
-fn set_keys(v: &Vehicle) -> Vec<&'static str> {
-    let table = toml::Table::try_from(v).unwrap_or_default();
-    vehicles::KEYS
-        .iter()
-        .copied()
-        .filter(|k| table.contains_key(*k))
-        .collect()
 }
 
 #[cfg(test)]
@@ -253,24 +226,21 @@ mod tests {
             "vehicle.mass",
             "cannot lift",
         );
-        // A value of the preset made inconsistent by an override: refused
-        // under the preset's key, naming the override.
-        let e = refused(
+        // Overrides that break a consistency check with the preset's other
+        // values: refused under the key, saying which check.
+        refused(
             &[
                 "vehicle.preset=\"hummingbird\"",
                 "vehicle.inertia=[3.65e-3, 3.68e-3, 8e-3]",
             ],
             "vehicle.inertia[2]",
-            "inconsistent",
-        )
-        .to_string();
-        assert!(!e.contains("the value of preset"), "{e}");
-        let e = refused(
+            "cannot exceed the sum of the other two",
+        );
+        refused(
             &["vehicle.preset=\"x500\"", "vehicle.rotor_speed_min=800"],
             "vehicle.rotor_speed_min",
             "hover rotor speed",
         );
-        let _ = e;
         refused(
             &[
                 "vehicle.preset=\"x500\"",
