@@ -303,6 +303,12 @@ after(
     "                },\n"
     "            )?,\n",
 )
+# A turn references no height of its own (it holds the current one).
+after(
+    "crates/quad-scenario/src/build/mission.rs",
+    "        SegmentSpec::Idle(_) | SegmentSpec::Hover(_) | SegmentSpec::Land(_) => Vec::new(),\n",
+    "        SegmentSpec::Turn(_) => Vec::new(),\n",
+)
 # The wire's `Segment` has a new variant: a second bump.
 bump_protocol()
 
