@@ -3,6 +3,7 @@
 //! tracked files free of paths of one machine; and the pages generated
 //! from its code (docs/control-law.md's gains tables).
 
+mod features;
 mod layers;
 mod paths;
 mod smc_gains;
