@@ -4,13 +4,15 @@
 //! difference names the crate and both feature lists; the fix is the
 //! missing features in crates/quad-workspace-hack/Cargo.toml.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use std::process::Command;
 
-/// `{package version: "[features]"}` of `package`'s build graph (its normal
-/// and build dependencies, host and target), for this host's target.
-fn features(package: &str) -> BTreeMap<String, String> {
+/// `{package version: {feature lists}}` of `package`'s build graph (its
+/// normal and build dependencies for this host's target): a package built
+/// for the host (a build script's or a proc-macro's dependency) and for the
+/// target with different features has two lists.
+fn features(package: &str) -> BTreeMap<String, BTreeSet<String>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
@@ -24,14 +26,15 @@ fn features(package: &str) -> BTreeMap<String, String> {
         "cargo tree -p {package}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .filter_map(|l| {
-            let (p, f) = l.trim_end_matches(" (*)").split_once('|')?;
-            let p = p.trim_end_matches(" (proc-macro)");
-            Some((p.to_string(), f.trim_end_matches(" (*)").to_string()))
-        })
-        .collect()
+    let mut map: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Some((p, f)) = line.trim_end_matches(" (*)").split_once('|') else {
+            continue;
+        };
+        let p = p.trim_end_matches(" (proc-macro)").to_string();
+        map.entry(p).or_default().insert(f.to_string());
+    }
+    map
 }
 
 #[test]
@@ -42,7 +45,7 @@ fn the_cli_and_the_python_module_build_their_shared_crates_alike() {
     let differ: Vec<String> = shared
         .iter()
         .filter(|p| cli[**p] != py[**p])
-        .map(|p| format!("{p}: quad-cli [{}], quad-py [{}]", cli[*p], py[*p]))
+        .map(|p| format!("{p}: quad-cli {:?}, quad-py {:?}", cli[*p], py[*p]))
         .collect();
     assert!(
         differ.is_empty(),
