@@ -14,10 +14,16 @@ registers the same ids through :func:`register` (``quadsim._registry``).
 
 from __future__ import annotations
 
-import importlib.abc
-import importlib.machinery
 import sys
-from typing import Any, List, Optional, Sequence
+
+# NOTE: nothing else at import: this module loads in every interpreter of
+# the environment (the .pth hook), so typing and importlib.abc, which
+# interpreter start-up does not otherwise import, are names for annotations
+# only.
+TYPE_CHECKING = False
+if TYPE_CHECKING:  # pragma: no cover
+    from importlib.machinery import ModuleSpec
+    from typing import Any, List, Optional, Sequence
 
 #: Registered ids and their tasks.
 ENV_IDS = {
@@ -62,13 +68,13 @@ def _register_quietly() -> None:
         pass
 
 
-class _Finder(importlib.abc.MetaPathFinder):
+class _Finder:
     """Finds ``gymnasium`` through the other finders and has its loader
     call :func:`register` once the module has run; removes itself then."""
 
     def find_spec(
         self, name: str, path: Optional[Sequence[str]] = None, target: Any = None
-    ) -> Optional[importlib.machinery.ModuleSpec]:
+    ) -> Optional[ModuleSpec]:
         if name != "gymnasium":
             return None
         sys.meta_path.remove(self)
