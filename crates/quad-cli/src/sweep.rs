@@ -36,7 +36,9 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
         (Some(key), Some(from), Some(to)) => {
             // Checked here: the sweep file's validation would blame its
             // `[sweep.boundary]` keys for the arguments' values.
-            if let Err(e) = quad_sweep::boundary::check_bracket(from, to, args.tolerance) {
+            if let Err(e) =
+                quad_sweep::boundary::check_bracket(from, to, args.tolerance, "`--from`")
+            {
                 anyhow::bail!(
                     "--{} {}: {}",
                     e.field,
@@ -45,7 +47,7 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
                     } else {
                         quad_sweep::literal(e.value) // nan, inf, -inf
                     },
-                    e.message.replace("`from`", "`--from`")
+                    e.message
                 );
             }
             Some(BoundarySpec {

@@ -180,13 +180,14 @@ mod tests {
         // happened, so a seal in place means the whole set is.
         use std::os::unix::fs::MetadataExt;
         let dir = tempfile::tempdir().unwrap();
-        let Ok(other) = tempfile::tempdir_in("/dev/shm") else {
-            return; // no second file system here
-        };
         let dev = |p: &Path| fs::metadata(p).unwrap().dev();
-        if dev(dir.path()) == dev(other.path()) {
-            return;
-        }
+        let other = match tempfile::tempdir_in("/dev/shm") {
+            Ok(other) if dev(dir.path()) != dev(other.path()) => other,
+            _ => {
+                eprintln!("skipped: no second file system (/dev/shm) to make a rename fail");
+                return;
+            }
+        };
         let d = dir.path();
         for (name, text) in [
             ("run.csv", "old"),

@@ -50,13 +50,19 @@ pub struct BadBracket {
 }
 
 /// Checks a bracket and gives its tolerance (`|to - from| / 1000` when
-/// none is given).
+/// none is given); `from_name` is how a message names `from` (`` `from` ``
+/// in a sweep file, `` `--from` `` on the command line).
 ///
 /// # Errors
 ///
 /// The first bad field: `from` or `to` not finite, `to == from`, a range
 /// whose width overflows, a tolerance not positive and finite.
-pub fn check_bracket(from: f64, to: f64, tolerance: Option<f64>) -> Result<f64, BadBracket> {
+pub fn check_bracket(
+    from: f64,
+    to: f64,
+    tolerance: Option<f64>,
+    from_name: &str,
+) -> Result<f64, BadBracket> {
     let bad = |field, value, message: String| {
         Err(BadBracket {
             field,
@@ -68,7 +74,11 @@ pub fn check_bracket(from: f64, to: f64, tolerance: Option<f64>) -> Result<f64, 
         return bad("from", from, "must be a finite number".into());
     }
     if !to.is_finite() || from == to {
-        return bad("to", to, "must be finite and differ from `from`".into());
+        return bad(
+            "to",
+            to,
+            format!("must be finite and differ from {from_name}"),
+        );
     }
     let width = (to - from).abs();
     if !width.is_finite() {
@@ -76,7 +86,7 @@ pub fn check_bracket(from: f64, to: f64, tolerance: Option<f64>) -> Result<f64, 
             "to",
             to,
             format!(
-                "is too far from `from` ({}): the width of the range overflows",
+                "is too far from {from_name} ({}): the width of the range overflows",
                 literal(from)
             ),
         );

@@ -141,13 +141,14 @@ impl Parts {
         let boundary = spec
             .boundary
             .map(|b| -> Result<Boundary, ScenarioError> {
-                let tolerance = check_bracket(b.from, b.to, b.tolerance).map_err(|e| {
-                    cx.invalid(
-                        format!("sweep.boundary.{}", e.field),
-                        literal(e.value),
-                        e.message,
-                    )
-                })?;
+                let tolerance =
+                    check_bracket(b.from, b.to, b.tolerance, "`from`").map_err(|e| {
+                        cx.invalid(
+                            format!("sweep.boundary.{}", e.field),
+                            literal(e.value),
+                            e.message,
+                        )
+                    })?;
                 let key = b.key.trim().to_string();
                 let path = KeyPath::parse(&key).map_err(|message| {
                     cx.invalid("sweep.boundary.key", format!("{key:?}"), message)
