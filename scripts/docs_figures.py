@@ -804,6 +804,110 @@ def se3_integral() -> str:
             "| settling x / y, s | " + " | ".join(settle) + " |\n| overshoot | " + " | ".join(over) + " |\n")
 
 
+def se3_gains() -> str:
+    """docs/se3.md's defaults table, from `quad init --controller se3`: each
+    loop's gains with the natural frequency and damping of `s² + k_v s +
+    k_x` (the attitude loop per unit inertia, as Lee's law scales it)."""
+    g = defaults("se3")["gains"]
+    rows = [
+        ("`position_xy`, `velocity_xy`", "position_xy", "velocity_xy"),
+        ("`position_z`, `velocity_z`", "position_z", "velocity_z"),
+        ("`attitude_roll_pitch`, `rate_roll_pitch`", "attitude_roll_pitch", "rate_roll_pitch"),
+        ("`attitude_yaw`, `rate_yaw`", "attitude_yaw", "rate_yaw"),
+    ]
+    out = ["| gain | value | natural frequency | damping |", "|---|---|---|---|"]
+    for label, kx, kv in rows:
+        wn = math.sqrt(g[kx])
+        out.append(f"| {label} | {g[kx]:g} 1/s², {g[kv]:g} 1/s | {wn:.3g} rad/s | {g[kv] / (2 * wn):.2g} |")
+    out.append(f"| `integral_xy`, `integral_z` | {g['integral_xy']:g} 1/s³, {g['integral_z']:g} 1/s³ | | |")
+    c = defaults("se3")
+    out.append(f"| `integral_limit` | {c['integral_limit']:g} m/s² (of the integral term, per unit mass) | | |")
+    out.append(f"| `tilt_max` | {math.degrees(c['tilt_max']):g}° | | |")
+    out.append(f"| `min_thrust_ratio` | {c['min_thrust_ratio']:g} | | |")
+    out.append(f"| `angular_feedforward`, `feedforward_time_constant` | {'on' if c['angular_feedforward'] else 'off'},"
+               f" {c['feedforward_time_constant']:g} s | | |")
+    return "\n".join(out) + "\n"
+
+
+FIG6_NOISE = ["noise.position={sigma=[0.01, 0.01, 0.01]}", "noise.velocity={sigma=[0.02, 0.02, 0.02]}",
+              "noise.attitude={sigma=[0.003, 0.003, 0.003]}", "noise.body_rate={sigma=[0.01, 0.01, 0.01]}"]
+
+
+def se3_results() -> str:
+    """docs/se3.md's closed-loop results: hover, the Fig. 5 step, the same
+    with Fig. 6's sensor noise; the defaults with `integral_xy = 0`."""
+    base = ["controller.kind=se3", "controller.gains.integral_xy=0"]
+    hover = run(FIG5, [*base, "mission[1].position=[0.0, 0.0, 2.0]", "sim.duration=5.0"])
+    drift = max(float(abs(hover[a] - hover[a][0]).max()) for a in ("x", "y"))
+    lift = float(hover["z"].max() - 2.0), float(hover["z"].min() - 2.0)
+    step = run(FIG5, base).metrics
+    noisy = run(FIG5, [*base, *FIG6_NOISE]).metrics
+    x, y = step["axes"]["x"]["step"], step["axes"]["y"]["step"]
+    over = max(x["overshoot_percent"], y["overshoot_percent"])
+    return (
+        "| experiment | result |\n|---|---|\n"
+        f"| hover at 2 m, 5 s (the Fig. 5 scenario holding its start: `--set 'mission[1].position=[0.0, 0.0, 2.0]' --set sim.duration=5.0`) |"
+        f" horizontal drift {1e3 * drift:.2g} mm, peak tilt {math.degrees(hover.metrics['max_tilt']):.2g}°;"
+        f" z between {1e3 * lift[1]:+.2f} and {1e3 * lift[0]:+.2f} mm of 2 m (the ground effect's thrust gain at 2 m lifts it) |\n"
+        f"| Fig. 5 step (2, −1.5) m | settling {secs(x['settling_time'])} (x), {secs(y['settling_time'])} (y),"
+        f" overshoot {over:.2f} %, altitude within {1e3 * step['axes']['z']['max_abs_error']:.1f} mm,"
+        f" peak tilt {math.degrees(step['max_tilt']):.1f}° |\n"
+        f"| the same with Fig. 6's sensor noise | settling {secs(settling(noisy, 'x'))}, {secs(settling(noisy, 'y'))};"
+        f" {100 * noisy['saturated_fraction']:.1f} % of the steps saturated |\n"
+    )
+
+
+def se3_feedforward() -> str:
+    """docs/se3.md's feed-forward filter trade-off: the Fig. 5 step with
+    Fig. 6's sensor noise per filter time constant (chatter: the mean
+    |Δω_cmd| between logged steps, over the four rotors), and the largest
+    error on the se3-circle's yawing circle."""
+    rows = [("off (RotorPy)", "–", ["controller.angular_feedforward=false"])]
+    rows += [("numerical", f"{tau:g} s" if tau else "0", [f"controller.feedforward_time_constant={tau!r}"])
+             for tau in (0.0, 0.02, 0.05, 0.1)]
+    default = defaults("se3")["feedforward_time_constant"]
+    out = ["| Ω_d | τ | settling x / y | peak tilt | chatter | saturated | circle error |", "|---|---|---|---|---|---|---|"]
+    for mode, tau, sets in rows:
+        r = run(FIG5, ["controller.kind=se3", *FIG6_NOISE, *sets])
+        m = r.metrics
+        cmd = r.rotor_commands
+        chatter = float(abs(cmd[1:] - cmd[:-1]).mean())
+        circle = run(TRACKING, ["controller.kind=se3", CIRCLE, "sim.duration=14.0", *sets]).metrics
+        worst = max(circle["axes"][k]["max_abs_error"] for k in "xyz")
+        x, y = settling(m, "x"), settling(m, "y")
+        cells = [mode, tau, "never" if x is None or y is None else f"{x:.2f} / {y:.2f} s",
+                 f"{math.degrees(m['max_tilt']):.1f}°", f"{chatter:.2f} rad/s", f"{100 * m['saturated_fraction']:.2f} %",
+                 f"{1000 * worst:.1f} mm"]
+        if sets == [f"controller.feedforward_time_constant={default!r}"]:
+            cells[1] = f"**{tau}**"
+        out.append("| " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
+
+
+def robustness_corners() -> str:
+    """docs/reproduction.md, "Robustness": the Fig. 6 step at the four
+    corners of ±30 % mass and inertia in a 5 m/s wind (the check of
+    tests/closed_loop/robustness.rs, whose bounds are 5 cm steady and 25 cm
+    after t = 4 s)."""
+    worst = (-1.0, "")
+    steady = 0.0
+    for mass in (0.7, 1.3):
+        for inertia in (0.7, 1.3):
+            r = run(FIGURES["Fig. 6"][0], [
+                "controller.preset=tuned", f"vehicle.mass={0.65 * mass!r}",
+                f"vehicle.inertia=[{0.0075 * inertia!r}, {0.007 * inertia!r}, {0.013 * inertia!r}]",
+                "wind.mean=[4.0, 3.0, 0.0]", "controller.model.mass=0.65",
+                "controller.model.inertia=[0.0075, 0.007, 0.013]"])
+            after = r["t"] >= 4.0
+            e = float((((r["x_ref"] - r["x"]) ** 2 + (r["y_ref"] - r["y"]) ** 2
+                        + (r["z_ref"] - r["z"]) ** 2) ** 0.5)[after].max())
+            steady = max(steady, *(abs(r.metrics["axes"][a]["steady_state_error"]) for a in "xyz"))
+            if e > worst[0]:
+                worst = (e, f"mass × {mass:g}, inertia × {inertia:g}")
+    return (f"Every run settled; steady-state errors were at most {100 * steady:.1f} cm on each axis,"
+            f" and the worst position error after t = 4 s was **{worst[0]:.3f} m** ({worst[1]}).\n")
+
+
 # Pages generated whole (a header comment says so), checked by their command.
 WHOLE_PAGES = {"docs/scenario-format.md": "cargo run -p quad-sweep --example schema"}
 
@@ -846,6 +950,10 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "trade-cost": trade_cost,
     "se3-position": se3_position,
     "se3-integral": se3_integral,
+    "se3-gains": se3_gains,
+    "se3-results": se3_results,
+    "se3-feedforward": se3_feedforward,
+    "robustness-corners": robustness_corners,
     "emulator-readme": emulator_readme,
     "emulator-table": emulator_table,
     "emulator-results": emulator_results,
