@@ -69,3 +69,30 @@ def test_the_claims_table_counts_the_seeds_it_states(figures):
         met = row.split(" | ")[3]
         n, of = (int(x) for x in met.split(" / "))
         assert of == 3 and 0 <= n <= 3, row
+
+
+def test_the_performance_table_names_what_it_measured(figures):
+    """README.md's timings (scripts/perf-table) are not reproducible, so
+    they are not regenerated; the block must say when, at which commit of
+    this history, on which machine and load they were taken, and give every
+    timed line a ratio to the reference of the same run."""
+    import re
+    import subprocess
+
+    [(page, body)] = [(p, b) for p, c, b in figures.blocks() if c == "scripts/perf-table"]
+    assert page == "README.md"
+    head = body.split("\n\n")[0]
+    m = re.search(r"on (\d{4}-\d\d-\d\d \d\d:\d\d UTC) at commit `([0-9a-f]{7,40})`", head)
+    assert m, head
+    commit = m.group(2)
+    known = subprocess.run(["git", "merge-base", "--is-ancestor", commit, "HEAD"], cwd=ROOT)
+    assert known.returncode == 0, f"README.md's performance table names {commit}, not a commit of this history"
+    assert re.search(r"load average [\d.]+ [\d.]+ [\d.]+ before and [\d.]+ [\d.]+ [\d.]+ after", head), head
+    assert "cores" in head, head
+    rows = [r for r in body.splitlines() if r.startswith("| ") and not r.startswith("| what ")]
+    assert len(rows) >= 10, rows
+    for row in rows:
+        what, time, ratio, command = (c.strip() for c in row.strip("|").split(" | "))
+        assert command.startswith("`"), row
+        if "instructions" not in what:
+            assert re.search(r"\d", ratio), f"no ratio to the reference: {row}"
