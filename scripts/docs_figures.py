@@ -884,6 +884,69 @@ def se3_feedforward() -> str:
     return "\n".join(out) + "\n"
 
 
+def tuning_candidates() -> str:
+    """docs/reproduction.md's table of the yaw candidates the tuned preset
+    was chosen from: each candidate's overrides of the tuned preset on Fig. 3
+    and Fig. 4 (their shipped seeds), and the grid around the preset over
+    Fig. 4's seeds 1-8."""
+    def preset(trade=(0.2, 0.05), braking=10.0, extra=()):
+        return ['controller.preset="tuned"', f"controller.yaw_trade_lower={trade[0]!r}",
+                f"controller.yaw_trade_raise={trade[1]!r}", f"controller.yaw_braking={braking!r}", *extra]
+
+    candidates = [
+        ("none (the previous preset)", [preset((0.0, 0.0), 0.0)]),
+        ("trade 0.8 m g down, 0.1 m g up (PX4-like priority of yaw over thrust), linear surface", [preset((0.8, 0.1), 0.0)]),
+        ("trade 0.3 down, 0 up, linear surface", [preset((0.3, 0.0), 0.0)]),
+        ("trade 0.2 down, 0.05 up, linear surface", [preset(braking=0.0)]),
+        ("braking surface alone, α_b = 10 or 12 rad/s²", [preset((0.0, 0.0), 10.0), preset((0.0, 0.0), 12.0)]),
+        ("**trade 0.2 / 0.05 with α_b = 10 (the preset)**", [preset()]),
+        ("the preset with yaw λ = 18 or 22", [preset(extra=[f"controller.gains.yaw.slope={k!r}"]) for k in (18.0, 22.0)]),
+        ("the preset with altitude κ = 20 or 25, or η_z = 3",
+         [preset(extra=[f"controller.gains.z.linear={k!r}"]) for k in (20.0, 25.0)] + [preset(extra=["controller.gains.z.switching=3.0"])]),
+    ]
+    fig3, fig4 = FIGURES["Fig. 3"][0], FIGURES["Fig. 4"][0]
+
+    def span(values: List[Optional[float]], fmt: str) -> str:
+        if any(v is None for v in values):
+            return "never"
+        lo, hi = min(values), max(values)
+        a, b = format(lo, fmt), format(hi, fmt)
+        return a if a == b else f"{a}-{b}"
+
+    def cell(m3: List[dict], m4: List[dict], axis: str, what: str = "settling_time", fmt: str = ".2f", unit: str = " s") -> str:
+        v3 = [m["axes"][axis]["step"][what] for m in m3]
+        v4 = [m["axes"][axis]["step"][what] for m in m4]
+        return f"{span(v3, fmt)} / {span(v4, fmt)}{unit}"
+
+    out = ["| candidate | yaw settling | yaw overshoot | roll, pitch settling (the later) | altitude settling |",
+           "|---|---|---|---|---|"]
+    for label, variants in candidates:
+        m3 = [run(fig3, v).metrics for v in variants]
+        m4 = [run(fig4, v).metrics for v in variants]
+        rp3 = [max(m["axes"]["roll"]["step"]["settling_time"] or 1e9, m["axes"]["pitch"]["step"]["settling_time"] or 1e9) for m in m3]
+        rp4 = [max(m["axes"]["roll"]["step"]["settling_time"] or 1e9, m["axes"]["pitch"]["step"]["settling_time"] or 1e9) for m in m4]
+        rp = f"{span([None if t == 1e9 else t for t in rp3], '.2f')} / {span([None if t == 1e9 else t for t in rp4], '.2f')} s"
+        out.append(f"| {label} | {cell(m3, m4, 'yaw', fmt='.3f')} | {cell(m3, m4, 'yaw', 'overshoot_percent', '.0f', ' %')}"
+                   f" | {rp} | {cell(m3, m4, 'z')} |")
+    # The grid around the preset: Fig. 3's shipped seed and the worst of Fig. 4's seeds 1-8.
+    q = quadsim()
+    f4 = q.Scenario(path(fig4), overrides=['controller.preset="tuned"'])
+    yaw3, worst4, own = [], [], None
+    for ab in (9.0, 10.0, 11.0):
+        for down in (0.15, 0.2, 0.25):
+            for up in (0.04, 0.05, 0.06):
+                v = preset((down, up), ab)
+                yaw3.append(settling(run(fig3, v).metrics, "yaw"))
+                seeds = [settling(q.run(f4, overrides=[*v[1:], f"sim.seed={seed}"]).metrics, "yaw") for seed in range(1, 9)]
+                worst = None if None in seeds else max(seeds)
+                worst4.append(worst)
+                if (ab, down, up) == (10.0, 0.2, 0.05):
+                    own = worst
+    out.append(f"| α_b 9-11, trade down 0.15-0.25, up 0.04-0.06 (27 points) | {span(yaw3, '.3f')} s (Fig. 3) /"
+               f" worst of Fig. 4's seeds 1-8 {span(worst4, '.3f')} s (the preset: {secs(own, 3)}) | | | |")
+    return "\n".join(out) + "\n"
+
+
 def robustness_corners() -> str:
     """docs/reproduction.md, "Robustness": the Fig. 6 step at the four
     corners of ±30 % mass and inertia in a 5 m/s wind (the check of
@@ -954,6 +1017,7 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "se3-results": se3_results,
     "se3-feedforward": se3_feedforward,
     "robustness-corners": robustness_corners,
+    "tuning-candidates": tuning_candidates,
     "emulator-readme": emulator_readme,
     "emulator-table": emulator_table,
     "emulator-results": emulator_results,
