@@ -45,7 +45,7 @@ WIND_EDGES = np.array([-9.0, -3.0, -1.0, 1.0, 3.0, 9.0])
 
 
 def maps(runs: int) -> "plt.Figure":
-    fig, axes = plt.subplots(1, len(CONTROLLERS), figsize=(4.6 * len(CONTROLLERS), 4.2), sharey=True)
+    fig, axes = plt.subplots(1, len(CONTROLLERS), figsize=(3.5 * len(CONTROLLERS), 3.9), sharey=True)
     for ax, (name, sets) in zip(axes, CONTROLLERS.items()):
         result = quadsim.Sweep(str(SWEEP), runs=runs, overrides=sets).run()
         plot.robustness_map(result, "vehicle.mass", "wind.mean[0]", ax=ax, bins=(MASS_EDGES, WIND_EDGES))
@@ -65,7 +65,7 @@ def main() -> None:
     a = ap.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     path = a.out / "comparison-maps.png"
-    maps(a.runs).savefig(path, dpi=80, bbox_inches="tight")
+    maps(a.runs).savefig(path, dpi=110, bbox_inches="tight")
     print(path.relative_to(ROOT) if path.is_relative_to(ROOT) else path)
 
 

@@ -120,3 +120,86 @@ def test_python_m_quadsim_plot_skips_the_figures_a_log_cannot_draw(tmp_path: Pat
         for s in skipped:
             assert f"note: figure `{s}` skipped: the log has no channel" in proc.stderr, proc.stderr
         assert "Traceback" not in proc.stderr and "UserWarning" not in proc.stderr, proc.stderr
+
+
+# The figures show what they claim (issue 30's list of what the shipped
+# plots hid): each check reads the drawn figure, not the code.
+
+
+@pytest.fixture(scope="module")
+def mission():
+    return quadsim.run(ROOT / "scenarios" / "full-mission.toml")
+
+
+def test_titles_name_the_controller_and_its_preset(result):
+    fig = plot.position(result)
+    assert fig.get_suptitle() == "fig5-outer-loop (SMC, paper preset): position"
+    plt.close(fig)
+    pid = quadsim.run(ROOT / "scenarios" / "fig5-outer-loop.toml", **{"sim.duration": 2.0, "controller.kind": "pid", "vehicle.preset": "x500"})
+    fig = plot.attitude_altitude(pid)
+    assert fig.get_suptitle().startswith("fig5-outer-loop (PID; x500 vehicle)")
+    plt.close(fig)
+
+
+def test_the_position_figure_has_an_error_panel_that_shows_millimetres(result):
+    fig = plot.position(result)
+    panels = [a for a in fig.axes if a.get_ylabel().startswith("tracking error")]
+    assert len(panels) == 1
+    err = panels[0]
+    assert err.get_yscale() == "symlog"
+    # The error line is the reference minus the trace, not either alone.
+    line = [ln for ln in err.get_lines() if ln.get_label() == "x_ref − x"][0]
+    expected = np.asarray(result["x_ref"]) - np.asarray(result["x"])
+    if len(expected) > plot.DENSE:  # drawn as the bin means of the signal
+        from quadsim.plot.traces import _bins
+
+        expected = _bins(np.asarray(result.t), expected, plot.BINS)[2]
+    assert np.allclose(line.get_ydata(), expected)
+    plt.close(fig)
+
+
+def test_the_path_marks_its_start_and_its_end_and_draws_the_reference_over_the_path(mission):
+    fig = plot.path3d(mission)
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"start", "end", "path", "reference"} <= set(labels)
+    by_label = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert by_label["reference"].get_zorder() > by_label["path"].get_zorder()
+    plt.close(fig)
+
+
+def test_rotor_commands_and_speeds_can_be_told_apart(mission):
+    fig = plot.rotor_speeds(mission)
+    lags = [a for a in fig.axes if "cmd −" in a.get_ylabel()]
+    assert len(lags) == 4
+    speed = [a for a in fig.axes if a.get_ylabel() == "ω1 [rad/s]"][0]
+    # The command is outlined (lines), the speed filled: not two bands.
+    assert len(speed.collections) == 1
+    styles = {ln.get_label(): ln.get_linestyle() for ln in speed.get_lines()}
+    assert styles["command"] != styles["rotor speed"]
+    plt.close(fig)
+
+
+def test_the_sliding_figure_has_no_empty_panels():
+    r = quadsim.run(ROOT / "scenarios" / "fig4-inner-loop-disturbed.toml")
+    assert not np.any(r["s_x"]) and not np.any(r["s_y"])
+    fig = plot.sliding(r)
+    shown = [a.get_ylabel() for a in fig.axes if a.get_visible()]
+    assert shown == ["s_roll [rad/s]", "s_pitch [rad/s]", "s_yaw [rad/s]", "s_z [m/s]"]
+    assert "s_x, s_y zero throughout" in fig.get_suptitle()
+    plt.close(fig)
+
+
+def test_the_mission_sliding_figure_is_scaled_to_the_flight_not_the_touchdown(mission):
+    fig = plot.sliding(mission)
+    roll = [a for a in fig.axes if a.get_ylabel() == "s_roll [rad/s]"][0]
+    s = np.asarray(mission["s_roll"])
+    lo, hi = roll.get_ylim()
+    assert hi - lo < 0.5 * (s.max() - s.min()), (lo, hi, s.min(), s.max())
+    notes = [t.get_text() for t in roll.texts]
+    assert any(n.startswith("scaled to the flight; on the ground") for n in notes), notes
+    # A step test starts in the air: its transient is never clipped.
+    step = plot.sliding(quadsim.run(ROOT / "scenarios" / "fig3-inner-loop.toml"))
+    yaw = [a for a in step.axes if a.get_ylabel() == "s_yaw [rad/s]"][0]
+    assert not yaw.texts
+    plt.close("all")

@@ -89,8 +89,32 @@ def _name(result: Any) -> str:
     return str(getattr(result, "name", "") or "run")
 
 
+_KINDS = {"smc": "SMC", "pid": "PID", "se3": "SE(3)"}
+
+
+def _describe(result: Any) -> str:
+    """The run's name and, where the result knows its scenario (a
+    ``quadsim.Result``), the controller, its preset and a vehicle other than
+    the paper's: ``fig5-outer-loop (SMC, paper preset)``. A log read back
+    from its files has no scenario: its name only."""
+    name = _name(result)
+    try:
+        d = result.scenario.to_dict()
+    except Exception:  # a Log, or anything without a scenario
+        return name
+    controller = d.get("controller", {}) or {}
+    kind = controller.get("kind", "smc")
+    parts = [_KINDS.get(kind, str(kind))]
+    if kind == "smc":
+        parts[0] += f", {controller.get('preset', 'tuned')} preset"
+    vehicle = (d.get("vehicle", {}) or {}).get("preset", "paper")
+    if vehicle != "paper":
+        parts.append(f"{vehicle} vehicle")
+    return f"{name} ({'; '.join(parts)})"
+
+
 def _title(fig: Any, result: Any, what: str) -> None:
-    fig.suptitle(f"{_name(result)}: {what}")
+    fig.suptitle(f"{_describe(result)}: {what}")
 
 
 def _degrees(ax: Any) -> None:

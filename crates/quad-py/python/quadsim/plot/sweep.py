@@ -185,10 +185,13 @@ def robustness_map(
                 if count[i, j] == 0:
                     continue
                 text = f"{z[i, j]:.0%}" if value == "passed" else f"{z[i, j]:.3g}"
-                ax.text(
-                    0.5 * (xe[i] + xe[i + 1]), 0.5 * (ye[j] + ye[j + 1]), f"{text}\nn={int(count[i, j])}",
-                    ha="center", va="center", fontsize="x-small",
-                )
+                # Dark text on light cells, white on dark ones (the cell's
+                # luminance), the value at 9 pt and the count below it.
+                r, g, b, _ = mesh.cmap(mesh.norm(z[i, j]))
+                ink = "black" if 0.299 * r + 0.587 * g + 0.114 * b > 0.5 else "white"
+                cx, cy = 0.5 * (xe[i] + xe[i + 1]), 0.5 * (ye[j] + ye[j + 1])
+                ax.text(cx, cy, text, ha="center", va="bottom", fontsize=9.0, fontweight="bold", color=ink)
+                ax.text(cx, cy, f"n={int(count[i, j])}", ha="center", va="top", fontsize=6.5, color=ink)
     for grid, axis, name in ((grids.get(x), ax.xaxis, x), (grids.get(y), ax.yaxis, y)):
         if grid is not None and len(grid) <= 15:
             axis.set_ticks(sorted(set(float(g) for g in grid)))

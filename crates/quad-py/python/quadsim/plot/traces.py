@@ -47,6 +47,22 @@ def _trace(ax: Any, t: np.ndarray, y: np.ndarray, label: Optional[str], color: s
     ax.plot(mid, mean, label=label, color=color, zorder=zorder, **kw)
 
 
+def _outline(ax: Any, t: np.ndarray, y: np.ndarray, label: Optional[str], color: str, zorder: float = 3.0) -> None:
+    """A dense signal drawn over another's band: its envelope as two thin
+    lines (no fill) and its bin means dashed, so both stay visible where
+    they overlap (a rotor command over the rotor's speed). Up to
+    :data:`DENSE` samples, one thin line."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if len(t) <= DENSE:
+        ax.plot(t, y, label=label, color=color, linewidth=0.7, zorder=zorder)
+        return
+    mid, lo, mean, hi = _bins(t, y, BINS)
+    ax.plot(mid, lo, color=color, linewidth=0.4, zorder=zorder)
+    ax.plot(mid, hi, color=color, linewidth=0.4, zorder=zorder)
+    ax.plot(mid, mean, color=color, linewidth=0.8, linestyle=(0, (3, 1.5)), label=label, zorder=zorder)
+
+
 def _reference(ax: Any, t: np.ndarray, y: np.ndarray, label: str = "reference", color: str = _REFERENCE) -> None:
     """A reference, dashed and behind the traces. A dense one is thinned to
     each time bin's minimum and maximum in time order, which draws the same
@@ -97,3 +113,55 @@ def _track(ax: Any, run: Any, name: str, label: str, unit: str, angle: bool = Fa
 
 def _thin(n: int, most: int = 2 * BINS) -> slice:
     return slice(None, None, max(1, n // most))
+
+
+
+#: Height above the take-off point below which a run that took off from
+#: the ground counts as on it, m (see :func:`_airborne`).
+GROUND_BAND = 0.02
+#: A panel is scaled to the flight when the samples on the ground reach
+#: this many times beyond the flight's range (see :func:`_robust`).
+SPIKE_RATIO = 1.25
+
+
+def _airborne(result: Any) -> Optional[np.ndarray]:
+    """The samples of a run that took off from the ground (its first
+    guidance phase is 1, taking off) in which it is more than
+    :data:`GROUND_BAND` above its take-off height; ``None`` for a run that
+    starts in the air (every sample counts) or a log without ``phase``."""
+    if "phase" not in result or "z" not in result:
+        return None
+    phase = np.asarray(result["phase"], dtype=float)
+    z = np.asarray(result["z"], dtype=float)
+    if len(phase) == 0 or phase[0] != 1.0:
+        return None
+    return z > z[0] + GROUND_BAND
+
+
+def _robust(ax: Any, t: np.ndarray, airborne: Optional[np.ndarray], *ys: np.ndarray) -> None:
+    """Scales a panel to the flight when the samples on the ground (the
+    sliding variables' wind-up against the ground at touchdown) would
+    otherwise flatten it, and says so in the panel: the largest value on
+    the ground and its time. A step's own transient is in the air, so it
+    is never clipped."""
+    if airborne is None or airborne.all() or not airborne.any():
+        return
+    flight = np.concatenate([np.asarray(y, dtype=float)[airborne] for y in ys])
+    flight = flight[np.isfinite(flight)]
+    if flight.size == 0:
+        return
+    lo, hi = float(flight.min()), float(flight.max())
+    t = np.asarray(t, dtype=float)
+    worst_value, worst_time, reach = 0.0, float("nan"), 0.0
+    for y in ys:
+        y = np.asarray(y, dtype=float)
+        beyond = np.where(~airborne & np.isfinite(y), np.maximum(y - hi, lo - y), -np.inf)
+        i = int(np.argmax(beyond))
+        if beyond[i] > reach:
+            reach, worst_value, worst_time = float(beyond[i]), float(y[i]), float(t[i])
+    if hi <= lo or reach <= (SPIKE_RATIO - 1.0) * (hi - lo):
+        return
+    margin = 0.08 * (hi - lo)
+    ax.set_ylim(lo - margin, hi + margin)
+    ax.text(0.99, 0.03, f"scaled to the flight; on the ground {worst_value:.3g} at t = {worst_time:.2f} s",
+            transform=ax.transAxes, ha="right", va="bottom", fontsize="x-small", color="0.3")
