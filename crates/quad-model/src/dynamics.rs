@@ -114,7 +114,8 @@ pub fn drag_force(params: &Params, velocity: &Vector3<f64>, wind: &Vector3<f64>)
 }
 
 /// The state derivative of the full nonlinear model (no small-angle
-/// simplification), for the rotor command `rotor_command` (rad/s, clamped to
+/// simplification; with the rotor aerodynamics where
+/// [`Params::has_aerodynamics`], [`aero_wrench`]), for the rotor command `rotor_command` (rad/s, clamped to
 /// the rotor-speed limits here) and the environment `env`, both held.
 ///
 /// - Translation (eq. 5, z up): `m v̇ = R_WB (0, 0, G(z) U1) − m g e_z +
@@ -140,7 +141,11 @@ pub fn derivative(
 ) -> StateDerivative {
     let model = Model::new(params);
     let held = model.hold(&motor::clamp_command(params, rotor_command), env);
-    model.derivative(state, &held)
+    if model.aero {
+        model.derivative_aero(state, &held)
+    } else {
+        model.derivative(state, &held)
+    }
 }
 
 /// The coefficients of [`derivative`] computed once from [`Params`]
@@ -172,6 +177,10 @@ pub(crate) struct Model {
     ground_effect: bool,
     ge_max: f64,
     rotor_radius_sq: f64,
+    /// [`Params::has_aerodynamics`]: the plant steps
+    /// [`Model::derivative_aero`] instead of [`Model::derivative`].
+    pub(crate) aero: bool,
+    aero_coeffs: Aero,
 }
 
 /// What is held over a step, pre-scaled by the model: the clamped command
@@ -211,6 +220,8 @@ impl Model {
             ground_effect: p.ground_effect && p.ground_effect_max_gain > 1.0,
             ge_max: p.ground_effect_max_gain,
             rotor_radius_sq: p.rotor_radius * p.rotor_radius,
+            aero: p.has_aerodynamics(),
+            aero_coeffs: Aero::new(p),
         }
     }
 
@@ -302,6 +313,165 @@ impl Model {
             rotor_speed: rotor_rate,
         }
     }
+
+    /// [`Model::derivative`] plus RotorPy's rotor aerodynamics
+    /// ([`Aero::wrench`]): its body force rotated to the world and divided
+    /// by the mass, its body moment through `I⁻¹`. Stepped only when
+    /// [`Model::aero`] is set, so that a vehicle without them computes
+    /// exactly what it did before they existed.
+    #[inline(always)]
+    pub(crate) fn derivative_aero(&self, state: &State, held: &Held) -> StateDerivative {
+        let mut d = self.derivative(state, held);
+        let r = rotation_matrix(state.attitude.quaternion());
+        let v_b = r.tr_mul(&(state.velocity - held.wind));
+        let aw = self
+            .aero_coeffs
+            .wrench(&v_b, &state.body_rate, &state.rotor_speed);
+        d.velocity += (r * aw.force) * self.inv_mass;
+        d.body_rate += aw.moment.component_mul(&self.inv_inertia);
+        d
+    }
+
+    /// [`Model::derivative`] or, for `AERO`, [`Model::derivative_aero`]
+    /// (resolved at compile time: the RK4 step is monomorphised once per
+    /// case).
+    #[inline(always)]
+    pub(crate) fn derivative_of<const AERO: bool>(
+        &self,
+        state: &State,
+        held: &Held,
+    ) -> StateDerivative {
+        if AERO {
+            self.derivative_aero(state, held)
+        } else {
+            self.derivative(state, held)
+        }
+    }
+}
+
+/// The force and moment of the rotor aerodynamics on the body, body frame
+/// (docs/model.md, "Rotor aerodynamics"; RotorPy's
+/// `Multirotor.compute_body_wrench` with `aero = True`, without the thrust
+/// `b ω²` and the reaction torque `d ω²` that [`rotor_wrench`] gives).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AeroWrench {
+    /// Rotor drag (H-force), induced inflow, translational lift and
+    /// parasitic drag, body frame, N.
+    pub force: Vector3<f64>,
+    /// Their moments about the centre of gravity (the rotor forces act at
+    /// the hubs) and the flapping moments, body frame, N·m.
+    pub moment: Vector3<f64>,
+}
+
+/// RotorPy's aerodynamic coefficients and the arm, copied from [`Params`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Aero {
+    arm: f64,
+    k_d: f64,
+    k_z: f64,
+    k_h: f64,
+    k_flap: f64,
+    c_d: Vector3<f64>,
+}
+
+impl Aero {
+    fn new(p: &Params) -> Self {
+        Self {
+            arm: p.arm_length,
+            k_d: p.rotor_drag_coefficient,
+            k_z: p.rotor_inflow_coefficient,
+            k_h: p.translational_lift_coefficient,
+            k_flap: p.flapping_coefficient,
+            c_d: p.parasitic_drag,
+        }
+    }
+
+    /// The aerodynamic wrench for the body-frame airspeed `v_b = R_WBᵀ (v −
+    /// v_wind)` (m/s), the body rates `om` (rad/s) and the rotor speeds `w`
+    /// (rad/s). Rotor `i` at `r_i` (ARCHITECTURE.md: `−l x_b, −l y_b, +l x_b,
+    /// +l y_b`) sees the local airspeed `u_i = v_b + ω × r_i`; on it act
+    /// `T_i = k_h (u_x² + u_y²) z_b` (translational lift, beyond `b ω²`),
+    /// `H_i = −ω_i (k_d u_x, k_d u_y, k_z u_z)` (rotor drag and induced
+    /// inflow) at the hub, and the flapping moment `−k_flap ω_i (u_i ×
+    /// z_b)`; at the centre of gravity the parasitic drag `D = −|v_b| C_D
+    /// v_b`. Written out for the "+" layout (the zero coordinates of `r_i`
+    /// dropped).
+    #[inline(always)]
+    fn wrench(&self, v_b: &Vector3<f64>, om: &Vector3<f64>, w: &[f64; 4]) -> AeroWrench {
+        let l = self.arm;
+        // ω × r_i: r1 (−l, 0, 0) → (0, −l r, l q); r2 (0, −l, 0) → (l r, 0,
+        // −l p); r3 and r4 the opposites.
+        let (a, bx, by) = (l * om.z, l * om.x, l * om.y);
+        let u = [
+            Vector3::new(v_b.x, v_b.y - a, v_b.z + by),
+            Vector3::new(v_b.x + a, v_b.y, v_b.z - bx),
+            Vector3::new(v_b.x, v_b.y + a, v_b.z - by),
+            Vector3::new(v_b.x - a, v_b.y, v_b.z + bx),
+        ];
+        let rotor = |i: usize| {
+            let (ui, wi) = (&u[i], w[i]);
+            let lift = self.k_h * (ui.x * ui.x + ui.y * ui.y);
+            Vector3::new(
+                -wi * self.k_d * ui.x,
+                -wi * self.k_d * ui.y,
+                lift - wi * self.k_z * ui.z,
+            )
+        };
+        let f = [rotor(0), rotor(1), rotor(2), rotor(3)];
+        // −k_flap ω_i (u_i × z_b) = −k_flap ω_i (u_y, −u_x, 0), summed.
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for i in 0..4 {
+            fx += w[i] * u[i].x;
+            fy += w[i] * u[i].y;
+        }
+        let speed = libm::sqrt(v_b.x * v_b.x + v_b.y * v_b.y + v_b.z * v_b.z);
+        let drag = -self.c_d.component_mul(v_b) * speed;
+        // r_i × F_i with r_i = (r_x, r_y, 0): (r_y F_z, −r_x F_z, r_x F_y −
+        // r_y F_x).
+        let moment = Vector3::new(
+            l * (f[3].z - f[1].z) - self.k_flap * fy,
+            l * (f[0].z - f[2].z) + self.k_flap * fx,
+            l * (f[2].y - f[0].y + f[1].x - f[3].x),
+        );
+        AeroWrench {
+            force: f[0] + f[1] + f[2] + f[3] + drag,
+            moment,
+        }
+    }
+}
+
+/// The rotor aerodynamics' wrench on the body now (body frame; N and N·m)
+/// for `state` in the wind `wind` (world, m/s): see [`AeroWrench`] and
+/// docs/model.md, "Rotor aerodynamics". Zero when
+/// [`Params::has_aerodynamics`] is false.
+pub fn aero_wrench(params: &Params, state: &State, wind: &Vector3<f64>) -> AeroWrench {
+    if !params.has_aerodynamics() {
+        return AeroWrench::default();
+    }
+    let r = rotation_matrix(state.attitude.quaternion());
+    let v_b = r.tr_mul(&(state.velocity - wind));
+    Aero::new(params).wrench(&v_b, &state.body_rate, &state.rotor_speed)
+}
+
+/// `R_WB` for the quaternion `q`, by the same formula as [`body_z_axis`]
+/// (its third column; not renormalised).
+#[inline(always)]
+fn rotation_matrix(q: &Quaternion<f64>) -> nalgebra::Matrix3<f64> {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    let (xy, xz, yz) = (x * y, x * z, y * z);
+    let (wx, wy, wz) = (w * x, w * y, w * z);
+    nalgebra::Matrix3::new(
+        1.0 - 2.0 * (yy + zz),
+        2.0 * (xy - wz),
+        2.0 * (xz + wy),
+        2.0 * (xy + wz),
+        1.0 - 2.0 * (xx + zz),
+        2.0 * (yz - wx),
+        2.0 * (xz - wy),
+        2.0 * (yz + wx),
+        1.0 - 2.0 * (xx + yy),
+    )
 }
 
 /// `|x|` by clearing the sign bit (core-only, always inlined).
@@ -320,7 +490,17 @@ pub(crate) fn vertical_force_at_rest(params: &Params, state: &State, env: &Envir
     let thrust = wr.u1 * ground_effect_gain(params, state.position.z);
     let zb = body_z_axis(state.attitude.quaternion());
     let drag_z = drag_force(params, &Vector3::zeros(), &env.wind).z;
-    thrust * zb.z - params.mass * params.gravity + env.force.z + drag_z
+    let force = thrust * zb.z - params.mass * params.gravity + env.force.z + drag_z;
+    if !params.has_aerodynamics() {
+        return force;
+    }
+    let at_rest = State {
+        velocity: Vector3::zeros(),
+        body_rate: Vector3::zeros(),
+        ..*state
+    };
+    let aw = aero_wrench(params, &at_rest, &env.wind);
+    force + (rotation_matrix(state.attitude.quaternion()) * aw.force).z
 }
 
 #[inline]

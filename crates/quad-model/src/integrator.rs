@@ -83,12 +83,19 @@ pub fn rk4_step(
     dt: f64,
 ) -> State {
     let command = motor::clamp_command(params, rotor_command);
-    rk4_step_model(&Model::new(params), params, state, &command, env, dt)
+    let model = Model::new(params);
+    if model.aero {
+        rk4_step_model::<true>(&model, params, state, &command, env, dt)
+    } else {
+        rk4_step_model::<false>(&model, params, state, &command, env, dt)
+    }
 }
 
-/// [`rk4_step`] with precomputed coefficients and a clamped command.
+/// [`rk4_step`] with precomputed coefficients and a clamped command, of
+/// the model with (`AERO`) or without the rotor aerodynamics
+/// ([`Model::derivative_of`]).
 #[inline]
-pub(crate) fn rk4_step_model(
+pub(crate) fn rk4_step_model<const AERO: bool>(
     model: &Model,
     params: &Params,
     state: &State,
@@ -98,10 +105,10 @@ pub(crate) fn rk4_step_model(
 ) -> State {
     let half = 0.5 * dt;
     let held = model.hold(command, env);
-    let k1 = model.derivative(state, &held);
-    let k2 = model.derivative(&add_scaled(state, &k1, half), &held);
-    let k3 = model.derivative(&add_scaled(state, &k2, half), &held);
-    let k4 = model.derivative(&add_scaled(state, &k3, dt), &held);
+    let k1 = model.derivative_of::<AERO>(state, &held);
+    let k2 = model.derivative_of::<AERO>(&add_scaled(state, &k1, half), &held);
+    let k3 = model.derivative_of::<AERO>(&add_scaled(state, &k2, half), &held);
+    let k4 = model.derivative_of::<AERO>(&add_scaled(state, &k3, dt), &held);
     let mut next = add_scaled(state, &weighted_sum(&k1, &k2, &k3, &k4), dt / 6.0);
     next.attitude = renormalise(next.attitude.quaternion());
     for w in &mut next.rotor_speed {

@@ -12,7 +12,7 @@ pub mod sensors;
 pub mod state;
 pub mod wind;
 
-pub use dynamics::{StateDerivative, Wrench, derivative};
+pub use dynamics::{AeroWrench, StateDerivative, Wrench, aero_wrench, derivative};
 pub use environment::Environment;
 pub use params::{ParamError, Params};
 pub use plant::Plant;

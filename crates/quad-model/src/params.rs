@@ -107,6 +107,31 @@ pub struct Params {
     /// Upper bound of the ground-effect gain, ≥ 1. Default 4/3, the gain at
     /// height R/2, below which the Cheeseman-Bennett formula is not valid.
     pub ground_effect_max_gain: f64,
+    /// Rotor drag (H-force) coefficient in the rotor plane, RotorPy's `k_d`,
+    /// N·s²/m (N per rad/s of rotor speed per m/s of the rotor's in-plane
+    /// airspeed): `H_i = −k_d ω_i u_i` on the x_b and y_b components of the
+    /// rotor's local airspeed `u_i` (docs/model.md, "Rotor aerodynamics").
+    /// Default 0 (off): the paper models none. Typical 1e-6 (Crazyflie) to
+    /// 1e-4 (Hummingbird).
+    pub rotor_drag_coefficient: f64,
+    /// Induced-inflow coefficient along the rotor axis, RotorPy's `k_z`,
+    /// N·s²/m: the axial force `−k_z ω_i u_i,z` (less thrust while the rotor
+    /// climbs into its own inflow). Default 0 (off).
+    pub rotor_inflow_coefficient: f64,
+    /// Translational-lift coefficient, RotorPy's `k_h`, N·s²/m² (N per
+    /// (m/s)²): each rotor's thrust gains `k_h (u_i,x² + u_i,y²)` with its
+    /// in-plane airspeed. Default 0 (off).
+    pub translational_lift_coefficient: f64,
+    /// Blade-flapping moment coefficient, RotorPy's `k_flap`, N·s² (N·m per
+    /// rad/s per m/s): `M_i = −k_flap ω_i (u_i × z_b)`. Default 0 (off;
+    /// RotorPy's own vehicles set 0 too).
+    pub flapping_coefficient: f64,
+    /// Parasitic (body) drag `[c_Dx, c_Dy, c_Dz]` on body axes, RotorPy's
+    /// `c_D*`, N·s²/m² (N per (m/s)²): `D = −|v_b| C_D v_b` with `v_b` the
+    /// body-frame airspeed. Default 0 (off); not the world-axis
+    /// [`drag_coefficient`](Params::drag_coefficient) drag of the paper (a
+    /// preset uses one or the other, docs/vehicles.md).
+    pub parasitic_drag: Vector3<f64>,
 }
 
 /// The shortest motor lag [`Params::validate`] accepts but 0, s: a lag
@@ -137,6 +162,11 @@ impl Params {
             rotor_radius: 0.15,
             ground_effect: true,
             ground_effect_max_gain: 4.0 / 3.0,
+            rotor_drag_coefficient: 0.0,
+            rotor_inflow_coefficient: 0.0,
+            translational_lift_coefficient: 0.0,
+            flapping_coefficient: 0.0,
+            parasitic_drag: Vector3::new(0.0, 0.0, 0.0),
         }
     }
 
@@ -167,6 +197,21 @@ impl Params {
         self.drag_coefficient * (0.5 * self.drag_area * self.air_density)
     }
 
+    /// Whether any rotor-aerodynamics coefficient (RotorPy's `k_d`, `k_z`,
+    /// `k_h`, `k_flap`, `c_D*`) is non-zero: the plant then steps its
+    /// aerodynamic model; otherwise the model without them, instruction for
+    /// instruction.
+    pub fn has_aerodynamics(&self) -> bool {
+        let c = self.parasitic_drag;
+        self.rotor_drag_coefficient != 0.0
+            || self.rotor_inflow_coefficient != 0.0
+            || self.translational_lift_coefficient != 0.0
+            || self.flapping_coefficient != 0.0
+            || c.x != 0.0
+            || c.y != 0.0
+            || c.z != 0.0
+    }
+
     /// Rotor speed at which the four rotors together carry the weight,
     /// `sqrt(m g / 4 b)`, rad/s (out of ground effect).
     pub fn hover_rotor_speed(&self) -> f64 {
@@ -179,9 +224,12 @@ impl Params {
     /// highest, what is allowed)`, wide enough for any multicopter from a
     /// gram to ten tonnes, so that together they keep every term of one
     /// step finite.
-    fn sane_ranges(&self) -> [(&'static str, f64, f64, f64, &'static str); 20] {
+    fn sane_ranges(&self) -> [(&'static str, f64, f64, f64, &'static str); 27] {
         let i = self.inertia;
         let c = self.drag_coefficient;
+        let cd = self.parasitic_drag;
+        const ROTOR_AERO: &str = "from 0 to 1 N·s²/m (RotorPy's vehicles: 1e-6 to 1e-4)";
+        const PARASITIC: &str = "from 0 to 100 N·s²/m² (RotorPy's Hummingbird: 0.005 to 0.01)";
         const INERTIA: &str = "from 1e-9 to 1e6 kg·m²";
         const DRAG: &str = "from 0 to 10 (a bluff body is about 1)";
         [
@@ -277,6 +325,37 @@ impl Params {
                 100.0,
                 "0 (ideal motors) or from 1e-4 s to 100 s",
             ),
+            (
+                "rotor_drag_coefficient",
+                self.rotor_drag_coefficient,
+                0.0,
+                1.0,
+                ROTOR_AERO,
+            ),
+            (
+                "rotor_inflow_coefficient",
+                self.rotor_inflow_coefficient,
+                0.0,
+                1.0,
+                ROTOR_AERO,
+            ),
+            (
+                "translational_lift_coefficient",
+                self.translational_lift_coefficient,
+                0.0,
+                1.0,
+                "from 0 to 1 N·s²/m² (RotorPy's Hummingbird: 3.39e-3)",
+            ),
+            (
+                "flapping_coefficient",
+                self.flapping_coefficient,
+                0.0,
+                1.0,
+                "from 0 to 1 N·s²",
+            ),
+            ("parasitic_drag.x", cd.x, 0.0, 100.0, PARASITIC),
+            ("parasitic_drag.y", cd.y, 0.0, 100.0, PARASITIC),
+            ("parasitic_drag.z", cd.z, 0.0, 100.0, PARASITIC),
         ]
     }
 
@@ -305,6 +384,16 @@ impl Params {
             ("drag_coefficient.z", self.drag_coefficient.z),
             ("drag_area", self.drag_area),
             ("air_density", self.air_density),
+            ("rotor_drag_coefficient", self.rotor_drag_coefficient),
+            ("rotor_inflow_coefficient", self.rotor_inflow_coefficient),
+            (
+                "translational_lift_coefficient",
+                self.translational_lift_coefficient,
+            ),
+            ("flapping_coefficient", self.flapping_coefficient),
+            ("parasitic_drag.x", self.parasitic_drag.x),
+            ("parasitic_drag.y", self.parasitic_drag.y),
+            ("parasitic_drag.z", self.parasitic_drag.z),
         ];
         for (field, value) in positive.iter().chain(&non_negative).copied() {
             if !value.is_finite() {

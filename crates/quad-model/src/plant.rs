@@ -67,13 +67,34 @@ impl Plant {
         if ground::stays_resting(p, &self.state, env) {
             ground::settle(&mut self.state);
             motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
+        } else if self.model.aero {
+            self.fly_aero(&command, env, dt);
         } else {
-            self.state = integrator::rk4_step_model(&self.model, p, &self.state, &command, env, dt);
+            self.state =
+                integrator::rk4_step_model::<false>(&self.model, p, &self.state, &command, env, dt);
             if self.state.position.z < 0.0 {
                 ground::settle(&mut self.state);
             }
         }
         self.time += dt;
+    }
+
+    /// The free-flight branch of [`Plant::step`] with the rotor
+    /// aerodynamics. NOTE: a function of its own, never inlined, so that
+    /// the step without them keeps its code (and its instruction count).
+    #[inline(never)]
+    fn fly_aero(&mut self, command: &[f64; 4], env: &Environment, dt: f64) {
+        self.state = integrator::rk4_step_model::<true>(
+            &self.model,
+            &self.params,
+            &self.state,
+            command,
+            env,
+            dt,
+        );
+        if self.state.position.z < 0.0 {
+            ground::settle(&mut self.state);
+        }
     }
 
     /// Advances the plant by `dt_total` seconds in `n` equal steps of

@@ -62,6 +62,15 @@ pub(crate) fn params_dict<'py>(py: Python<'py>, p: &Params) -> PyResult<Bound<'p
     d.set_item("rotor_radius", p.rotor_radius)?;
     d.set_item("ground_effect", p.ground_effect)?;
     d.set_item("ground_effect_max_gain", p.ground_effect_max_gain)?;
+    d.set_item("rotor_drag_coefficient", p.rotor_drag_coefficient)?;
+    d.set_item("rotor_inflow_coefficient", p.rotor_inflow_coefficient)?;
+    d.set_item(
+        "translational_lift_coefficient",
+        p.translational_lift_coefficient,
+    )?;
+    d.set_item("flapping_coefficient", p.flapping_coefficient)?;
+    let c = p.parasitic_drag;
+    d.set_item("parasitic_drag", [c.x, c.y, c.z])?;
     Ok(d)
 }
 
@@ -143,6 +152,69 @@ impl Plant {
         }
         self.plant = next;
         Ok(())
+    }
+
+    /// Replaces the whole state: `position` (m) and `velocity` (m/s), world
+    /// frame; `quaternion` body → world `[w, x, y, z]` (renormalised; its
+    /// norm must be 1 within 1e-6); `body_rate` (rad/s, body frame);
+    /// `rotor_speeds` (4,) rad/s within the limits. The clock runs on.
+    /// Raises `ArgumentError` for a malformed argument and `ScenarioError`
+    /// naming the component that is not finite, below the ground or outside
+    /// the limits; the plant then keeps its state.
+    fn set_state(
+        &mut self,
+        position: &Bound<'_, PyAny>,
+        velocity: &Bound<'_, PyAny>,
+        quaternion: &Bound<'_, PyAny>,
+        body_rate: &Bound<'_, PyAny>,
+        rotor_speeds: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
+        let q = convert::floats::<4>(quaternion, "quaternion")?;
+        let state = quad_model::State {
+            position: Vector3::from(convert::floats::<3>(position, "position")?),
+            velocity: Vector3::from(convert::floats::<3>(velocity, "velocity")?),
+            attitude: nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+                q[0], q[1], q[2], q[3],
+            )),
+            body_rate: Vector3::from(convert::floats::<3>(body_rate, "body_rate")?),
+            rotor_speed: convert::floats::<4>(rotor_speeds, "rotor_speeds")?,
+        };
+        self.plant
+            .set_state(state)
+            .map_err(|e| errors::scenario(format!("<Plant>.set_state: {e}")))
+    }
+
+    /// The time derivative of the state now (quad-model's
+    /// `dynamics::derivative`, rotor aerodynamics included where the
+    /// vehicle has them) for the rotor speed commands (4,) rad/s (clamped
+    /// to the limits), the wind (world, m/s), the disturbance force (world,
+    /// N) and torque (body, N·m): (17,) `[ẋ, ẏ, ż, v̇x, v̇y, v̇z, q̇w, q̇x, q̇y,
+    /// q̇z, ṗ, q̇, ṙ, ω̇1..ω̇4]` (m/s, m/s², 1/s, rad/s², rad/s²). No ground
+    /// contact (a constraint between steps, not part of the derivative).
+    #[pyo3(signature = (rotor_commands, wind = None, force = None, torque = None))]
+    fn derivative<'py>(
+        &self,
+        py: Python<'py>,
+        rotor_commands: &Bound<'_, PyAny>,
+        wind: Option<&Bound<'_, PyAny>>,
+        force: Option<&Bound<'_, PyAny>>,
+        torque: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let command = convert::floats::<4>(rotor_commands, "rotor_commands")?;
+        let env = Environment {
+            wind: vec3(wind, "wind")?,
+            force: vec3(force, "force")?,
+            torque: vec3(torque, "torque")?,
+        };
+        let d = self.plant.derivative(&command, &env);
+        let mut v = Vec::with_capacity(17);
+        v.extend_from_slice(d.position.as_slice());
+        v.extend_from_slice(d.velocity.as_slice());
+        let q = d.attitude;
+        v.extend_from_slice(&[q.w, q.i, q.j, q.k]);
+        v.extend_from_slice(d.body_rate.as_slice());
+        v.extend_from_slice(&d.rotor_speed);
+        Ok(PyArray1::from_vec(py, v))
     }
 
     /// The true state `x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r` (m,

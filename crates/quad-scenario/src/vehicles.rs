@@ -44,7 +44,7 @@ const FILES: [(&str, &str); 6] = [
 
 /// Every key of `[vehicle]` but `preset`, in the schema's order; each
 /// preset sets all of them but [`OPTIONAL_KEYS`].
-pub const KEYS: [&str; 17] = [
+pub const KEYS: [&str; 22] = [
     "mass",
     "gravity",
     "arm_length",
@@ -62,6 +62,11 @@ pub const KEYS: [&str; 17] = [
     "rotor_radius",
     "ground_effect",
     "ground_effect_max_gain",
+    "rotor_drag_coefficient",
+    "rotor_inflow_coefficient",
+    "translational_lift_coefficient",
+    "flapping_coefficient",
+    "parasitic_drag",
 ];
 
 /// The keys a preset may leave out: absent, the falling motor time constant
@@ -218,7 +223,11 @@ pub fn apply(p: &mut Params, v: &Vehicle) {
         air_density,
         rotor_radius,
         ground_effect,
-        ground_effect_max_gain
+        ground_effect_max_gain,
+        rotor_drag_coefficient,
+        rotor_inflow_coefficient,
+        translational_lift_coefficient,
+        flapping_coefficient
     );
     if let Some(t) = v.motor_time_constant {
         p.motor_time_constant = t;
@@ -232,6 +241,9 @@ pub fn apply(p: &mut Params, v: &Vehicle) {
     }
     if let Some(c) = v.drag_coefficient {
         p.drag_coefficient = Vector3::from(c);
+    }
+    if let Some(c) = v.parasitic_drag {
+        p.parasitic_drag = Vector3::from(c);
     }
 }
 
@@ -335,6 +347,9 @@ pub fn unit(key: &str) -> &'static str {
         "motor_time_constant" | "motor_time_constant_falling" => "s",
         "drag_area" => "m²",
         "air_density" => "kg/m³",
+        "rotor_drag_coefficient" | "rotor_inflow_coefficient" => "N·s²/m",
+        "translational_lift_coefficient" | "parasitic_drag" => "N·s²/m²",
+        "flapping_coefficient" => "N·s²",
         _ => "—",
     }
 }

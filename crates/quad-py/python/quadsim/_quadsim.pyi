@@ -199,6 +199,21 @@ class Plant:
         force: Optional[_Vec] = None,
         torque: Optional[_Vec] = None,
     ) -> None: ...
+    def set_state(
+        self,
+        position: _Vec,
+        velocity: _Vec,
+        quaternion: _Vec,
+        body_rate: _Vec,
+        rotor_speeds: _Vec,
+    ) -> None: ...
+    def derivative(
+        self,
+        rotor_commands: _Vec,
+        wind: Optional[_Vec] = None,
+        force: Optional[_Vec] = None,
+        torque: Optional[_Vec] = None,
+    ) -> _F64: ...
     @property
     def state(self) -> _F64: ...
     @property

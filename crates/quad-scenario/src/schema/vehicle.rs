@@ -113,4 +113,27 @@ pub struct Vehicle {
     /// Upper bound of the ground-effect gain, ≥ 1.
     #[schemars(range(min = 1))]
     pub ground_effect_max_gain: Option<f64>,
+    /// Rotor drag (H-force) coefficient in the rotor plane, RotorPy's
+    /// `k_d`, N·s²/m (N per rad/s of rotor speed per m/s of the rotor's
+    /// in-plane airspeed); 0 = off (docs/model.md, "Rotor aerodynamics").
+    #[schemars(range(min = 0))]
+    pub rotor_drag_coefficient: Option<f64>,
+    /// Induced-inflow coefficient along the rotor axis, RotorPy's `k_z`,
+    /// N·s²/m (axial force per rad/s per m/s of axial airspeed); 0 = off.
+    #[schemars(range(min = 0))]
+    pub rotor_inflow_coefficient: Option<f64>,
+    /// Translational-lift coefficient, RotorPy's `k_h`, N·s²/m² (thrust
+    /// per (m/s)² of in-plane airspeed, per rotor); 0 = off.
+    #[schemars(range(min = 0))]
+    pub translational_lift_coefficient: Option<f64>,
+    /// Blade-flapping moment coefficient, RotorPy's `k_flap`, N·s² (N·m
+    /// per rad/s per m/s of in-plane airspeed); 0 = off.
+    #[schemars(range(min = 0))]
+    pub flapping_coefficient: Option<f64>,
+    /// Parasitic drag on body axes `[c_Dx, c_Dy, c_Dz]`, RotorPy's `c_D*`,
+    /// N·s²/m² (force `−|v_b| c_D v_b` per body axis); 0 = off. Not the
+    /// world-axis `drag_coefficient` × `drag_area` drag: a vehicle uses one
+    /// or the other.
+    #[schemars(inner(range(min = 0)))]
+    pub parasitic_drag: Option<[f64; 3]>,
 }
