@@ -23,28 +23,33 @@ same ``τ_m`` (quadsim's ``motor_time_constant``, no falling constant). The
 wind is RotorPy's wind state (held, ``wind_dot = 0``), quadsim's held
 ``wind`` argument.
 
-(a) State derivatives on 500 random states (airspeeds up to 12 m/s, body
-rates up to 4 rad/s, random attitudes, rotor speeds and commands, random
+(a) State derivatives on 500 random states (airspeeds up to 12 m/s per axis, body
+rates up to 4 rad/s per axis, random attitudes, rotor speeds and commands, random
 wind): quadsim's ``Plant.derivative`` against ``_s_dot_fn``, each group
-(velocity, quaternion, body-rate, rotor rates) to 1e-9 of its largest
-component. Measured: at most 3e-16 relative (both compute the same
-products in a different order). What each term contributes on these
+(velocity, quaternion, body rates, rotor rates) to 1e-9 of its largest
+component. Measured: at most 7.0e-15 relative (body rates; velocity
+9.9e-16, quaternion 4.3e-16, position and rotors exact): both compute the
+same products in another order. What each term contributes on these
 states, as the largest change of v̇ or ω̇ when RotorPy's coefficient is
-zeroed, relative to that group's size: ``k_d`` 0.39, ``k_z`` 0.63, ``k_h``
-0.24, ``k_flap`` 0.036, ``c_D`` 0.22 (the test recomputes these and
-requires each above 1e-5, four orders of magnitude over the tolerance):
-dropping any term fails.
+zeroed, relative to that group's largest component: ``k_d`` 0.68, ``k_z``
+1.7, ``k_h`` 0.38, ``k_flap`` 0.036, ``c_D`` 0.43. The test recomputes
+them and requires each above 1e-5, four orders of magnitude over the
+tolerance: with any term dropped the comparison fails.
 
-(b) 2 s of open-loop flight at quadsim's plant step (1 ms) on piecewise-
-constant rotor commands within ±3 % of hover, in a constant (3, −2, 0.5)
-m/s wind: ``Plant.step`` against RotorPy's ``_s_dot_fn`` integrated by the
-classical RK4 below at the same step (the quaternion renormalised after
-each step, as both do), so that the comparison is of the models, not of
-scipy's adaptive RK45 in ``Multirotor.step``. Measured: at most 1.4e-14 m
-apart (tolerance 1e-6 m); over those 2 s the wind carries the vehicle
-about 1 m, and leaving one term out of RotorPy's side moves the end
-position by ``k_d`` 0.50 m, ``k_z`` 0.08 m, ``k_h`` 0.14 m, ``k_flap``
-0.05 m, ``c_D`` 0.24 m (the test requires each above 1e-3 m).
+(b) 2 s of open-loop flight at quadsim's plant step (1 ms) on
+piecewise-constant rotor commands within ±0.5 % of hover (a new one every
+10 ms), in a constant (3, −2, 0.5) m/s wind: ``Plant.step`` against
+RotorPy's ``_s_dot_fn`` integrated by the classical RK4 below at the same
+step (the quaternion renormalised after each step, as both do), so that the
+comparison is of the models, not of the integrators. Measured: at most
+7.1e-15 m apart (tolerance 1e-6 m). The wind carries the vehicle 2.1 m
+(it ends tilted 0.1 rad); leaving one term out of RotorPy's side moves the
+end position by ``k_d`` 2.5 m, ``k_z`` 0.56 m, ``k_h`` 0.25 m, ``k_flap``
+0.48 m, ``c_D`` 0.13 m (the test requires each above 1e-3 m). RotorPy's own
+``Multirotor.step`` (scipy's ``solve_ivp``, RK45 at its default
+tolerances, one call per 1 ms step) ends 3.9e-9 m from quadsim (the same
+with rtol = atol = 1e-12: quadsim's RK4 truncation on the 5 ms motor lag);
+the test holds it to 1e-6 m too.
 """
 
 from __future__ import annotations
@@ -62,7 +67,7 @@ from rotorpy.vehicles.multirotor import Multirotor  # noqa: E402
 
 RTOL = 1e-9
 DT = 1e-3  # s, quadsim's default plant step
-K_FLAP = 2e-5  # N·s², made up: RotorPy's vehicles set 0
+K_FLAP = 1e-7  # N·s², made up: RotorPy's vehicles set 0
 
 # The aerodynamic keys of quadsim's [vehicle] and RotorPy's names.
 AERO = {
@@ -171,7 +176,7 @@ def random_state(rng: np.random.Generator, v: dict):
     q /= np.linalg.norm(q)
     return (
         np.array([rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(10, 100)]),
-        rng.uniform(-7.0, 7.0, 3),
+        rng.uniform(-7.0, 7.0, 3),  # velocity, m/s: airspeed up to 12 m/s with the wind
         q,  # [w, x, y, z]
         rng.uniform(-4.0, 4.0, 3),
         rng.uniform(0.2, 0.9, 4) * v["rotor_speed_max"],
@@ -243,7 +248,7 @@ def test_two_seconds_of_open_loop_flight_in_wind_are_rotorpy_s():
     rng = np.random.default_rng(2)
     commands = []
     for _ in range(200):  # a new command every 10 ms
-        commands += [hover * (1.0 + rng.uniform(-0.03, 0.03, 4))] * 10
+        commands += [hover * (1.0 + rng.uniform(-0.005, 0.005, 4))] * 10
     ours = [np.array(start)]
     for cmd in commands:
         plant.step(cmd, DT, wind=wind)
@@ -253,6 +258,14 @@ def test_two_seconds_of_open_loop_flight_in_wind_are_rotorpy_s():
     theirs = fly_rotorpy(rotorpy(v), s0, commands)
     err = np.max(np.abs(ours - theirs))
     assert err < 1e-6, f"{err:.2e} m apart; end {ours[-1]} vs RotorPy {theirs[-1]}"
+    # RotorPy's own step (solve_ivp, RK45) flies the same flight.
+    m = rotorpy(v)
+    st = {"x": np.array(start), "v": np.zeros(3), "q": np.array([0.0, 0.0, 0.0, 1.0]), "w": np.zeros(3),
+          "wind": wind, "rotor_speeds": hover.copy()}
+    for cmd in commands:
+        st = m.step(st, {"cmd_motor_speeds": cmd}, DT)
+    err = np.max(np.abs(st["x"] - ours[-1]))
+    assert err < 1e-6, f"RotorPy's Multirotor.step ends {err:.2e} m away: {st['x']} vs {ours[-1]}"
     # The flight went somewhere, and each term moved it.
     assert np.linalg.norm(ours[-1] - ours[0]) > 0.5
     for d in ["k_d", "k_z", "k_h", "k_flap", "c_D"]:
