@@ -18,7 +18,7 @@ use quad_model::{Environment, Params, Plant, State};
 
 /// The benchmark's vehicle and inputs; with `aero`, RotorPy's Hummingbird
 /// coefficients (`k_d`, `k_z`, `k_h`, `c_D`) and a `k_flap`.
-fn setup(aero: bool) -> (Plant, [f64; 4], Environment) {
+fn setup(aero: bool, world_drag: bool) -> (Plant, [f64; 4], Environment) {
     let mut params = Params {
         motor_time_constant: 0.02,
         ..Params::os4()
@@ -29,6 +29,9 @@ fn setup(aero: bool) -> (Plant, [f64; 4], Environment) {
         params.translational_lift_coefficient = 3.39e-3;
         params.flapping_coefficient = 2e-5;
         params.parasitic_drag = Vector3::new(0.5e-2, 0.5e-2, 1e-2);
+        if !world_drag {
+            params.drag_area = 0.0;
+        }
     }
     let h = params.hover_rotor_speed();
     let mut s = State::at_rest(Vector3::new(0.0, 0.0, 20.0)).with_euler(0.02, -0.01, 0.3);
@@ -54,16 +57,17 @@ fn fly(plant: &mut Plant, command: &[f64; 4], env: &Environment, n: usize) {
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let aero = match args.next().as_deref() {
-        Some("on") => true,
-        Some("off") => false,
+    let (aero, world_drag) = match args.next().as_deref() {
+        Some("on") => (true, false),
+        Some("on+world-drag") => (true, true),
+        Some("off") => (false, true),
         _ => usage(),
     };
     let n: usize = match args.next().map(|s| s.parse()) {
         Some(Ok(n)) => n,
         _ => usage(),
     };
-    let (mut plant, command, env) = setup(aero);
+    let (mut plant, command, env) = setup(aero, world_drag);
     fly(&mut plant, &command, &env, n);
     let z = black_box(plant.state()).position.z;
     // Every step was a free-flight RK4 step, none a resting one.
@@ -71,6 +75,6 @@ fn main() {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: step_cost on|off STEPS");
+    eprintln!("usage: step_cost off|on|on+world-drag STEPS");
     std::process::exit(2)
 }

@@ -181,6 +181,9 @@ pub(crate) struct Model {
     /// [`Model::derivative_aero`] instead of [`Model::derivative`].
     pub(crate) aero: bool,
     aero_coeffs: Aero,
+    /// Whether the world-axis drag gain is non-zero on some axis (read by
+    /// [`Model::derivative_aero`] only).
+    world_drag: bool,
 }
 
 /// What is held over a step, pre-scaled by the model: the clamped command
@@ -221,7 +224,8 @@ impl Model {
             ge_max: p.ground_effect_max_gain,
             rotor_radius_sq: p.rotor_radius * p.rotor_radius,
             aero: p.has_aerodynamics(),
-            aero_coeffs: Aero::new(p),
+            aero_coeffs: Aero::per_unit(p),
+            world_drag: p.drag_gain() != Vector3::zeros(),
         }
     }
 
@@ -315,21 +319,83 @@ impl Model {
     }
 
     /// [`Model::derivative`] plus RotorPy's rotor aerodynamics
-    /// ([`Aero::wrench`]): its body force rotated to the world and divided
-    /// by the mass, its body moment through `I⁻¹`. Stepped only when
-    /// [`Model::aero`] is set, so that a vehicle without them computes
-    /// exactly what it did before they existed.
+    /// ([`Aero::wrench`], per unit mass and inertia): the thrust and the
+    /// aerodynamic force summed in the body frame and rotated to the world
+    /// once, the aerodynamic moment added to the angular acceleration.
+    /// Stepped only when [`Model::aero`] is set, so that a vehicle without
+    /// them computes exactly what it did before they existed.
     #[inline(always)]
     pub(crate) fn derivative_aero(&self, state: &State, held: &Held) -> StateDerivative {
-        let mut d = self.derivative(state, held);
-        let r = rotation_matrix(state.attitude.quaternion());
-        let v_b = r.tr_mul(&(state.velocity - held.wind));
-        let aw = self
-            .aero_coeffs
-            .wrench(&v_b, &state.body_rate, &state.rotor_speed);
-        d.velocity += (r * aw.force) * self.inv_mass;
-        d.body_rate += aw.moment.component_mul(&self.inv_inertia);
-        d
+        let w = &state.rotor_speed;
+        let w2 = squares(w);
+        let q = state.attitude.quaternion();
+        let r = rotation_matrix(q);
+        let v = state.velocity - held.wind;
+        // R_WBᵀ v, written out (nalgebra's product costs more moves).
+        let v_b = Vector3::new(
+            r.m11 * v.x + r.m21 * v.y + r.m31 * v.z,
+            r.m12 * v.x + r.m22 * v.y + r.m32 * v.z,
+            r.m13 * v.x + r.m23 * v.y + r.m33 * v.z,
+        );
+        let om = state.body_rate;
+        let aw = self.aero_coeffs.wrench(&v_b, &om, w);
+
+        // Translation: v̇ = R_WB (G(z) (b/m) Σω² e_z + F_aero/m) −
+        // (k/m) ∘ v_rel ∘ |v_rel| + F/m − g e_z.
+        let thrust_accel = self.thrust_per_mass
+            * (w2[0] + w2[1] + w2[2] + w2[3])
+            * self.ground_effect_gain(state.position.z);
+        let mut f_b = aw.force;
+        f_b.z += thrust_accel;
+        let mut accel = Vector3::new(
+            r.m11 * f_b.x + r.m12 * f_b.y + r.m13 * f_b.z,
+            r.m21 * f_b.x + r.m22 * f_b.y + r.m23 * f_b.z,
+            r.m31 * f_b.x + r.m32 * f_b.y + r.m33 * f_b.z,
+        ) + held.accel;
+        // NOTE: the vehicles with the rotor aerodynamics leave the paper's
+        // world-axis drag at 0 (they would count the drag twice); a test of
+        // a flag computed once skips it then.
+        if self.world_drag {
+            let k = &self.drag_per_mass;
+            accel += Vector3::new(
+                k.x * v.x * abs(v.x),
+                k.y * v.y * abs(v.y),
+                k.z * v.z * abs(v.z),
+            );
+        }
+
+        // Rotation, as in `derivative`, plus I⁻¹ M_aero.
+        let omega_r = residual_rotor_speed(w);
+        let c = &self.coupling;
+        let body_acc = Vector3::new(
+            c.x * om.y * om.z + self.gyro_x * omega_r * om.y + self.roll_gain * (w2[3] - w2[1]),
+            c.y * om.x * om.z - self.gyro_y * omega_r * om.x + self.pitch_gain * (w2[0] - w2[2]),
+            c.z * om.x * om.y + self.yaw_gain * (-w2[0] + w2[1] - w2[2] + w2[3]),
+        ) + held.angular_accel
+            + aw.moment;
+
+        let (qw, qx, qy, qz) = (q.w, q.i, q.j, q.k);
+        let h = om * 0.5;
+        let qdot = Quaternion::new(
+            -qx * h.x - qy * h.y - qz * h.z,
+            qw * h.x + qy * h.z - qz * h.y,
+            qw * h.y + qz * h.x - qx * h.z,
+            qw * h.z + qx * h.y - qy * h.x,
+        );
+
+        let (up, down) = (self.inv_tau, self.inv_tau_falling);
+        let cmd = &held.command;
+        let lag = |i: usize| {
+            let e = cmd[i] - w[i];
+            e * if e > 0.0 { up } else { down }
+        };
+        StateDerivative {
+            position: state.velocity,
+            velocity: accel,
+            attitude: qdot,
+            body_rate: body_acc,
+            rotor_speed: [lag(0), lag(1), lag(2), lag(3)],
+        }
     }
 
     /// [`Model::derivative`] or, for `AERO`, [`Model::derivative_aero`]
@@ -363,79 +429,117 @@ pub struct AeroWrench {
     pub moment: Vector3<f64>,
 }
 
-/// RotorPy's aerodynamic coefficients and the arm, copied from [`Params`].
+/// RotorPy's aerodynamic coefficients in the combinations [`Aero::wrench`]
+/// uses, from [`Params`]: as they are ([`Aero::new`], a wrench in N and
+/// N·m) or divided by the mass and the inertias ([`Aero::per_unit`], the
+/// accelerations the RK4 stages add, so that a stage does no scaling). The
+/// pairs are the roll and pitch (x and y) coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Aero {
+    /// The arm `l`, m (for `ω × r_i`).
     arm: f64,
-    k_d: f64,
-    k_z: f64,
-    k_h: f64,
-    k_flap: f64,
-    c_d: Vector3<f64>,
+    /// Force: `k_d`, `k_z`, `4 k_h`, `c_D` (over `m`).
+    force_d: f64,
+    force_z: f64,
+    force_h: f64,
+    force_c: Vector3<f64>,
+    /// Roll and pitch moments: `4 l k_h`, `l k_z`, `−k_flap` and `k_flap`
+    /// (over `Ixx`, `Iyy`); yaw: `l k_d` (over `Izz`).
+    moment_h: [f64; 2],
+    moment_z: [f64; 2],
+    moment_flap: [f64; 2],
+    yaw_d: f64,
 }
 
 impl Aero {
     fn new(p: &Params) -> Self {
+        Self::scaled(p, 1.0, Vector3::new(1.0, 1.0, 1.0))
+    }
+
+    fn per_unit(p: &Params) -> Self {
+        Self::scaled(p, 1.0 / p.mass, p.inertia.map(|v| 1.0 / v))
+    }
+
+    fn scaled(p: &Params, per_mass: f64, per_inertia: Vector3<f64>) -> Self {
+        let l = p.arm_length;
+        let (k_d, k_z, k_h, k_flap) = (
+            p.rotor_drag_coefficient,
+            p.rotor_inflow_coefficient,
+            p.translational_lift_coefficient,
+            p.flapping_coefficient,
+        );
+        let (ix, iy) = (per_inertia.x, per_inertia.y);
         Self {
-            arm: p.arm_length,
-            k_d: p.rotor_drag_coefficient,
-            k_z: p.rotor_inflow_coefficient,
-            k_h: p.translational_lift_coefficient,
-            k_flap: p.flapping_coefficient,
-            c_d: p.parasitic_drag,
+            arm: l,
+            force_d: k_d * per_mass,
+            force_z: k_z * per_mass,
+            force_h: 4.0 * k_h * per_mass,
+            force_c: p.parasitic_drag * per_mass,
+            moment_h: [4.0 * l * k_h * ix, 4.0 * l * k_h * iy],
+            moment_z: [l * k_z * ix, l * k_z * iy],
+            moment_flap: [-k_flap * ix, k_flap * iy],
+            yaw_d: l * k_d * per_inertia.z,
         }
     }
 
     /// The aerodynamic wrench for the body-frame airspeed `v_b = R_WBᵀ (v −
     /// v_wind)` (m/s), the body rates `om` (rad/s) and the rotor speeds `w`
-    /// (rad/s). Rotor `i` at `r_i` (ARCHITECTURE.md: `−l x_b, −l y_b, +l x_b,
-    /// +l y_b`) sees the local airspeed `u_i = v_b + ω × r_i`; on it act
-    /// `T_i = k_h (u_x² + u_y²) z_b` (translational lift, beyond `b ω²`),
-    /// `H_i = −ω_i (k_d u_x, k_d u_y, k_z u_z)` (rotor drag and induced
-    /// inflow) at the hub, and the flapping moment `−k_flap ω_i (u_i ×
-    /// z_b)`; at the centre of gravity the parasitic drag `D = −|v_b| C_D
-    /// v_b`. Written out for the "+" layout (the zero coordinates of `r_i`
-    /// dropped).
+    /// (rad/s) (in N and N·m, or per unit mass and inertia, as built).
+    /// Rotor `i` at `r_i` (ARCHITECTURE.md: `−l x_b, −l y_b, +l x_b, +l
+    /// y_b`) sees the local airspeed `u_i = v_b + ω × r_i`; on it act `T_i =
+    /// k_h (u_x² + u_y²) z_b` (translational lift, beyond `b ω²`), `H_i =
+    /// −ω_i (k_d u_x, k_d u_y, k_z u_z)` (rotor drag and induced inflow) at
+    /// the hub, and the flapping moment `−k_flap ω_i (u_i × z_b)`; at the
+    /// centre of gravity the parasitic drag `D = −|v_b| C_D v_b`. Summed over
+    /// the four rotors of the "+" layout in closed form (docs/model.md,
+    /// "Rotor aerodynamics", derives each sum), which costs a third of a
+    /// loop over the rotors; the x and y (roll and pitch) parts are written
+    /// as pairs of the same operations, which the compiler packs.
     #[inline(always)]
     fn wrench(&self, v_b: &Vector3<f64>, om: &Vector3<f64>, w: &[f64; 4]) -> AeroWrench {
         let l = self.arm;
-        // ω × r_i: r1 (−l, 0, 0) → (0, −l r, l q); r2 (0, −l, 0) → (l r, 0,
-        // −l p); r3 and r4 the opposites.
-        let (a, bx, by) = (l * om.z, l * om.x, l * om.y);
-        let u = [
-            Vector3::new(v_b.x, v_b.y - a, v_b.z + by),
-            Vector3::new(v_b.x + a, v_b.y, v_b.z - bx),
-            Vector3::new(v_b.x, v_b.y + a, v_b.z - by),
-            Vector3::new(v_b.x - a, v_b.y, v_b.z + bx),
+        let (vx, vy, vz) = (v_b.x, v_b.y, v_b.z);
+        // ω × r_i adds (0, −a, b_y), (a, 0, −b_x), (0, a, −b_y), (−a, 0, b_x)
+        // to v_b for rotors 1..4.
+        let a = l * om.z;
+        let b = [l * om.x, l * om.y];
+        let sum = w[0] + w[1] + w[2] + w[3];
+        // ω_4 − ω_2 and ω_1 − ω_3 (the roll and the pitch pair), and their
+        // sums.
+        let d = [w[3] - w[1], w[0] - w[2]];
+        let pair = [w[3] + w[1], w[0] + w[2]];
+        let v = [vx, vy];
+        // Σ ω_i u_i,x and Σ ω_i u_i,y: the rotor drag's in-plane force
+        // (times −k_d) and the flapping moment (times k_flap).
+        let s = [v[0] * sum - a * d[0], v[1] * sum - a * d[1]];
+        // Σ ω_i u_i,z, and per opposite pair ω_4 u_4,z − ω_2 u_2,z and
+        // ω_1 u_1,z − ω_3 u_3,z: the induced inflow's force and moments.
+        let sz = vz * sum + b[0] * d[0] + b[1] * d[1];
+        let m_z = [vz * d[0] + b[0] * pair[0], vz * d[1] + b[1] * pair[1]];
+        // Σ (u_i,x² + u_i,y²) = 4 (v_x² + v_y² + a²); its differences
+        // between opposite rotors, h_4 − h_2 = −4 a v_x, h_1 − h_3 = −4 a v_y.
+        let hor = vx * vx + vy * vy;
+        let speed = libm::sqrt(hor + vz * vz);
+        let c = &self.force_c;
+        let cxy = [c.x * speed, c.y * speed];
+        let fxy = [
+            -(self.force_d * s[0] + cxy[0] * v[0]),
+            -(self.force_d * s[1] + cxy[1] * v[1]),
         ];
-        let rotor = |i: usize| {
-            let (ui, wi) = (&u[i], w[i]);
-            let lift = self.k_h * (ui.x * ui.x + ui.y * ui.y);
-            Vector3::new(
-                -wi * self.k_d * ui.x,
-                -wi * self.k_d * ui.y,
-                lift - wi * self.k_z * ui.z,
-            )
-        };
-        let f = [rotor(0), rotor(1), rotor(2), rotor(3)];
-        // −k_flap ω_i (u_i × z_b) = −k_flap ω_i (u_y, −u_x, 0), summed.
-        let (mut fx, mut fy) = (0.0, 0.0);
-        for i in 0..4 {
-            fx += w[i] * u[i].x;
-            fy += w[i] * u[i].y;
-        }
-        let speed = libm::sqrt(v_b.x * v_b.x + v_b.y * v_b.y + v_b.z * v_b.z);
-        let drag = -self.c_d.component_mul(v_b) * speed;
-        // r_i × F_i with r_i = (r_x, r_y, 0): (r_y F_z, −r_x F_z, r_x F_y −
-        // r_y F_x).
-        let moment = Vector3::new(
-            l * (f[3].z - f[1].z) - self.k_flap * fy,
-            l * (f[0].z - f[2].z) + self.k_flap * fx,
-            l * (f[2].y - f[0].y + f[1].x - f[3].x),
-        );
+        let fz = self.force_h * (hor + a * a) - self.force_z * sz - c.z * speed * vz;
+        // Σ r_i × F_i: l (F_4,z − F_2,z), l (F_1,z − F_3,z), and the yaw of
+        // the in-plane forces, −l k_d (v_y (ω_3 − ω_1) + v_x (ω_2 − ω_4) +
+        // a Σω); plus the flapping moments −k_flap (Σ ω u_y, −Σ ω u_x, 0).
+        let (mh, mz, mf) = (&self.moment_h, &self.moment_z, &self.moment_flap);
+        let av = [a * v[0], a * v[1]];
+        let mxy = [
+            mf[0] * s[1] - (mh[0] * av[0] + mz[0] * m_z[0]),
+            mf[1] * s[0] - (mh[1] * av[1] + mz[1] * m_z[1]),
+        ];
+        let yaw = self.yaw_d * (vy * d[1] + vx * d[0] - a * sum);
         AeroWrench {
-            force: f[0] + f[1] + f[2] + f[3] + drag,
-            moment,
+            force: Vector3::new(fxy[0], fxy[1], fz),
+            moment: Vector3::new(mxy[0], mxy[1], yaw),
         }
     }
 }
@@ -490,17 +594,22 @@ pub(crate) fn vertical_force_at_rest(params: &Params, state: &State, env: &Envir
     let thrust = wr.u1 * ground_effect_gain(params, state.position.z);
     let zb = body_z_axis(state.attitude.quaternion());
     let drag_z = drag_force(params, &Vector3::zeros(), &env.wind).z;
-    let force = thrust * zb.z - params.mass * params.gravity + env.force.z + drag_z;
-    if !params.has_aerodynamics() {
-        return force;
-    }
+    thrust * zb.z - params.mass * params.gravity + env.force.z + drag_z
+}
+
+/// [`vertical_force_at_rest`] with the rotor aerodynamics' force at rest
+/// (zero velocity and body rate: the wind's), N; the ground contact of
+/// [`Plant::step`](crate::Plant::step) with them.
+#[inline]
+pub(crate) fn vertical_force_at_rest_aero(params: &Params, state: &State, env: &Environment) -> f64 {
     let at_rest = State {
         velocity: Vector3::zeros(),
         body_rate: Vector3::zeros(),
         ..*state
     };
     let aw = aero_wrench(params, &at_rest, &env.wind);
-    force + (rotation_matrix(state.attitude.quaternion()) * aw.force).z
+    vertical_force_at_rest(params, state, env)
+        + (rotation_matrix(state.attitude.quaternion()) * aw.force).z
 }
 
 #[inline]

@@ -12,7 +12,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::dynamics::vertical_force_at_rest;
+use crate::dynamics::{vertical_force_at_rest, vertical_force_at_rest_aero};
 use crate::{Environment, Params, State};
 
 /// Height below which the vehicle counts as touching the ground, m (1 nm):
@@ -32,6 +32,13 @@ pub fn on_ground(state: &State) -> bool {
 #[inline]
 pub(crate) fn stays_resting(params: &Params, state: &State, env: &Environment) -> bool {
     on_ground(state) && vertical_force_at_rest(params, state, env) <= 0.0
+}
+
+/// [`stays_resting`] for a vehicle with the rotor aerodynamics (their force
+/// at rest, the wind's, counts).
+#[inline]
+pub(crate) fn stays_resting_aero(params: &Params, state: &State, env: &Environment) -> bool {
+    on_ground(state) && vertical_force_at_rest_aero(params, state, env) <= 0.0
 }
 
 /// Puts the vehicle at rest on the ground: z = 0, velocity and body rates

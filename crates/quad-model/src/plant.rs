@@ -59,6 +59,10 @@ impl Plant {
         if !(dt > 0.0 && dt.is_finite()) {
             return;
         }
+        if self.model.aero {
+            self.step_aero(rotor_command, env, dt);
+            return;
+        }
         let p = &self.params;
         let command = motor::clamp_command(p, rotor_command);
         if p.motor_time_constant <= 0.0 {
@@ -67,11 +71,8 @@ impl Plant {
         if ground::stays_resting(p, &self.state, env) {
             ground::settle(&mut self.state);
             motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
-        } else if self.model.aero {
-            self.fly_aero(&command, env, dt);
         } else {
-            self.state =
-                integrator::rk4_step_model::<false>(&self.model, p, &self.state, &command, env, dt);
+            self.state = integrator::rk4_step_model::<false>(&self.model, p, &self.state, &command, env, dt);
             if self.state.position.z < 0.0 {
                 ground::settle(&mut self.state);
             }
@@ -79,22 +80,28 @@ impl Plant {
         self.time += dt;
     }
 
-    /// The free-flight branch of [`Plant::step`] with the rotor
-    /// aerodynamics. NOTE: a function of its own, never inlined, so that
-    /// the step without them keeps its code (and its instruction count).
+    /// [`Plant::step`] with the rotor aerodynamics: the same step, with
+    /// their force in the ground contact's test and their RK4 stages.
+    /// NOTE: a function of its own, never inlined, so that the step without
+    /// them keeps its code (and its instruction count) but for one test of
+    /// a precomputed flag.
     #[inline(never)]
-    fn fly_aero(&mut self, command: &[f64; 4], env: &Environment, dt: f64) {
-        self.state = integrator::rk4_step_model::<true>(
-            &self.model,
-            &self.params,
-            &self.state,
-            command,
-            env,
-            dt,
-        );
-        if self.state.position.z < 0.0 {
-            ground::settle(&mut self.state);
+    fn step_aero(&mut self, rotor_command: &[f64; 4], env: &Environment, dt: f64) {
+        let p = &self.params;
+        let command = motor::clamp_command(p, rotor_command);
+        if p.motor_time_constant <= 0.0 {
+            self.state.rotor_speed = command;
         }
+        if ground::stays_resting_aero(p, &self.state, env) {
+            ground::settle(&mut self.state);
+            motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
+        } else {
+            self.state = integrator::rk4_step_model::<true>(&self.model, p, &self.state, &command, env, dt);
+            if self.state.position.z < 0.0 {
+                ground::settle(&mut self.state);
+            }
+        }
+        self.time += dt;
     }
 
     /// Advances the plant by `dt_total` seconds in `n` equal steps of
