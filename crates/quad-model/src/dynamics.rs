@@ -331,12 +331,11 @@ impl Model {
         let q = state.attitude.quaternion();
         let r = rotation_matrix(q);
         let v = state.velocity - held.wind;
-        // R_WBᵀ v, written out (nalgebra's product costs more moves).
-        let v_b = Vector3::new(
-            r.m11 * v.x + r.m21 * v.y + r.m31 * v.z,
-            r.m12 * v.x + r.m22 * v.y + r.m32 * v.z,
-            r.m13 * v.x + r.m23 * v.y + r.m33 * v.z,
-        );
+        // R_WBᵀ v as the rows of R_WB times the components of v (the
+        // form the compiler packs best, measured: scripts/aero-cost).
+        let v_b = Vector3::new(r.m11, r.m12, r.m13) * v.x
+            + Vector3::new(r.m21, r.m22, r.m23) * v.y
+            + Vector3::new(r.m31, r.m32, r.m33) * v.z;
         let om = state.body_rate;
         let aw = self.aero_coeffs.wrench(&v_b, &om, w);
 
