@@ -27,9 +27,9 @@ wind is RotorPy's wind state (held, ``wind_dot = 0``), quadsim's held
 rates up to 4 rad/s per axis, random attitudes, rotor speeds and commands, random
 wind): quadsim's ``Plant.derivative`` against ``_s_dot_fn``, each group
 (velocity, quaternion, body rates, rotor rates) to 1e-9 of its largest
-component. Measured: at most 7.0e-15 relative (body rates; velocity
-9.9e-16, quaternion 4.3e-16, position and rotors exact): both compute the
-same products in another order. What each term contributes on these
+component. Measured: at most 6.1e-15 relative (body rates; velocity
+1.3e-15, quaternion 4.3e-16, position and rotors exact): quadsim sums the
+four rotors in closed form, RotorPy rotor by rotor. What each term contributes on these
 states, as the largest change of v̇ or ω̇ when RotorPy's coefficient is
 zeroed, relative to that group's largest component: ``k_d`` 0.68, ``k_z``
 1.7, ``k_h`` 0.38, ``k_flap`` 0.036, ``c_D`` 0.43. The test recomputes
@@ -42,7 +42,7 @@ piecewise-constant rotor commands within ±0.5 % of hover (a new one every
 RotorPy's ``_s_dot_fn`` integrated by the classical RK4 below at the same
 step (the quaternion renormalised after each step, as both do), so that the
 comparison is of the models, not of the integrators. Measured: at most
-7.1e-15 m apart (tolerance 1e-6 m). The wind carries the vehicle 2.1 m
+5.3e-15 m apart (tolerance 1e-6 m). The wind carries the vehicle 2.1 m
 (it ends tilted 0.1 rad); leaving one term out of RotorPy's side moves the
 end position by ``k_d`` 2.5 m, ``k_z`` 0.56 m, ``k_h`` 0.25 m, ``k_flap``
 0.48 m, ``c_D`` 0.13 m (the test requires each above 1e-3 m). RotorPy's own

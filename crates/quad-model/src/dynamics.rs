@@ -448,6 +448,9 @@ pub(crate) struct Aero {
     moment_z: [f64; 2],
     moment_flap: [f64; 2],
     yaw_d: f64,
+    /// Whether `c_D` and `k_flap` are non-zero.
+    parasitic: bool,
+    flap: bool,
 }
 
 impl Aero {
@@ -478,6 +481,8 @@ impl Aero {
             moment_z: [l * k_z * ix, l * k_z * iy],
             moment_flap: [-k_flap * ix, k_flap * iy],
             yaw_d: l * k_d * per_inertia.z,
+            parasitic: p.parasitic_drag != Vector3::zeros(),
+            flap: k_flap != 0.0,
         }
     }
 
@@ -518,23 +523,32 @@ impl Aero {
         // Σ (u_i,x² + u_i,y²) = 4 (v_x² + v_y² + a²); its differences
         // between opposite rotors, h_4 − h_2 = −4 a v_x, h_1 − h_3 = −4 a v_y.
         let hor = vx * vx + vy * vy;
-        let speed = libm::sqrt(hor + vz * vz);
-        let c = &self.force_c;
-        let cxy = [c.x * speed, c.y * speed];
-        let fxy = [
-            -(self.force_d * s[0] + cxy[0] * v[0]),
-            -(self.force_d * s[1] + cxy[1] * v[1]),
-        ];
-        let fz = self.force_h * (hor + a * a) - self.force_z * sz - c.z * speed * vz;
+        let mut fxy = [-(self.force_d * s[0]), -(self.force_d * s[1])];
+        let mut fz = self.force_h * (hor + a * a) - self.force_z * sz;
+        // NOTE: the parasitic drag and the flapping moment are skipped by a
+        // test of a flag computed once where their coefficients are zero
+        // (every preset but the Hummingbird has no parasitic drag, none a
+        // flapping moment).
+        if self.parasitic {
+            let speed = libm::sqrt(hor + vz * vz);
+            let c = &self.force_c;
+            fxy[0] -= c.x * speed * v[0];
+            fxy[1] -= c.y * speed * v[1];
+            fz -= c.z * speed * vz;
+        }
         // Σ r_i × F_i: l (F_4,z − F_2,z), l (F_1,z − F_3,z), and the yaw of
         // the in-plane forces, −l k_d (v_y (ω_3 − ω_1) + v_x (ω_2 − ω_4) +
         // a Σω); plus the flapping moments −k_flap (Σ ω u_y, −Σ ω u_x, 0).
         let (mh, mz, mf) = (&self.moment_h, &self.moment_z, &self.moment_flap);
         let av = [a * v[0], a * v[1]];
-        let mxy = [
-            mf[0] * s[1] - (mh[0] * av[0] + mz[0] * m_z[0]),
-            mf[1] * s[0] - (mh[1] * av[1] + mz[1] * m_z[1]),
+        let mut mxy = [
+            -(mh[0] * av[0] + mz[0] * m_z[0]),
+            -(mh[1] * av[1] + mz[1] * m_z[1]),
         ];
+        if self.flap {
+            mxy[0] += mf[0] * s[1];
+            mxy[1] += mf[1] * s[0];
+        }
         let yaw = self.yaw_d * (vy * d[1] + vx * d[0] - a * sum);
         AeroWrench {
             force: Vector3::new(fxy[0], fxy[1], fz),
