@@ -614,7 +614,11 @@ pub(crate) fn vertical_force_at_rest(params: &Params, state: &State, env: &Envir
 /// (zero velocity and body rate: the wind's), N; the ground contact of
 /// [`Plant::step`](crate::Plant::step) with them.
 #[inline]
-pub(crate) fn vertical_force_at_rest_aero(params: &Params, state: &State, env: &Environment) -> f64 {
+pub(crate) fn vertical_force_at_rest_aero(
+    params: &Params,
+    state: &State,
+    env: &Environment,
+) -> f64 {
     let at_rest = State {
         velocity: Vector3::zeros(),
         body_rate: Vector3::zeros(),

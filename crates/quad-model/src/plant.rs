@@ -72,7 +72,8 @@ impl Plant {
             ground::settle(&mut self.state);
             motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
         } else {
-            self.state = integrator::rk4_step_model::<false>(&self.model, p, &self.state, &command, env, dt);
+            self.state =
+                integrator::rk4_step_model::<false>(&self.model, p, &self.state, &command, env, dt);
             if self.state.position.z < 0.0 {
                 ground::settle(&mut self.state);
             }
@@ -96,7 +97,8 @@ impl Plant {
             ground::settle(&mut self.state);
             motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
         } else {
-            self.state = integrator::rk4_step_model::<true>(&self.model, p, &self.state, &command, env, dt);
+            self.state =
+                integrator::rk4_step_model::<true>(&self.model, p, &self.state, &command, env, dt);
             if self.state.position.z < 0.0 {
                 ground::settle(&mut self.state);
             }

@@ -163,6 +163,32 @@ mod tests {
                 "vehicle.rotor_speed_min",
                 "below rotor_speed_max",
             ),
+            // The rotor aerodynamics' keys (issue 27, item 3).
+            (
+                "vehicle.rotor_drag_coefficient=-1e-4",
+                "vehicle.rotor_drag_coefficient",
+                "non-negative",
+            ),
+            (
+                "vehicle.rotor_inflow_coefficient=nan",
+                "vehicle.rotor_inflow_coefficient",
+                "finite",
+            ),
+            (
+                "vehicle.translational_lift_coefficient=inf",
+                "vehicle.translational_lift_coefficient",
+                "finite",
+            ),
+            (
+                "vehicle.flapping_coefficient=1e30",
+                "vehicle.flapping_coefficient",
+                "from 0 to 1",
+            ),
+            (
+                "vehicle.parasitic_drag=[0.005, 0.005, -0.01]",
+                "vehicle.parasitic_drag[2]",
+                "non-negative",
+            ),
         ] {
             refused(&[set], key, says);
         }

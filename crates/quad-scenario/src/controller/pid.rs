@@ -140,6 +140,7 @@ impl PidSpec {
             self.derivative_time_constant,
         );
         set(&mut c.feedforward, self.feedforward);
+        follow_rotor_drag(&mut c.gains, plant);
         let g = &self.gains;
         set(&mut c.gains.position_xy, g.position_xy);
         set(&mut c.gains.position_z, g.position_z);
@@ -160,5 +161,65 @@ impl PidSpec {
             )
         })?;
         Ok(c)
+    }
+}
+
+/// How much faster the default horizontal velocity integral gets per unit
+/// of the rotor drag's rate `D`, s (see [`follow_rotor_drag`]).
+pub const ROTOR_DRAG_INTEGRAL_TIME: f64 = 4.0;
+
+/// The default tuning's rule for a vehicle with rotor drag (issue 27,
+/// docs/vehicles.md): RotorPy's rotor drag `k_d` makes the wind a force on
+/// the vehicle, `m D w` in the rotor plane with `D = 4 k_d ω_hover / m`
+/// (1/s; 0.45 for the Hummingbird, 0.22 for the Crazyflie 2.1), which only
+/// the velocity loop's integral rejects. Its gain `velocity_xy.i` is
+/// scaled by `1 + 4 s · D` (the factor chosen from the runs:
+/// full-mission.toml's take-off in its 2.2 m/s wind leaves the Hummingbird
+/// 0.33 m off its path with the default 0.4 1/s², 0.27 m with this rule).
+/// `D = 0`, the defaults bit for bit, for every vehicle without rotor drag.
+fn follow_rotor_drag(k: &mut quad_pid::Gains<f64>, plant: &Params) {
+    let drag_rate = 4.0 * plant.rotor_drag_coefficient * plant.hover_rotor_speed() / plant.mass;
+    if drag_rate > 0.0 {
+        k.velocity_xy.i *= 1.0 + ROTOR_DRAG_INTEGRAL_TIME * drag_rate;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The default gains follow the preset's rotor drag by the stated rule.
+
+    use quad_sim::controller::ControllerConfig;
+
+    use crate::testing::plan;
+
+    fn gains(sets: &[&str]) -> quad_pid::Gains<f64> {
+        let mut all = vec!["controller.kind=\"pid\""];
+        all.extend_from_slice(sets);
+        match plan(&all).setup.controller {
+            ControllerConfig::Pid(c) => c.gains,
+            other => panic!("{}", other.kind()),
+        }
+    }
+
+    #[test]
+    fn the_velocity_integral_follows_the_rotor_drag_and_overrides_win() {
+        let tuned = quad_pid::Config::<f64>::tuned().gains;
+        for preset in ["paper", "os4", "crazyflie-2.1-brushless", "x500"] {
+            let g = gains(&[&format!("vehicle.preset=\"{preset}\"")]);
+            assert_eq!(g, tuned, "{preset}");
+        }
+        // The Hummingbird: D = 4 k_d ω_hover / m.
+        let p = crate::vehicles::find("hummingbird").unwrap().params;
+        let d = 4.0 * p.rotor_drag_coefficient * p.hover_rotor_speed() / p.mass;
+        assert!((d - 0.4466).abs() < 1e-3, "{d}");
+        let g = gains(&["vehicle.preset=\"hummingbird\""]);
+        assert_eq!(g.velocity_xy.i, tuned.velocity_xy.i * (1.0 + 4.0 * d));
+        assert_eq!(g.velocity_xy.p, tuned.velocity_xy.p);
+        assert_eq!(g.position_xy, tuned.position_xy);
+        let g = gains(&[
+            "vehicle.preset=\"hummingbird\"",
+            "controller.gains.velocity_xy.i=0.5",
+        ]);
+        assert_eq!(g.velocity_xy.i, 0.5);
     }
 }
