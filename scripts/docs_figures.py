@@ -814,8 +814,8 @@ def index() -> str:
     for page, command in WHOLE_PAGES.items():
         out.append(f"| [{page}]({page}) | (the whole page) | `{command}` |")
     for page, command, _ in blocks():
-        words = command.split()
-        name = words[1] if len(words) > 1 else "(the page's tables)"
+        words = [w for w in command.split()[1:] if not w.startswith("-")]
+        name = words[0] if words else "(the page's tables)"
         out.append(f"| [{page}]({page}) | {name} | `{command}` |")
     return "\n".join(out) + "\n"
 
