@@ -598,6 +598,55 @@ mod tests {
         assert_eq!(p.validate(), Ok(()));
     }
 
+    /// Issue 27: the rotor aerodynamics' coefficients are refused by name
+    /// when negative, not finite or beyond their sane range; all zero (the
+    /// presets' default) is no aerodynamics at all.
+    #[test]
+    fn aerodynamic_coefficients_out_of_range_are_refused_by_name() {
+        type Set = fn(&mut Params, f64);
+        let fields: [(&str, Set); 7] = [
+            ("rotor_drag_coefficient", |p, v| {
+                p.rotor_drag_coefficient = v
+            }),
+            ("rotor_inflow_coefficient", |p, v| {
+                p.rotor_inflow_coefficient = v
+            }),
+            ("translational_lift_coefficient", |p, v| {
+                p.translational_lift_coefficient = v
+            }),
+            ("flapping_coefficient", |p, v| p.flapping_coefficient = v),
+            ("parasitic_drag.x", |p, v| p.parasitic_drag.x = v),
+            ("parasitic_drag.y", |p, v| p.parasitic_drag.y = v),
+            ("parasitic_drag.z", |p, v| p.parasitic_drag.z = v),
+        ];
+        assert!(!Params::paper().has_aerodynamics());
+        for (field, set) in fields {
+            for (v, rule) in [(-1e-6, "non-negative"), (1e30, " to ")] {
+                let mut p = Params::paper();
+                set(&mut p, v);
+                match p.validate() {
+                    Err(ParamError::OutOfRange {
+                        field: f, rule: r, ..
+                    }) => {
+                        assert_eq!(f, field, "{v}");
+                        assert!(r.contains(rule), "{field} = {v}: {r}");
+                    }
+                    other => panic!("{field} = {v}: {other:?}"),
+                }
+            }
+            let mut p = Params::paper();
+            set(&mut p, f64::NAN);
+            assert!(
+                matches!(p.validate(), Err(ParamError::NotFinite { field: f, .. }) if f == field),
+                "{field}"
+            );
+            let mut p = Params::paper();
+            set(&mut p, 1e-4);
+            assert_eq!(p.validate(), Ok(()), "{field}");
+            assert!(p.has_aerodynamics(), "{field}");
+        }
+    }
+
     #[test]
     fn rotors_that_cannot_lift_are_rejected() {
         // Hover needs about 226 rad/s with Table 1's mass.
