@@ -67,4 +67,19 @@ pub trait FlightController<T: Real> {
     /// The controller's own signals after the last update, one per channel
     /// of [`telemetry_channels`](FlightController::telemetry_channels).
     fn telemetry(&self) -> &[T];
+
+    /// Why the controller cannot go on, once it cannot: what went wrong, in
+    /// words (for a controller outside this contract's reach, a Python
+    /// object behind quad-py whose update raised or returned what is not a
+    /// command, it names the controller and the simulated time). `None`
+    /// (the default, and always for a controller that keeps the contract)
+    /// while it can.
+    ///
+    /// A faulted controller still returns finite commands within the
+    /// limits (it holds a safe one) until the host, which reads this now
+    /// and then (quad-sim: every few thousand plant steps and at the end),
+    /// ends the run with this message instead of its result.
+    fn fault(&self) -> Option<&str> {
+        None
+    }
 }

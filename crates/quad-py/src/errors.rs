@@ -5,6 +5,7 @@
 //! ├── ScenarioError(QuadsimError, ValueError)   bad scenario, key or override
 //! │   └── ArgumentError(ScenarioError, TypeError)  a bad argument, named
 //! ├── SimulationError(QuadsimError, RuntimeError) a validated run refused at setup
+//! │   └── ControllerError(SimulationError)         a Python controller failed in flight
 //! ├── OutputError(QuadsimError, OSError)         an output file not written
 //! └── BusyError(QuadsimError, RuntimeError)      an object in use by another thread
 //! ```
@@ -31,6 +32,7 @@ static SIMULATION_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static OUTPUT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static ARGUMENT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static BUSY_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static CONTROLLER_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 /// A subclass of `QuadsimError` and `builtin`, in module `quadsim`.
 fn subclass(
@@ -132,6 +134,38 @@ fn busy_error(py: Python<'_>) -> &Bound<'_, PyType> {
         .bind(py)
 }
 
+fn controller_error(py: Python<'_>) -> &Bound<'_, PyType> {
+    CONTROLLER_ERROR
+        .get_or_init(py, || {
+            let bases =
+                PyTuple::new(py, [simulation_error(py).clone()]).expect("a tuple of one type");
+            let dict = PyDict::new(py);
+            dict.set_item("__module__", "quadsim").expect("a str key");
+            dict.set_item(
+                "__doc__",
+                "A Python controller's update raised, returned what is not a command (a NaN or \
+                 an infinity, the wrong shape or keys, the wrong abstraction) or took longer \
+                 than the timeout: the run ended without a result. The message names the \
+                 controller, the simulated time and what was wrong; the controller's own \
+                 exception, with its traceback, is the `__cause__`.",
+            )
+            .expect("a str key");
+            py.get_type::<PyType>()
+                .call1(("ControllerError", bases, dict))
+                .and_then(|t| Ok(t.cast_into::<PyType>()?.unbind()))
+                .expect("creating an exception type cannot fail")
+        })
+        .bind(py)
+}
+
+/// A `ControllerError` with the message `message` and the controller's
+/// own exception, if any, as its cause.
+pub fn controller(py: Python<'_>, message: impl Into<String>, cause: Option<PyErr>) -> PyErr {
+    let e = PyErr::from_type(controller_error(py).clone(), message.into());
+    e.set_cause(py, cause);
+    e
+}
+
 /// Adds the exception types to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -141,6 +175,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OutputError", output_error(py))?;
     m.add("ArgumentError", argument_error(py))?;
     m.add("BusyError", busy_error(py))?;
+    m.add("ControllerError", controller_error(py))?;
     Ok(())
 }
 

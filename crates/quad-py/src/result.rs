@@ -10,6 +10,7 @@ use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
+use quad_control::FlightController;
 use quad_output::Format;
 use quad_output::summary::{Summary, TerminationRecord};
 use quad_scenario::Plan;
@@ -20,6 +21,7 @@ use quad_sim::{Flight, Log, Termination};
 use crate::convert;
 use crate::errors;
 use crate::interrupt;
+use crate::pycontroller;
 use crate::scenario::{self, Scenario};
 
 /// The result of a run: the log of every channel, how the run ended, its
@@ -33,10 +35,13 @@ pub struct RunResult {
     overrides: Vec<String>,
     sim_seconds: f64,
     rust_seconds: f64,
+    /// The Python controller that flew (`module:Class`), if one did.
+    python_controller: Option<String>,
     data: PyOnceLock<Py<PyArray2<f64>>>,
 }
 
-/// `run(scenario, overrides=None, **overrides) -> Result`.
+/// `run(scenario, overrides=None, *, controller=None, interface=None,
+/// abstraction=None, timeout=None, **overrides) -> Result`.
 ///
 /// Runs a scenario (a path, TOML text, a dict or a `Scenario`) with the
 /// CLI's `--set` overrides, given as a dict (`{"vehicle.mass": 0.8}`), a list
@@ -44,19 +49,36 @@ pub struct RunResult {
 /// or `sim__duration=5` with `__` for `.`). The GIL is released while the
 /// simulation runs. A diverged run is not an error: see
 /// `Result.termination`.
+///
+/// `controller` flies a Python object instead of the scenario's
+/// `[controller]` (docs/your-controller.md), through the same loop,
+/// guidance, evaluation and writers: quadsim's interface, or RotorPy's
+/// (`interface="rotorpy"`, automatic for a class of a `rotorpy` module)
+/// in its control `abstraction` (`"cmd_motor_speeds"` by default).
+/// `timeout` (s) bounds one update's wall time. A controller that fails
+/// raises `ControllerError`; the GIL is held only for its calls.
 #[pyfunction]
-#[pyo3(signature = (scenario, overrides = None, **kwargs))]
+#[pyo3(signature = (scenario, overrides = None, *, controller = None, interface = None, abstraction = None, timeout = None, **kwargs))]
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
     scenario: &Bound<'_, PyAny>,
     overrides: Option<&Bound<'_, PyAny>>,
+    controller: Option<&Bound<'_, PyAny>>,
+    interface: Option<&Bound<'_, PyAny>>,
+    abstraction: Option<&Bound<'_, PyAny>>,
+    timeout: Option<&Bound<'_, PyAny>>,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<RunResult> {
     let start = Instant::now();
+    let request = pycontroller::Request::from_args(controller, interface, abstraction, timeout)?;
     let overrides = convert::overrides(overrides, kwargs)?;
     let scenario = scenario::resolve(scenario, &overrides)?;
     let overrides = convert::args(&overrides);
     let plan = scenario.plan()?;
+    if let Some(request) = request {
+        return run_python(py, start, &request, scenario, overrides, plan);
+    }
     // NOTE: off the GIL and interruptible: Ctrl-C stops the run within a
     // few milliseconds (`interrupt`), raising KeyboardInterrupt.
     let (flight, sim_seconds) = interrupt::interruptible(
@@ -87,8 +109,57 @@ pub fn run(
         overrides,
         sim_seconds,
         rust_seconds: start.elapsed().as_secs_f64(),
+        python_controller: None,
         data: PyOnceLock::new(),
     })
+}
+
+/// [`run`] with a Python controller.
+fn run_python(
+    py: Python<'_>,
+    start: Instant,
+    request: &pycontroller::Request,
+    scenario: Scenario,
+    overrides: Vec<String>,
+    mut plan: Plan,
+) -> PyResult<RunResult> {
+    let object = request.object.bind(py);
+    let (controller, slot) = request.build(object, &scenario, &plan)?;
+    let name = controller_name(object);
+    let from = ch::Layout::new(plan.setup.controller.telemetry_channels());
+    let to = ch::Layout::new(controller.telemetry_channels());
+    plan.output.columns = pycontroller::remap_columns(from, to, &plan.output.columns)?;
+    let flown = Instant::now();
+    let flight = pycontroller::fly(py, &plan, &scenario.origin, controller, &slot)?;
+    let sim_seconds = flown.elapsed().as_secs_f64();
+    Ok(RunResult {
+        flight,
+        plan,
+        scenario,
+        overrides,
+        sim_seconds,
+        rust_seconds: start.elapsed().as_secs_f64(),
+        python_controller: Some(name),
+        data: PyOnceLock::new(),
+    })
+}
+
+/// `module:Class` of a controller object.
+pub(crate) fn controller_name(object: &Bound<'_, PyAny>) -> String {
+    let ty = object.get_type();
+    let module: String = ty
+        .getattr("__module__")
+        .and_then(|m| m.extract())
+        .unwrap_or_default();
+    let qualname: String = ty
+        .getattr("__qualname__")
+        .and_then(|m| m.extract())
+        .unwrap_or_else(|_| "?".into());
+    if module.is_empty() || module == "builtins" {
+        qualname
+    } else {
+        format!("{module}:{qualname}")
+    }
 }
 
 /// A `rows x indices.len()` array of the row indices `indices` of `log`,
@@ -397,10 +468,13 @@ impl RunResult {
         &self.plan.setup.name
     }
 
-    /// The flight controller that flew (`controller.kind`: `"smc"`).
+    /// The flight controller that flew: its `controller.kind` (`"smc"`),
+    /// or `module:Class` of a Python controller.
     #[getter]
-    fn controller(&self) -> &'static str {
-        self.plan.setup.controller.kind().name()
+    fn controller(&self) -> String {
+        self.python_controller
+            .clone()
+            .unwrap_or_else(|| self.plan.setup.controller.kind().name().to_owned())
     }
 
     /// Wall time of the flight itself (building and running the simulation
@@ -478,6 +552,15 @@ impl RunResult {
             "termination": self.flight.evaluation.termination,
             "sim_seconds": self.sim_seconds,
             "rust_seconds": self.rust_seconds,
+            "python_controller": self.python_controller,
+            "channels": self.python_controller.as_ref().map(|_| {
+                self.log()
+                    .layout()
+                    .controller()
+                    .iter()
+                    .map(|c| [c.name, c.unit, c.doc])
+                    .collect::<Vec<_>>()
+            }),
         });
         let args = (PyBytes::new(py, &bytes), meta.to_string()).into_pyobject(py)?;
         Ok((restore, args))
@@ -497,8 +580,25 @@ pub fn restore_result(py: Python<'_>, data: &[u8], meta: &str) -> PyResult<RunRe
         .ok_or_else(|| bad("no scenario"))?;
     let origin = meta["origin"].as_str().unwrap_or("<string>");
     let scenario = scenario::restore_scenario(py, text, origin)?;
-    let plan = scenario.plan()?;
-    let layout = ch::Layout::new(plan.setup.controller.telemetry_channels());
+    let mut plan = scenario.plan()?;
+    let python_controller = meta["python_controller"].as_str().map(str::to_owned);
+    let scenario_layout = ch::Layout::new(plan.setup.controller.telemetry_channels());
+    let layout = match meta["channels"].as_array() {
+        Some(channels) => {
+            let channels = channels
+                .iter()
+                .map(|c| {
+                    let s = |i: usize| c[i].as_str().unwrap_or_default().to_owned();
+                    (s(0), s(1), s(2))
+                })
+                .collect();
+            let layout = ch::Layout::new(pycontroller::intern(channels));
+            plan.output.columns =
+                pycontroller::remap_columns(scenario_layout, layout, &plan.output.columns)?;
+            layout
+        }
+        None => scenario_layout,
+    };
     let width = 8 * layout.width();
     if data.len() % width != 0 {
         return Err(bad("the log's size is not a whole number of rows"));
@@ -522,6 +622,7 @@ pub fn restore_result(py: Python<'_>, data: &[u8], meta: &str) -> PyResult<RunRe
         overrides,
         sim_seconds: meta["sim_seconds"].as_f64().unwrap_or(f64::NAN),
         rust_seconds: meta["rust_seconds"].as_f64().unwrap_or(f64::NAN),
+        python_controller,
         data: PyOnceLock::new(),
     })
 }

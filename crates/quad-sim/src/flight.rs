@@ -101,11 +101,14 @@ fn evaluator_room(simulation: &Simulation) -> usize {
 pub const EVALUATOR_ROOM: usize = 16 * 1024;
 
 /// [`fly_until`] with `controller` instead of the setup's own: the one
-/// way a processor-in-the-loop run (quad-pil-host) flies.
+/// way a processor-in-the-loop run (quad-pil-host) and a Python
+/// controller (quad-py) fly, through the same loop and evaluation.
 ///
 /// # Errors
 ///
-/// See [`fly`].
+/// See [`fly`]; [`SetupError::Fault`] when the controller faulted
+/// ([`FlightController::fault`](quad_control::FlightController::fault)):
+/// nothing of the run is returned.
 pub fn fly_with(
     setup: &Setup,
     evaluation: &EvaluationPlan,
@@ -130,7 +133,10 @@ fn fly_simulation(
         Evaluator::with_capacity(plan, evaluator_room(&simulation)),
     );
     let Some(termination) = simulation.run_until(&mut recorder, progress, stop) else {
-        return Ok(None);
+        return match simulation.fault() {
+            Some(fault) => Err(SetupError::Fault(fault)),
+            None => Ok(None),
+        };
     };
     let (log, evaluator) = recorder;
     let evaluation = evaluator.finish(termination, || whole_log(plan, &log));

@@ -31,6 +31,6 @@ pub use log::Log;
 pub use pass::{Criterion, Failure, PassCriteria};
 pub use record::Recorder;
 pub use setup::{Setup, Timing};
-pub use simulation::{SetupError, Simulation};
+pub use simulation::{ControllerFault, SetupError, Simulation};
 pub use termination::{Divergence, DivergenceLimits, Termination, TerminationKind};
 pub use world::{World, WorldConfig};

@@ -19,7 +19,7 @@ use crate::setup::{MISSION_CAPACITY, Setup};
 use crate::termination::{Divergence, Termination};
 use crate::world::World;
 
-/// A run could not be set up.
+/// A run could not be set up, or its controller faulted.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SetupError {
@@ -35,6 +35,22 @@ pub enum SetupError {
     /// The sensors.
     #[error("noise: {0}")]
     Sensors(#[from] SensorError),
+    /// The controller reported a fault
+    /// ([`FlightController::fault`](quad_control::FlightController::fault)):
+    /// the run ended without a result.
+    #[error("{0}")]
+    Fault(ControllerFault),
+}
+
+/// A run ended by its controller's fault: the controller's own words
+/// (which name it, the simulated time and what was wrong).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct ControllerFault {
+    /// What went wrong, as
+    /// [`FlightController::fault`](quad_control::FlightController::fault)
+    /// said it.
+    pub message: String,
 }
 
 /// A closed-loop simulation, ready to step.
@@ -169,16 +185,26 @@ impl Simulation {
     /// Runs to the end, handing every logged row to `recorder`, and returns
     /// why it stopped; calls `progress` with the fraction done about a
     /// hundred times along the way.
+    ///
+    /// A controller that faults ([`Simulation::fault`]) is flown to the end
+    /// on the safe command it holds; the caller reads the fault.
     pub fn run(&mut self, recorder: &mut impl Recorder, progress: impl FnMut(f64)) -> Termination {
         let never = AtomicBool::new(false);
-        self.run_until(recorder, progress, &never)
-            .expect("`never` is never set")
+        if let Some(termination) = self.run_until(recorder, progress, &never) {
+            return termination;
+        }
+        loop {
+            if let Some(termination) = self.step(recorder) {
+                return termination;
+            }
+        }
     }
 
     /// [`Simulation::run`], but stops early, returning `None`, once `stop`
-    /// is set (by another thread: a Ctrl-C handler). It is read every
+    /// is set (by another thread: a Ctrl-C handler) or the controller has
+    /// faulted ([`Simulation::fault`]). Both are read every
     /// [`STOP_CHECK_STEPS`] steps (a few milliseconds of computation), so a
-    /// run stops that soon after.
+    /// run stops that soon after, and the fault once more at the end.
     pub fn run_until(
         &mut self,
         recorder: &mut impl Recorder,
@@ -188,16 +214,34 @@ impl Simulation {
         let every = (self.steps / 100).max(1);
         loop {
             if let Some(termination) = self.step(recorder) {
+                if self.controller.fault().is_some() {
+                    return None;
+                }
                 progress(1.0);
                 return Some(termination);
             }
             if self.step % every == 0 {
                 progress(self.progress());
             }
-            if self.step % STOP_CHECK_STEPS == 0 && stop.load(Ordering::Relaxed) {
+            // NOTE: the fault is read here, with the stop flag, not after
+            // every update: the built-in controllers never fault, and a
+            // virtual call per tick would cost their loop; a faulted
+            // controller holds a safe command meanwhile.
+            if self.step % STOP_CHECK_STEPS == 0
+                && (stop.load(Ordering::Relaxed) || self.controller.fault().is_some())
+            {
                 return None;
             }
         }
+    }
+
+    /// The controller's fault
+    /// ([`FlightController::fault`](quad_control::FlightController::fault)),
+    /// once it has one.
+    pub fn fault(&self) -> Option<ControllerFault> {
+        self.controller.fault().map(|message| ControllerFault {
+            message: message.to_owned(),
+        })
     }
 
     /// Advances one plant step (running the controller on its ticks),

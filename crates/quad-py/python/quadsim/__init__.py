@@ -32,6 +32,7 @@ from ._quadsim import (
     ArgumentError,
     BusyError,
     Controller,
+    ControllerError,
     OutputError,
     Pid,
     Plant,
@@ -40,6 +41,7 @@ from ._quadsim import (
     Scenario,
     ScenarioError,
     Se3,
+    Setpoint,
     SimulationError,
     Smc,
     Sweep,
@@ -65,6 +67,7 @@ __all__ = [
     "BusyError",
     "CHANNELS",
     "Controller",
+    "ControllerError",
     "OutputError",
     "Pid",
     "Plant",
@@ -73,6 +76,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Se3",
+    "Setpoint",
     "SimulationError",
     "Smc",
     "Sweep",
@@ -87,7 +91,7 @@ __all__ = [
 
 def __getattr__(name: str) -> object:
     # The plotting and environment helpers import matplotlib lazily.
-    if name in ("plot", "gym"):
+    if name in ("plot", "gym", "rotorpy"):
         import importlib
 
         return importlib.import_module(f".{name}", __name__)
