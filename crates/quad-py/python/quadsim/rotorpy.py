@@ -88,8 +88,8 @@ def quad_params(scenario: Any) -> Dict[str, Any]:
     above zero), parasitic drag ``c_D = ½ c A ρ`` per axis of quadsim's
     drag, no rotor aerodynamics (``k_d = k_z = k_h = k_flap = 0``; quadsim
     has none), no motor noise, and RotorPy's low-level gains ``k_w = 1``,
-    ``k_v = 10`` (``kp_att``, ``kd_att`` are left to each RotorPy class's
-    own default).
+    ``k_v = 10``, ``kp_att = 310``, ``kd_att = 57`` (SE3Control's defaults,
+    which its attitude law and Multirotor's low-level loops both read).
 
     RotorPy's gravity is 9.81 m/s², fixed: a scenario flown for a
     comparison with RotorPy sets ``vehicle.gravity = 9.81``."""
@@ -131,6 +131,10 @@ def quad_params(scenario: Any) -> Dict[str, Any]:
         "motor_noise_std": 0.0,
         "k_w": 1,
         "k_v": 10,
+        # NOTE: SE3Control's own defaults; Multirotor's (3000, 360), meant
+        # for its fast simulation rates, lose the vehicle at 100 Hz.
+        "kp_att": 310.0,
+        "kd_att": 57.0,
     }
 
 
