@@ -12,8 +12,10 @@
 //! update returns four rotor speeds (rad/s, a sequence), or a dict with
 //! `rotor_speeds`, or `thrust` (N) and `moments` (N·m, body frame) which
 //! quad-control's `allocate` turns into rotor speeds, and optionally
-//! `attitude_reference` (rad, logged) and `signals` (a dict of the floats
-//! named by the object's `channels`, logged after `wind_z`).
+//! `attitude_reference` (rad, logged), `status` (a dict of quad-control's
+//! `Status` flags by name, logged in the `status` column with the
+//! allocation's) and `signals` (a dict of the floats named by the object's
+//! `channels`, logged after `wind_z`).
 //!
 //! The GIL is held only for the calls: the loop runs without it. An
 //! update that raises, returns what is not a command (a NaN, the wrong
@@ -457,6 +459,7 @@ impl PyController {
             floats::<4>(v).map_err(|got| format!("returned {what} {got}: expected 4 numbers"))
         };
         let mut attitude_reference = [0.0; 3];
+        let mut flags = Status::default();
         let command = if let Ok(d) = value.cast::<PyDict>() {
             let mut speeds = None;
             let mut thrust = None;
@@ -486,11 +489,12 @@ impl PyController {
                         })?;
                     }
                     "signals" => self.signals(&v)?,
+                    "status" => flags = status_flags(&v)?,
                     other => {
                         return Err(format!(
                             "returned a dict with the key {other:?}; the keys are \
                              \"rotor_speeds\" (rad/s), or \"thrust\" (N) and \"moments\" (N·m), \
-                             and \"signals\", \"attitude_reference\""
+                             and \"signals\", \"attitude_reference\", \"status\""
                         ));
                     }
                 }
@@ -516,8 +520,10 @@ impl PyController {
                 "returned attitude_reference {attitude_reference:?}: not finite"
             ));
         }
+        let status = Status::from_bits(command.status.bits() | flags.bits());
         Ok(Command {
             attitude_reference,
+            status,
             ..command
         })
     }
@@ -606,6 +612,43 @@ impl PyController {
             self.fail("interrupted".into(), Some(Caught::Interrupt(e)));
         }
     }
+}
+
+/// The flags of quad-control's `Status` a controller reports (`{"tilt_limited":
+/// True}`; logged in the `status` column, OR'd with the allocation's).
+fn status_flags(v: &Bound<'_, PyAny>) -> Result<Status, String> {
+    const NAMES: [&str; 10] = [
+        "thrust_saturated",
+        "rotor_saturated",
+        "roll_pitch_reduced",
+        "yaw_reduced",
+        "tilt_limited",
+        "non_finite_input",
+        "input_clamped",
+        "attitude_singular",
+        "invalid_time_step",
+        "motors_off",
+    ];
+    let d = v.cast::<PyDict>().map_err(|_| {
+        format!(
+            "returned status {}: expected a dict of flags",
+            crate::args::shown(v)
+        )
+    })?;
+    let mut bits = 0u32;
+    for (k, on) in d.iter() {
+        let key: String = k.extract().unwrap_or_default();
+        let Some(i) = NAMES.iter().position(|n| *n == key) else {
+            return Err(format!(
+                "returned the status flag {}; the flags are {NAMES:?}",
+                crate::args::shown(&k)
+            ));
+        };
+        if on.is_truthy().map_err(|e| e.to_string())? {
+            bits |= 1 << i;
+        }
+    }
+    Ok(Status::from_bits(bits))
 }
 
 /// `value` as N floats (a sequence or an array of N numbers), or what it
