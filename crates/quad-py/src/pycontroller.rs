@@ -899,6 +899,26 @@ impl Request {
     }
 }
 
+impl Request {
+    /// The controller of `object` (quadsim's interface) for a sweep run of
+    /// `plan`.
+    pub(crate) fn build_for_sweep(
+        &self,
+        object: &Bound<'_, PyAny>,
+        plan: &quad_scenario::Plan,
+    ) -> PyResult<(PyController, Slot)> {
+        PyController::new(
+            object,
+            *plan.setup.controller.model(),
+            plan.setup.timing,
+            Options {
+                name: format!("`{}`", crate::result::controller_name(object)),
+                timeout: self.timeout,
+            },
+        )
+    }
+}
+
 /// Flies `plan` with `controller` through quad-sim's loop and evaluation
 /// (`flight::fly_with`, the GIL released between the controller's calls),
 /// raising its fault as `ControllerError` (or the `KeyboardInterrupt`).

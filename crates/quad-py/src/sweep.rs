@@ -210,15 +210,29 @@ impl Sweep {
     /// called as `progress(done, total)` every 10 ms or so and at the end.
     /// Ctrl-C stops the sweep (runs in flight finish, the others are
     /// skipped) and raises KeyboardInterrupt.
-    #[pyo3(signature = (threads = None, start = None, stop = None, progress = None), text_signature = "($self, threads=None, start=0, stop=None, progress=None)")]
+    ///
+    /// `controller` (a callable, a class for one, that returns a controller
+    /// object; docs/your-controller.md) flies each run with a Python
+    /// controller it builds for that run, in quadsim's interface, one run
+    /// after another in this thread (`threads` must then be None or 1; an
+    /// executor gives parallel runs: `quadsim.sweep(..., executor=)`),
+    /// with `timeout` (s) on each update. A controller that fails raises
+    /// `ControllerError`.
+    #[pyo3(signature = (threads = None, start = None, stop = None, progress = None, *, controller = None, timeout = None), text_signature = "($self, threads=None, start=0, stop=None, progress=None, *, controller=None, timeout=None)")]
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         slf: &Bound<'_, Self>,
         threads: Option<&Bound<'_, PyAny>>,
         start: Option<&Bound<'_, PyAny>>,
         stop: Option<&Bound<'_, PyAny>>,
         progress: Option<Py<PyAny>>,
+        controller: Option<&Bound<'_, PyAny>>,
+        timeout: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<SweepResult> {
-        Self::run_until(slf, threads, start, stop, progress, None)
+        match crate::pycontroller::Request::from_args(controller, None, None, timeout)? {
+            Some(request) => Self::run_python(slf, threads, start, stop, progress, None, &request),
+            None => Self::run_until(slf, threads, start, stop, progress, None),
+        }
     }
 
     fn __repr__(&self) -> String {
@@ -318,6 +332,86 @@ impl Sweep {
         .map_err(from_sweep)?
         .expect("an uninterrupted sweep ends");
         Ok(SweepResult::new(slf.clone().unbind(), runs))
+    }
+}
+
+impl Sweep {
+    /// [`Sweep::run_until`] with a Python controller built by the
+    /// request's factory for each run: the runs in index order in this
+    /// thread (the GIL released between the controller's calls), signals
+    /// and `cancel` checked between runs and within them.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run_python(
+        slf: &Bound<'_, Self>,
+        threads: Option<&Bound<'_, PyAny>>,
+        start: Option<&Bound<'_, PyAny>>,
+        stop: Option<&Bound<'_, PyAny>>,
+        progress: Option<Py<PyAny>>,
+        cancel: Option<Py<PyAny>>,
+        request: &crate::pycontroller::Request,
+    ) -> PyResult<SweepResult> {
+        let py = slf.py();
+        if threads_arg(threads)?.is_some_and(|n| n != 1) {
+            return Err(errors::argument(
+                "threads: a sweep with a Python controller flies its runs one after another \
+                 (the controller holds the GIL); run it on an executor for parallel runs",
+            ));
+        }
+        let this = slf.get();
+        let runs = this.inner.runs();
+        let start = crate::args::optional_count(start, "start", 0, usize::MAX)?.unwrap_or(0);
+        let stop = crate::args::optional_count(stop, "stop", 0, usize::MAX)?.unwrap_or(runs);
+        if start > stop || stop > runs {
+            return Err(from_sweep(SweepError::Range {
+                start,
+                end: stop,
+                runs,
+            }));
+        }
+        let factory = request.object.bind(py);
+        if !factory.is_callable() {
+            return Err(errors::argument(format!(
+                "controller: a sweep builds a controller for each run: give a class or a function \
+                 that returns one, not {}",
+                crate::args::shown(factory)
+            )));
+        }
+        let mut rows = Vec::with_capacity(stop - start);
+        for index in start..stop {
+            py.check_signals()?;
+            if let Some(cancelled) = &cancel
+                && cancelled.call0(py)?.is_truthy(py)?
+            {
+                return Err(errors::simulation(format!(
+                    "the sweep was interrupted: runs {start}..{stop} of this batch stopped"
+                )));
+            }
+            let row = this.inner.run_one_with(index, |plan| -> PyResult<_> {
+                let object = factory.call0()?;
+                let name = crate::result::controller_name(&object);
+                if name.starts_with("rotorpy") {
+                    return Err(errors::argument(format!(
+                        "controller: {name} speaks RotorPy's interface; in a sweep, whose runs may \
+                         change the vehicle, return quadsim.rotorpy.adapt(controller, scenario) \
+                         from the factory for the run's vehicle, or quadsim's interface"
+                    )));
+                }
+                let (controller, slot) = request.build_for_sweep(&object, plan)?;
+                let flight = crate::pycontroller::fly(
+                    py,
+                    plan,
+                    &this.inner.scenario_origin(),
+                    controller,
+                    &slot,
+                )?;
+                Ok(flight.evaluation)
+            })?;
+            rows.push(row);
+            if let Some(f) = &progress {
+                f.call1(py, (rows.len(), stop - start))?;
+            }
+        }
+        Ok(SweepResult::new(slf.clone().unbind(), rows))
     }
 }
 

@@ -22,18 +22,32 @@ use crate::sweep::{Sweep, json};
 /// true stops the batch with `SimulationError` (after a Ctrl-C of the
 /// process that submitted it, which no worker receives).
 #[pyfunction]
-#[pyo3(name = "_sweep_batch", signature = (sweep, start, stop, threads = None, cancelled = None), text_signature = "(sweep, start, stop, threads=1, cancelled=None)")]
+#[pyo3(name = "_sweep_batch", signature = (sweep, start, stop, threads = None, cancelled = None, controller = None, timeout = None), text_signature = "(sweep, start, stop, threads=1, cancelled=None, controller=None, timeout=None)")]
+#[allow(clippy::too_many_arguments)]
 pub fn sweep_batch<'py>(
     sweep: &Bound<'py, Sweep>,
     start: &Bound<'py, PyAny>,
     stop: &Bound<'py, PyAny>,
     threads: Option<&Bound<'py, PyAny>>,
     cancelled: Option<Py<PyAny>>,
+    controller: Option<&Bound<'py, PyAny>>,
+    timeout: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<SweepResult> {
     let one = 1u32.into_pyobject(sweep.py())?.into_any();
     let threads = Some(threads.unwrap_or(&one));
     let cancelled = cancelled.filter(|c| !c.is_none(sweep.py()));
-    Sweep::run_until(sweep, threads, Some(start), Some(stop), None, cancelled)
+    match crate::pycontroller::Request::from_args(controller, None, None, timeout)? {
+        Some(request) => Sweep::run_python(
+            sweep,
+            threads,
+            Some(start),
+            Some(stop),
+            None,
+            cancelled,
+            &request,
+        ),
+        None => Sweep::run_until(sweep, threads, Some(start), Some(stop), None, cancelled),
+    }
 }
 
 /// `_sweep_concat(sweep, parts) -> SweepResult`: batches of `sweep`, in

@@ -408,6 +408,43 @@ impl Sweep {
         }
     }
 
+    /// [`Sweep::run_one`] with `evaluate` flying run `index`'s plan instead
+    /// of [`quad_scenario::Plan::evaluate`]: a run with another controller
+    /// (a Python one, built for the run by quad-py). A run whose plan does
+    /// not validate is a row of its error, as in [`Sweep::run_one`]; an
+    /// error of `evaluate` ends the sweep.
+    ///
+    /// # Errors
+    ///
+    /// `evaluate`'s.
+    pub fn run_one_with<E>(
+        &self,
+        index: usize,
+        evaluate: impl FnOnce(&quad_scenario::Plan) -> Result<quad_sim::Evaluation, E>,
+    ) -> Result<RunResult, E> {
+        let seed = sample::run_seed(self.seed, index);
+        let values = self.values(index);
+        let mut doc = self.base.clone();
+        let planned = (|| {
+            for (p, v) in self.parameters.iter().zip(&values) {
+                doc.set_value(&p.path, toml::Value::Float(*v))?;
+            }
+            doc.set_value(&seed_key(), toml::Value::Integer(seed as i64))?;
+            doc.plan()
+        })();
+        let outcome = match planned {
+            Ok(plan) => RunOutcome::of(&evaluate(&plan)?),
+            Err(e) => RunOutcome::invalid(e.to_string()),
+        };
+        Ok(RunResult {
+            index,
+            seed,
+            overrides: self.replay(&values, seed),
+            values,
+            outcome,
+        })
+    }
+
     /// Flies the base scenario (with the fixed overrides) after `set` has
     /// set its values on a copy of it.
     pub(crate) fn fly(

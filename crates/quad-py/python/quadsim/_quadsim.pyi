@@ -116,6 +116,8 @@ def _sweep_batch(
     stop: int,
     threads: Optional[int] = 1,
     cancelled: Optional[Callable[[], bool]] = None,
+    controller: Optional[Callable[[], Any]] = None,
+    timeout: Optional[float] = None,
 ) -> SweepResult: ...
 def _sweep_concat(sweep: Sweep, parts: Sequence[SweepResult]) -> SweepResult: ...
 def _restore_sweep(
@@ -400,6 +402,9 @@ class Sweep:
         start: int = 0,
         stop: Optional[int] = None,
         progress: Optional[Callable[[int, int], Any]] = None,
+        *,
+        controller: Optional[Callable[[], Any]] = None,
+        timeout: Optional[float] = None,
     ) -> SweepResult: ...
     def __reduce__(self) -> Tuple[Any, Tuple[Any, ...]]: ...
 

@@ -121,6 +121,8 @@ def sweep(
     executor: Optional[Executor] = None,
     batch_size: Optional[int] = None,
     progress: _Progress = None,
+    controller: Optional[Callable[[], Any]] = None,
+    timeout: Optional[float] = None,
 ) -> SweepResult:
     """Runs a Monte Carlo sweep, as ``quad sweep`` does, and returns its rows.
 
@@ -143,6 +145,14 @@ def sweep(
     need quadsim installed but neither file. The rows are the same whatever
     the executor, batch size or number of workers.
 
+    ``controller``: a factory (a class, or a function returning a
+    controller object) of a Python controller in quadsim's interface
+    (docs/your-controller.md), called once per run, on the worker that flies
+    it; it must pickle (a module-level class or function) for a process pool
+    or Dask. ``timeout`` (s) bounds one update. A local sweep with a Python
+    controller flies its runs one after another here; on an executor, each
+    batch does. The rows are the same either way.
+
     ``progress``: ``None`` (default) shows a progress bar in a notebook or an
     interactive terminal (tqdm's if installed) and nothing elsewhere;
     ``True`` always, ``False`` never; a callable is called as
@@ -164,6 +174,8 @@ def sweep(
             raise ArgumentError("batch_size applies to sweeps on an executor; give executor= too")
         callback, close = _progress(progress, plan.name, plan.runs)
         try:
+            if controller is not None:
+                return plan.run(threads=threads, progress=callback, controller=controller, timeout=timeout)
             return plan.run(threads=threads, progress=callback)
         finally:
             close()
@@ -182,7 +194,14 @@ def sweep(
     callback, close = _progress(progress, plan.name, n)
     try:
         for start in range(0, n, size):
-            futures.append(executor.submit(_sweep_batch, plan, start, min(start + size, n), per_batch, interrupted))
+            if controller is not None:
+                futures.append(
+                    executor.submit(
+                        _sweep_batch, plan, start, min(start + size, n), per_batch, interrupted, controller, timeout
+                    )
+                )
+            else:
+                futures.append(executor.submit(_sweep_batch, plan, start, min(start + size, n), per_batch, interrupted))
         # NOTE: waits of 10 ms, not one wait for all: a signal that lands
         # on another thread than this one (`signal.raise_signal` from a
         # timer, or the kernel's pick) raises KeyboardInterrupt here only
