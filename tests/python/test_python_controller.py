@@ -263,3 +263,84 @@ def test_the_gil_is_released_between_calls():
     stop.set()
     thread.join()
     assert len(ticks) > 5
+
+
+# `python -m quadsim run/sweep --controller module:Class`: the documented
+# exit codes, the controller's traceback, no partial files.
+
+import subprocess  # noqa: E402
+
+BAD = '''
+import time
+
+class Raises:
+    def update(self, t, m, sp):
+        if t > 0.1:
+            raise ZeroDivisionError("the gain was zero")
+        return [226.0] * 4
+
+class Blocks:
+    def update(self, t, m, sp):
+        if t > 0.1:
+            print("blocking", flush=True)
+            time.sleep(1000.0)
+        return [226.0] * 4
+'''
+
+
+def cli(args, cwd, **kw):
+    return subprocess.run([sys.executable, "-m", "quadsim", *args], cwd=cwd, capture_output=True, text=True, **kw)
+
+
+def test_cli_run_passes_fails_and_refuses_with_the_documented_codes(tmp_path):
+    pd_dir = ROOT / "examples" / "controllers"
+    ok = cli(["run", FULL, "--controller", "pd:PD", "--out", str(tmp_path / "ok"), "--quiet"], pd_dir)
+    assert ok.returncode == 0, ok.stderr
+    assert sorted(p.name for p in (tmp_path / "ok").iterdir()) == ["run.csv", "run.mcap", "summary.json"]
+    summary = json.loads((tmp_path / "ok" / "summary.json").read_text())
+    assert summary["passed"] and summary["termination"]["reason"] == "landed"
+    failed = cli(["run", FIG5, "--controller", "pd:PD", "--set", "pass.max_position_error=0.01", "--out", str(tmp_path / "f")], pd_dir)
+    assert failed.returncode == 1 and "FAILED" in failed.stdout
+    bad = cli(["run", FIG5, "--controller", "pd:Nope", "--out", str(tmp_path / "b")], pd_dir)
+    assert bad.returncode == 2 and "module 'pd' has no 'Nope'" in bad.stderr
+    bad_arg = cli(["run", FIG5, "--controller", "pd:PD", "--controller-arg", "gain=3", "--out", str(tmp_path / "b")], pd_dir)
+    assert bad_arg.returncode == 2 and "gain" in bad_arg.stderr
+    assert not (tmp_path / "b").exists()
+
+
+def test_cli_run_of_a_controller_that_raises_prints_its_traceback_and_writes_nothing(tmp_path):
+    (tmp_path / "bad.py").write_text(BAD)
+    out = tmp_path / "out"
+    p = cli(["run", FIG5, "--controller", "bad:Raises", "--out", str(out)], tmp_path)
+    assert p.returncode == 3, p.stderr
+    assert "ZeroDivisionError: the gain was zero" in p.stderr and 'bad.py", line' in p.stderr
+    assert "controller `bad:Raises` at t = 0.101 s: update raised ZeroDivisionError" in p.stderr
+    assert not out.exists()
+
+
+def test_cli_ctrl_c_of_a_blocked_controller_exits_130_at_once_with_no_file(tmp_path):
+    (tmp_path / "bad.py").write_text(BAD)
+    out = tmp_path / "out"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "quadsim", "run", FIG5, "--controller", "bad:Blocks", "--out", str(out)],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    assert p.stdout.readline().strip() == "blocking"
+    p.send_signal(signal.SIGINT)
+    start = time.perf_counter()
+    _, err = p.communicate(timeout=10)
+    assert time.perf_counter() - start < 0.5
+    assert p.returncode == 130, err
+    assert "interrupted: no file written" in err
+    assert not out.exists()
+
+
+def test_cli_sweep_writes_the_rows_of_quadsim_sweep(tmp_path):
+    pd_dir = ROOT / "examples" / "controllers"
+    robustness = str(ROOT / "scenarios" / "sweeps" / "robustness.toml")
+    sets = ["--set", "sim.duration=1.0"]
+    p = cli(["sweep", robustness, "--controller", "pd:PD", "--runs", "6", "--workers", "2", *sets, "--out", str(tmp_path), "--quiet"], pd_dir)
+    assert p.returncode == 0, p.stderr
+    local = quadsim.sweep(robustness, runs=6, overrides=["sim.duration=1.0"], controller=PD, progress=False)
+    local.to_csv(tmp_path / "local.csv")
+    assert (tmp_path / "runs.csv").read_text() == (tmp_path / "local.csv").read_text()

@@ -508,6 +508,41 @@ impl RunResult {
         self.write(py, Format::Summary, crate::args::path(path, "path")?)
     }
 
+    /// Writes the run's files into the folder `dir` as one set, as `quad
+    /// run --out DIR` does (run.csv, run.mcap, summary.json: the
+    /// scenario's `[output]` formats, or `formats`, a list of `"csv"`,
+    /// `"mcap"`, `"summary"`): staged, then moved in, so that no file of an
+    /// unfinished set appears. Returns the paths written.
+    #[pyo3(signature = (dir, formats = None))]
+    fn write_files(
+        &self,
+        py: Python<'_>,
+        dir: &Bound<'_, PyAny>,
+        formats: Option<Vec<String>>,
+    ) -> PyResult<Vec<String>> {
+        let dir = crate::args::path(dir, "dir")?;
+        let formats = match formats {
+            None => self.plan.output.formats,
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    Format::ALL.into_iter().find(|f| f.name() == n).ok_or_else(|| {
+                        errors::argument(format!(
+                            "formats: {n:?} is not a format; the formats are \"csv\", \"mcap\", \"summary\""
+                        ))
+                    })
+                })
+                .collect::<PyResult<_>>()?,
+        };
+        let written = py
+            .detach(|| quad_output::write_all(&dir, formats, &self.plan, &self.flight))
+            .map_err(|e| errors::from_output(&e))?;
+        Ok(written
+            .iter()
+            .map(|w| w.path.display().to_string())
+            .collect())
+    }
+
     /// The log as a pandas DataFrame, one column per channel (needs pandas).
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let pandas = py.import("pandas").map_err(|e| {
