@@ -344,3 +344,54 @@ def test_cli_sweep_writes_the_rows_of_quadsim_sweep(tmp_path):
     local = quadsim.sweep(robustness, runs=6, overrides=["sim.duration=1.0"], controller=PD, progress=False)
     local.to_csv(tmp_path / "local.csv")
     assert (tmp_path / "runs.csv").read_text() == (tmp_path / "local.csv").read_text()
+
+
+# A scenario that names its controller: `controller.kind = "python"`.
+
+NAMED = """
+name = "named"
+[sim]
+duration = 2.0
+[initial]
+position = [0.0, 0.0, 1.0]
+rotors = "hover"
+[controller]
+kind = "python"
+entry = "pd:PD"
+args = { tilt_max = 0.5, kp = [2.0, 2.0, 12.0] }
+[[mission]]
+type = "hover"
+duration = 2.0
+"""
+
+
+def test_a_scenario_names_its_python_controller(tmp_path):
+    r = quadsim.run(NAMED)
+    assert r.controller == "pd:PD" and r.passed
+    path = tmp_path / "named.toml"
+    path.write_text(NAMED)
+    p = cli(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"], ROOT / "examples" / "controllers")
+    assert p.returncode == 0, p.stderr
+    with pytest.raises(quadsim.ScenarioError, match='controller.entry.*must be "module:Class"'):
+        quadsim.run(NAMED.replace('"pd:PD"', '"pd"'))
+    with pytest.raises(quadsim.ScenarioError, match="`controller.gains` is not a key of a `kind = .python.` controller"):
+        quadsim.run(NAMED.replace("[controller]", "[controller]\ngains = 1"))
+    with pytest.raises(quadsim.ArgumentError, match="'pd:PD'.*unexpected keyword argument 'gain'"):
+        quadsim.run(NAMED.replace("tilt_max = 0.5", "gain = 0.5"))
+
+
+def test_the_quad_binary_refuses_a_python_controller_and_says_what_to_run(tmp_path, quad_cli):
+    path = tmp_path / "named.toml"
+    path.write_text(NAMED)
+    p = subprocess.run([str(quad_cli), "run", str(path), "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert p.returncode == 2
+    assert 'controller.kind = "python" (controller.entry = "pd:PD")' in p.stderr
+    assert f"python -m quadsim run {path}" in p.stderr
+    assert not (tmp_path / "out").exists()
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text('[sweep]\nname = "s"\nscenario = "named.toml"\nruns = 2\n[[sweep.parameter]]\nkey = "vehicle.mass"\ndistribution = "uniform"\nlow = 0.6\nhigh = 0.7\n')
+    p = subprocess.run([str(quad_cli), "sweep", str(sweep), "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert p.returncode == 2 and f"python -m quadsim sweep {sweep}" in p.stderr
+    # quadsim's sweep flies it, building the named controller for each run.
+    s = quadsim.sweep(str(sweep), progress=False)
+    assert len(s) == 2 and all(s.passed)

@@ -13,6 +13,22 @@ use quad_sim::metrics::MetricsError;
 /// failed processor-in-the-loop link (3, [`CliError::exit_code`]).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
+    /// The scenario names a Python controller (`controller.kind =
+    /// "python"`), which this binary cannot fly.
+    #[error(
+        "{scenario}: controller.kind = \"python\" (controller.entry = \"{entry}\"): the scenario names a Python controller, and the quad binary has no Python\n\
+         help: run it with `python -m quadsim {command} {path}` (the quadsim Python package; docs/your-controller.md)"
+    )]
+    PythonController {
+        /// The scenario file.
+        scenario: String,
+        /// Its `controller.entry`.
+        entry: String,
+        /// `run` or `sweep`.
+        command: &'static str,
+        /// What the user passed (the scenario or the sweep file).
+        path: String,
+    },
     /// The scenario could not be read, parsed or validated (its message
     /// names the file, line and column or the key, and what is allowed).
     #[error("{0}")]

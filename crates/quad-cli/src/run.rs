@@ -33,6 +33,14 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         }
     }
     let Loaded { scenario, plan } = check::load(&args.scenario, &sets)?;
+    if let Some(python) = &plan.python_controller {
+        return Err(CliError::PythonController {
+            scenario: args.scenario.display().to_string(),
+            entry: python.entry.clone(),
+            command: "run",
+            path: args.scenario.display().to_string(),
+        });
+    }
     let formats = plan.output.formats;
     let keep_log = formats.contains(Format::Csv) || formats.contains(Format::Mcap);
     let dir = args

@@ -82,6 +82,15 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<Verdict> {
         boundary,
     };
     let sweep = Sweep::load(&args.sweep, &adjust)?;
+    if let Some(python) = sweep.python_controller() {
+        return Err(crate::error::CliError::PythonController {
+            scenario: sweep.scenario_origin(),
+            entry: python.entry,
+            command: "sweep",
+            path: args.sweep.display().to_string(),
+        }
+        .into());
+    }
     let dir = args
         .out
         .clone()

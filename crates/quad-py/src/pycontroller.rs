@@ -860,6 +860,29 @@ impl Request {
         }))
     }
 
+    /// The request of the controller a scenario names (`controller.kind =
+    /// "python"`): the object built (for a run) or its factory (for a
+    /// sweep), by `quadsim._entry`.
+    pub(crate) fn named(
+        py: Python<'_>,
+        named: &quad_scenario::controller::PythonController,
+        factory: bool,
+    ) -> PyResult<Self> {
+        let args = serde_json::to_value(&named.args)
+            .map_err(|e| errors::scenario(format!("controller.args: {e}")))?;
+        let args = crate::convert::from_json(py, &args)?;
+        let entry = py.import("quadsim._entry")?;
+        let object = entry
+            .getattr(if factory { "factory" } else { "build" })?
+            .call1((named.entry.as_str(), args))?;
+        Ok(Self {
+            object: object.unbind(),
+            interface: None,
+            abstraction: None,
+            timeout: None,
+        })
+    }
+
     /// The controller of `object` (this request's object, or what its
     /// factory made) for a run of `scenario`'s `plan`.
     pub(crate) fn build(

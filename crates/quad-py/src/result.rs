@@ -76,6 +76,11 @@ pub fn run(
     let scenario = scenario::resolve(scenario, &overrides)?;
     let overrides = convert::args(&overrides);
     let plan = scenario.plan()?;
+    let request = match (request, &plan.python_controller) {
+        (Some(r), _) => Some(r),
+        (None, Some(named)) => Some(pycontroller::Request::named(py, named, false)?),
+        (None, None) => None,
+    };
     if let Some(request) = request {
         return run_python(py, start, &request, scenario, overrides, plan);
     }

@@ -231,7 +231,13 @@ impl Sweep {
     ) -> PyResult<SweepResult> {
         match crate::pycontroller::Request::from_args(controller, None, None, timeout)? {
             Some(request) => Self::run_python(slf, threads, start, stop, progress, None, &request),
-            None => Self::run_until(slf, threads, start, stop, progress, None),
+            None => match slf.get().inner.python_controller() {
+                Some(named) => {
+                    let request = crate::pycontroller::Request::named(slf.py(), &named, true)?;
+                    Self::run_python(slf, threads, start, stop, progress, None, &request)
+                }
+                None => Self::run_until(slf, threads, start, stop, progress, None),
+            },
         }
     }
 

@@ -46,7 +46,18 @@ pub fn sweep_batch<'py>(
             cancelled,
             &request,
         ),
-        None => Sweep::run_until(sweep, threads, Some(start), Some(stop), None, cancelled),
+        None => match sweep.get().inner.python_controller() {
+            Some(named) => Sweep::run_python(
+                sweep,
+                threads,
+                Some(start),
+                Some(stop),
+                None,
+                cancelled,
+                &crate::pycontroller::Request::named(sweep.py(), &named, true)?,
+            ),
+            None => Sweep::run_until(sweep, threads, Some(start), Some(stop), None, cancelled),
+        },
     }
 }
 

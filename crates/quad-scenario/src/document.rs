@@ -249,8 +249,9 @@ impl Document {
         let controller = self.controller();
         let mission = self.mission();
         match (root, controller, mission) {
-            (Ok(mut scenario), Ok(controller), Ok(mission)) => {
+            (Ok(mut scenario), Ok((controller, python)), Ok(mission)) => {
                 scenario.controller = controller;
+                scenario.python_controller = python;
                 scenario.mission = mission;
                 Ok(scenario)
             }
@@ -329,12 +330,20 @@ impl Document {
         })
     }
 
-    /// `[controller]`, by its `kind` (default `"smc"`).
-    fn controller(&self) -> Result<ControllerSpec, ScenarioError> {
+    /// `[controller]`, by its `kind` (default `"smc"`), or a Python
+    /// controller (`kind = "python"`) with the default spec.
+    fn controller(
+        &self,
+    ) -> Result<(ControllerSpec, Option<crate::controller::PythonController>), ScenarioError> {
         let Some(value) = self.table.get("controller") else {
-            return Ok(ControllerSpec::default());
+            return Ok((ControllerSpec::default(), None));
         };
         let mut table = self.table_at(value, "controller", "a table ([controller])")?;
+        if table.get("kind").and_then(toml::Value::as_str) == Some(crate::controller::PYTHON_KIND) {
+            return self
+                .python_controller(table)
+                .map(|p| (ControllerSpec::default(), Some(p)));
+        }
         let kind = match table.remove("kind") {
             None => ControllerKind::default(),
             Some(kind) => self.typed::<ControllerKind>(kind, "controller.kind")?,
@@ -342,6 +351,7 @@ impl Document {
         self.deserialize(toml::Value::Table(table), "controller", |d| {
             crate::controller::deserialize_spec(kind, d)
         })
+        .map(|spec| (spec, None))
         .map_err(|e| {
             with_tag(
                 e,
@@ -349,6 +359,63 @@ impl Document {
                 format!("a `kind = \"{}\"` controller", kind.name()),
             )
         })
+    }
+
+    /// `[controller]` of `kind = "python"`: `entry` (required,
+    /// `module:Class`) and `args` (a table), nothing else.
+    fn python_controller(
+        &self,
+        mut table: toml::Table,
+    ) -> Result<crate::controller::PythonController, ScenarioError> {
+        table.remove("kind");
+        let invalid = |key: &str, value: String, allowed: &str| ScenarioError::Invalid {
+            origin: self.origin.clone(),
+            at: self.spans.value(key),
+            key: key.to_owned(),
+            value,
+            allowed: allowed.to_owned(),
+        };
+        let entry = match table.remove("entry") {
+            Some(toml::Value::String(e))
+                if e.split_once(':')
+                    .is_some_and(|(m, c)| !m.is_empty() && !c.is_empty()) =>
+            {
+                e
+            }
+            Some(other) => {
+                return Err(invalid(
+                    "controller.entry",
+                    other.to_string(),
+                    "must be \"module:Class\", a class of an importable module (e.g. \"pd:PD\")",
+                ));
+            }
+            None => {
+                return Err(invalid(
+                    "controller.entry",
+                    "missing".into(),
+                    "is required with kind = \"python\": \"module:Class\" (e.g. \"pd:PD\")",
+                ));
+            }
+        };
+        let args = match table.remove("args") {
+            None => toml::Table::new(),
+            Some(toml::Value::Table(t)) => t,
+            Some(other) => {
+                return Err(invalid(
+                    "controller.args",
+                    other.to_string(),
+                    "must be a table of the class's keyword arguments",
+                ));
+            }
+        };
+        if let Some(key) = table.keys().next() {
+            return Err(invalid(
+                &format!("controller.{key}"),
+                String::new(),
+                "is not a key of a `kind = \"python\"` controller: its keys are kind, entry, args",
+            ));
+        }
+        Ok(crate::controller::PythonController { entry, args })
     }
 
     /// `[[mission]]`, each segment by its `type`.

@@ -316,6 +316,13 @@ impl Sweep {
         Ok(sweep)
     }
 
+    /// The Python controller the base scenario names (`controller.kind =
+    /// "python"`), which its runs fly: quad-py's sweeps build it, `quad
+    /// sweep` refuses the sweep.
+    pub fn python_controller(&self) -> Option<quad_scenario::controller::PythonController> {
+        self.base.scenario().ok().and_then(|s| s.python_controller)
+    }
+
     /// The base scenario's path as text (for errors and replay commands).
     pub fn scenario_origin(&self) -> String {
         self.scenario.display().to_string()

@@ -4,7 +4,9 @@
   a run.csv or run.mcap (PNG at 300 dpi, or vector PDF/SVG).
 - ``run SCENARIO --controller module:Class [--controller-arg KEY=VALUE]...``:
   ``quad run`` with a Python controller (docs/your-controller.md): the
-  scenario's loop, guidance, evaluation and files, its report.
+  scenario's loop, guidance, evaluation and files, its report. Without
+  ``--controller``, the scenario's own (``controller.kind = "python"``,
+  ``controller.entry``, ``controller.args``), or its built-in one.
 - ``sweep SWEEP --controller module:Class [...] [--workers N | --dask N]``:
   ``quad sweep`` with a Python controller built for each run, here or on a
   process pool or a Dask LocalCluster of N workers.
@@ -42,40 +44,26 @@ def _value(text: str) -> Any:
         return text
 
 
-def _factory(entry: str, args: Sequence[str]) -> Callable[[], Any]:
+def _factory(entry: Optional[str], args: Sequence[str]) -> Optional[Callable[[], Any]]:
     """``module:Class`` with ``KEY=VALUE`` keyword arguments, as a picklable
-    factory (the class and its arguments). The current directory is
-    importable, as with ``python -m``."""
-    import functools
-    import importlib
+    factory; None without ``--controller`` (the scenario's own)."""
+    from ._entry import factory
 
-    module, _, name = entry.partition(":")
-    if not module or not name:
-        raise ValueError(f"--controller {entry!r}: expected module:Class (e.g. pd:PD)")
-    if "" not in sys.path and os.getcwd() not in sys.path:
-        sys.path.insert(0, os.getcwd())
-    try:
-        obj: Any = importlib.import_module(module)
-    except ImportError as e:
-        raise ValueError(f"--controller {entry!r}: cannot import {module!r}: {e}") from e
-    for part in name.split("."):
-        try:
-            obj = getattr(obj, part)
-        except AttributeError:
-            raise ValueError(f"--controller {entry!r}: module {module!r} has no {name!r}") from None
     kwargs = {}
     for a in args:
         key, eq, value = a.partition("=")
         if not eq or not key.isidentifier():
             raise ValueError(f"--controller-arg {a!r}: expected KEY=VALUE with KEY a keyword argument")
         kwargs[key] = _value(value)
-    if not callable(obj):
-        raise ValueError(f"--controller {entry!r}: {name} is not a class or a function")
-    return functools.partial(obj, **kwargs) if kwargs else obj
+    if entry is None:
+        if kwargs:
+            raise ValueError("--controller-arg applies to --controller: give it too")
+        return None
+    return factory(entry, kwargs)
 
 
 def _controller_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--controller", required=True, metavar="MODULE:CLASS", help="the Python controller: a class (or function returning one) of an importable module, e.g. pd:PD")
+    p.add_argument("--controller", metavar="MODULE:CLASS", help="the Python controller: a class (or function returning one) of an importable module, e.g. pd:PD (default: the scenario's controller.entry)")
     p.add_argument("--controller-arg", action="append", default=[], metavar="KEY=VALUE", help="a keyword argument of the class (a Python literal, else a string); repeatable")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scenario key, as quad's --set; repeatable")
     p.add_argument("--timeout", type=float, help="longest wall time of one controller update, s")
@@ -89,7 +77,13 @@ def _run(args: argparse.Namespace) -> int:
     try:
         factory = _factory(args.controller, args.controller_arg)
         scenario = quadsim.Scenario(args.scenario).replace(args.set)
-        controller = factory()
+        if factory is not None:
+            try:
+                controller = factory()
+            except TypeError as e:
+                raise ValueError(f"--controller {args.controller}: {e}") from e
+        else:
+            controller = None
         result = quadsim.run(
             scenario,
             controller=controller,

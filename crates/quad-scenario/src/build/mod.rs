@@ -39,6 +39,10 @@ pub struct Plan {
     pub output: OutputPlan,
     /// What must hold for the run to pass.
     pub pass: PassCriteria,
+    /// The Python controller the scenario names (`controller.kind =
+    /// "python"`), which flies instead of `setup.controller`: quad-py's
+    /// front ends fly it, the `quad` binary refuses the scenario.
+    pub python_controller: Option<crate::controller::PythonController>,
 }
 
 impl Plan {
@@ -244,6 +248,7 @@ impl Scenario {
             setup,
             output,
             pass,
+            python_controller: self.python_controller.clone(),
         })
     }
 }

@@ -93,6 +93,24 @@ macro_rules! specs {
 
 quad_controllers::for_each_controller!(specs);
 
+/// A Python controller a scenario names: `[controller]` with `kind =
+/// "python"`, `entry = "module:Class"` (a class of an importable module,
+/// or a function that returns a controller) and `args` (the keyword
+/// arguments it is called with). The controller's own model of the vehicle
+/// is the vehicle's (its rotor limits bound the commands). `python -m
+/// quadsim run` and `quadsim.run` fly it (docs/your-controller.md); the
+/// `quad` binary, which has no Python, refuses it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PythonController {
+    /// `module:Class`.
+    pub entry: String,
+    /// The keyword arguments of the class (a TOML table).
+    pub args: toml::Table,
+}
+
+/// `controller.kind`'s value that names a Python controller.
+pub const PYTHON_KIND: &str = "python";
+
 impl Default for ControllerSpec {
     fn default() -> Self {
         Self::Smc(SmcSpec::default())

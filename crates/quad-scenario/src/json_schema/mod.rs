@@ -240,6 +240,26 @@ pub(crate) fn smc_kind_is_optional(schema: &mut Schema) {
     let Some(Value::Array(variants)) = schema.get_mut("oneOf") else {
         return;
     };
+    // NOTE: `kind = "python"` is read by hand (document.rs), not by a
+    // spec of quad-controllers' list: its variant is written here.
+    variants.push(serde_json::json!({
+        "description": "`kind = \"python\"`: a Python controller (docs/your-controller.md), flown by `python -m quadsim run`; the `quad` binary refuses it.",
+        "type": "object",
+        "properties": {
+            "kind": { "type": "string", "const": "python" },
+            "entry": {
+                "description": "The controller: `module:Class`, a class (or a function returning a controller) of an importable module, e.g. `pd:PD`.",
+                "type": "string",
+                "pattern": "^[^:]+:[^:]+$"
+            },
+            "args": {
+                "description": "The keyword arguments the class is called with.",
+                "type": "object"
+            }
+        },
+        "required": ["kind", "entry"],
+        "additionalProperties": false
+    }));
     for variant in variants {
         let is_smc = variant
             .pointer("/properties/kind/const")

@@ -49,6 +49,12 @@ pub struct Scenario {
     /// its own model of the vehicle.
     #[serde(default, deserialize_with = "by_kind")]
     pub controller: ControllerSpec,
+    /// A Python controller instead (`controller.kind = "python"`), read with
+    /// `[controller]`; `controller` is then the default one, whose model
+    /// of the vehicle the Python controller's commands are bounded by.
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub python_controller: Option<crate::controller::PythonController>,
     /// Initial state (on the ground at the origin by default).
     #[serde(default)]
     pub initial: Initial,
