@@ -513,7 +513,7 @@ impl RunResult {
         self.write(py, Format::Summary, crate::args::path(path, "path")?)
     }
 
-    /// Writes the run's files into the folder `dir` as one set, as `quad
+    /// Writes the run's files into the folder `dir` (made if need be) as one set, as `quad
     /// run --out DIR` does (run.csv, run.mcap, summary.json: the
     /// scenario's `[output]` formats, or `formats`, a list of `"csv"`,
     /// `"mcap"`, `"summary"`): staged, then moved in, so that no file of an
@@ -539,6 +539,12 @@ impl RunResult {
                 })
                 .collect::<PyResult<_>>()?,
         };
+        std::fs::create_dir_all(&dir).map_err(|e| {
+            errors::output(format!(
+                "cannot create the folder `{}`: {e}",
+                dir.display()
+            ))
+        })?;
         let written = py
             .detach(|| quad_output::write_all(&dir, formats, &self.plan, &self.flight))
             .map_err(|e| errors::from_output(&e))?;
