@@ -37,7 +37,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 ROOT = Path(__file__).resolve().parent.parent
 SELF = "scripts/docs_figures.py"
@@ -152,9 +152,52 @@ def comparison_tuning() -> str:
     return "\n".join(out) + "\n"
 
 
-def comparison(runs: int = 200) -> str:
+def python_boundary(factory, key: str, lo: float, hi: float, tol: float, overrides: List[str]) -> dict:
+    """quad-sweep's failure-boundary bisection (crates/quad-sweep/src/boundary.rs,
+    the same probes: the sweep's base scenario, its fixed overrides, run 0's
+    seed) with a Python controller built by `factory` for each probe."""
+    q = quadsim()
+    sweep = q.Sweep(path(SWEEP))
+    seed0 = int(q.sweep(path(SWEEP), runs=1, progress=False).seed[0])
+    base = [*sweep.overrides, *overrides, f"sim.seed={seed0}"]
+
+    def passes(v: float) -> bool:
+        return q.run(sweep.scenario, overrides=[*base, f"{key}={v!r}"], controller=factory()).passed
+
+    if not passes(lo):
+        return {"key": key, "status": "fails_at_from", "passing": None, "failing": lo}
+    if passes(hi):
+        return {"key": key, "status": "passes_at_to", "passing": hi, "failing": None}
+    good, bad = lo, hi
+    for _ in range(64):
+        if abs(bad - good) <= tol:
+            break
+        mid = 0.5 * (good + bad)
+        if mid in (good, bad):
+            break
+        if passes(mid):
+            good = mid
+        else:
+            bad = mid
+    return {"key": key, "status": "found", "passing": good, "failing": bad}
+
+
+def comparison(runs: int = 200, extra: Optional[Dict[str, Any]] = None) -> str:
+    """The comparison's tables; `extra` adds Python controllers (name ->
+    factory, docs/your-controller.md) beside the built-ins, flown on the same
+    seeds: the sweep with `controller=`, the boundaries by
+    `python_boundary`, the tracking runs with `controller=`."""
     q = quadsim()
     results: Dict[str, dict] = {}
+    for name, factory in (extra or {}).items():
+        t0 = time.monotonic()
+        r = {"sweep": q.sweep(path(SWEEP), runs=runs, controller=factory, progress=False).summary, "boundary": {}, "tracking": {}}
+        for b, (key, lo, hi, tol, err) in BOUNDARIES.items():
+            r["boundary"][b] = python_boundary(factory, key, lo, hi, tol, [f"pass.max_position_error={err}"])
+        for t, targs in TRACKS.items():
+            r["tracking"][t] = q.run(path(TRACKING), overrides=targs, controller=factory()).metrics
+        results[name] = r
+        log(f"comparison: {name} in {time.monotonic() - t0:.1f} s")
     for name, sets in CONTROLLERS.items():
         t0 = time.monotonic()
         r: dict = {"sweep": q.sweep(path(SWEEP), runs=runs, overrides=sets).summary, "boundary": {}, "tracking": {}}
@@ -167,7 +210,9 @@ def comparison(runs: int = 200) -> str:
             r["tracking"][t] = run(TRACKING, [*targs, *sets]).metrics
         results[name] = r
         log(f"comparison: {name} in {time.monotonic() - t0:.1f} s")
-    return comparison_tables(results, runs)
+    # The built-ins first, as the page has them; then the others.
+    order = [*CONTROLLERS, *(extra or {})]
+    return comparison_tables({k: results[k] for k in order}, runs)
 
 
 def comparison_tables(results: dict, runs: int) -> str:

@@ -540,10 +540,7 @@ impl RunResult {
                 .collect::<PyResult<_>>()?,
         };
         std::fs::create_dir_all(&dir).map_err(|e| {
-            errors::output(format!(
-                "cannot create the folder `{}`: {e}",
-                dir.display()
-            ))
+            errors::output(format!("cannot create the folder `{}`: {e}", dir.display()))
         })?;
         let written = py
             .detach(|| quad_output::write_all(&dir, formats, &self.plan, &self.flight))
