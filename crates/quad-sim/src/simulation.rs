@@ -214,7 +214,7 @@ impl Simulation {
         let every = (self.steps / 100).max(1);
         loop {
             if let Some(termination) = self.step(recorder) {
-                if self.controller.fault().is_some() {
+                if self.faulted() {
                     return None;
                 }
                 progress(1.0);
@@ -227,12 +227,25 @@ impl Simulation {
             // every update: the built-in controllers never fault, and a
             // virtual call per tick would cost their loop; a faulted
             // controller holds a safe command meanwhile.
-            if self.step % STOP_CHECK_STEPS == 0
-                && (stop.load(Ordering::Relaxed) || self.controller.fault().is_some())
-            {
+            if self.step % STOP_CHECK_STEPS == 0 && self.stopped(stop) {
                 return None;
             }
         }
+    }
+
+    /// Whether `stop` is set or the controller has faulted: out of line, so
+    /// that the loop around [`Simulation::step`] is the one it was without
+    /// the fault (callgrind: the same instructions per step).
+    #[cold]
+    #[inline(never)]
+    fn stopped(&self, stop: &AtomicBool) -> bool {
+        stop.load(Ordering::Relaxed) || self.faulted()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn faulted(&self) -> bool {
+        self.controller.fault().is_some()
     }
 
     /// The controller's fault
