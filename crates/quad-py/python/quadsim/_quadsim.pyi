@@ -13,6 +13,7 @@ __all__ = [
     "BusyError",
     "CHANNELS",
     "Controller",
+    "ControllerError",
     "NativeEnv",
     "NativeVecEnv",
     "OutputError",
@@ -23,6 +24,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Se3",
+    "Setpoint",
     "SimulationError",
     "Smc",
     "Sweep",
@@ -32,6 +34,7 @@ __all__ = [
     "_restore_scenario",
     "_restore_sweep",
     "_restore_sweep_result",
+    "_run_info",
     "_sweep_batch",
     "_sweep_concat",
     "boundary",
@@ -56,6 +59,7 @@ class ArgumentError(ScenarioError, TypeError): ...
 class BusyError(QuadsimError, RuntimeError): ...
 class ControllerError(SimulationError): ...
 
+@final
 class Setpoint:
     """The set-point a Python controller receives (docs/your-controller.md)."""
     @property
