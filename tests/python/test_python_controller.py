@@ -395,3 +395,15 @@ def test_the_quad_binary_refuses_a_python_controller_and_says_what_to_run(tmp_pa
     # quadsim's sweep flies it, building the named controller for each run.
     s = quadsim.sweep(str(sweep), progress=False)
     assert len(s) == 2 and all(s.passed)
+
+
+def test_compare_controllers_prints_a_python_controller_beside_the_built_ins():
+    p = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "compare-controllers"), "--runs", "4", "--controller", "pd:PD"],
+        cwd=ROOT / "examples" / "controllers", capture_output=True, text=True, timeout=900,
+    )
+    assert p.returncode == 0, p.stderr
+    rows = [line for line in p.stdout.splitlines() if line.startswith("| pd:PD |")]
+    assert len(rows) == 3, p.stdout  # robustness, failure boundaries, tracking
+    for builtin in ("SMC, tuned", "PID (PX4-style)", "SE(3) (Lee et al.)"):
+        assert p.stdout.count(f"| {builtin} |") == 3
