@@ -20,6 +20,8 @@ Exit codes:
   3  a processor-in-the-loop run (--pil) failed: QEMU or the board image
      missing, QEMU exited, no frame within --pil-timeout, a corrupt, lost
      or late frame, or a fault the board reported (no files written)
+  4  the live view (--live, replay) could not start: its --port is in use
+     (the message names it; nothing run or written)
   130  stopped by SIGINT or SIGTERM: a run or init at once (its unfinished
        files removed, the previous ones kept); a sweep between batches
        (its runs kept: --resume; a second signal stops it at once)";
@@ -39,7 +41,9 @@ Examples:
   quad run scenarios/full-mission.toml
   quad run scenarios/starter.toml --out /tmp/run1 --format csv,summary
   quad run scenarios/starter.toml --set sim.seed=7 --set vehicle.mass=0.8 --quiet
-  quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'";
+  quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'
+  quad run scenarios/full-mission.toml --live          watch it in Foxglove at real time
+  quad run scenarios/full-mission.toml --live --speed 5 --port 9000 --live-linger 10";
 
 /// `quad run`'s after-help: examples, the output files (from
 /// [`Format::ALL`]), exit codes.
@@ -138,6 +142,72 @@ pub enum Command {
     /// List the vehicle library's presets with their key figures
     #[command(after_help = format!("{PRESETS_EXAMPLES}\n\n{EXIT_CODES}"))]
     Presets,
+    /// Serve a recorded run.mcap live to Foxglove (WebSocket, 127.0.0.1)
+    #[command(after_help = format!("{REPLAY_EXAMPLES}\n\n{EXIT_CODES}"))]
+    Replay(ReplayArgs),
+}
+
+const REPLAY_EXAMPLES: &str = "\
+Examples:
+  quad replay out/full-mission/run.mcap
+  quad replay out/full-mission/ --speed 10 --port 9000
+  quad replay out/full-mission/run.mcap --speed max --live-linger 5
+
+Every message of the file is sent on its topic, with its schema and
+encoding, paced by its log time; then the last message of every topic again
+each second until Ctrl-C (or --live-linger). Connect Foxglove to
+ws://127.0.0.1:PORT and open docs/foxglove/quadsim-layout.json
+(docs/live-view.md).";
+
+/// How a live view is served: `--port`, `--speed`, `--live-linger`.
+#[derive(Debug, Args)]
+pub struct LiveArgs {
+    /// Port of the live view on 127.0.0.1 (0: any free one, printed)
+    #[arg(long, value_name = "N", default_value_t = quad_live::DEFAULT_PORT)]
+    pub port: u16,
+    /// Pace of the live view: sim seconds per wall second (1 is real time,
+    /// 10 ten times faster), or `max` (as fast as the rows come)
+    #[arg(long, value_name = "X|max", default_value = "1", value_parser = speed)]
+    pub speed: quad_live::Speed,
+    /// After the last row has been sent, keep serving the last state for
+    /// this long, s [default: until Ctrl-C]
+    #[arg(long, value_name = "SECONDS", value_parser = linger)]
+    pub live_linger: Option<Duration>,
+}
+
+/// `--speed`: a positive factor or `max`.
+fn speed(text: &str) -> Result<quad_live::Speed, String> {
+    if text.trim() == "max" {
+        return Ok(quad_live::Speed::Max);
+    }
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 1e-3 && x <= 1e6 => Ok(quad_live::Speed::Factor(x)),
+        _ => {
+            Err("must be `max` or a number from 0.001 to 1e6 (sim seconds per wall second)".into())
+        }
+    }
+}
+
+/// `--live-linger`: 0 (exit at once) to a day.
+fn linger(text: &str) -> Result<Duration, String> {
+    if text.trim().parse::<f64>() == Ok(0.0) {
+        return Ok(Duration::ZERO);
+    }
+    seconds(text).map_err(|e| format!("{e}, or 0 to exit as soon as the last row is sent"))
+}
+
+/// Arguments of `quad replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// The recording: a run.mcap, or the output folder that holds one
+    #[arg(value_name = "RUN.mcap")]
+    pub recording: PathBuf,
+    /// Serve it live (what replay does; accepted for symmetry with `quad run --live`)
+    #[arg(long)]
+    pub live: bool,
+    /// The view.
+    #[command(flatten)]
+    pub view: LiveArgs,
 }
 
 /// `--set KEY=VALUE`, repeatable.
@@ -194,6 +264,14 @@ pub struct RunArgs {
     /// Longest wait for one frame from the board with --pil, s (wall clock; 0.001 to 86400)
     #[arg(long, value_name = "SECONDS", default_value = "10", value_parser = seconds)]
     pub pil_timeout: Duration,
+    /// Serve the run live to Foxglove over its WebSocket protocol on
+    /// 127.0.0.1 while it flies (docs/live-view.md); the files are written
+    /// as without it, byte for byte
+    #[arg(long, conflicts_with_all = ["pil", "pil_host"])]
+    pub live: bool,
+    /// The live view (with --live).
+    #[command(flatten)]
+    pub view: LiveArgs,
 }
 
 /// The shortest and the longest duration an argument may give, s: 1 ms

@@ -10,7 +10,8 @@ use quad_sim::SetupError;
 use quad_sim::metrics::MetricsError;
 
 /// A command could not do its job. Every variant exits with code 2 but a
-/// failed processor-in-the-loop link (3, [`CliError::exit_code`]).
+/// failed processor-in-the-loop link (3) and a live view that could not
+/// start (4, [`CliError::exit_code`]).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The scenario could not be read, parsed or validated (its message
@@ -101,6 +102,12 @@ pub enum CliError {
     /// A processor-in-the-loop run failed.
     #[error("processor in the loop: {0}")]
     Pil(#[from] quad_pil_host::PilError),
+    /// The live view could not start (its port is in use).
+    #[error("{0}")]
+    Live(#[from] quad_live::LiveError),
+    /// A recording could not be replayed.
+    #[error("{0}")]
+    Replay(#[from] quad_live::ReplayError),
     /// `quad init` was given a name that cannot name a scenario.
     #[error("`{name}` cannot name a scenario: {reason}")]
     InitName {
@@ -111,6 +118,9 @@ pub enum CliError {
     },
 }
 
+/// Exit code of a live view that could not start (its port in use).
+pub const EXIT_LIVE: u8 = 4;
+
 impl CliError {
     /// The process exit code: 3 for a failed processor-in-the-loop link, 2
     /// for everything else (a scenario the board cannot fly is bad input).
@@ -119,6 +129,7 @@ impl CliError {
         match self {
             Self::Pil(PilError::Config(_) | PilError::Setup(_)) => 2,
             Self::Pil(_) => 3,
+            Self::Live(_) | Self::Replay(quad_live::ReplayError::Live(_)) => EXIT_LIVE,
             _ => 2,
         }
     }

@@ -92,9 +92,33 @@ fn dispatch(cli: Cli) -> anyhow::Result<Verdict> {
             init::init(&args)?
         }
         Command::Sweep(args) => sweep::sweep(&args)?,
+        Command::Replay(args) => {
+            signals::stop_at_once();
+            replay(&args)?
+        }
         Command::Presets => {
             stdout::print(&quad_scenario::vehicles::table())?;
             Verdict::Success
         }
     })
+}
+
+/// `quad replay`: a recording served live.
+fn replay(args: &cli::ReplayArgs) -> Result<Verdict, error::CliError> {
+    let path = if args.recording.is_dir() {
+        args.recording.join(quad_output::Format::Mcap.file_name())
+    } else {
+        args.recording.clone()
+    };
+    // Replay writes nothing: a signal ends it with 0.
+    signals::serving_after_run(0);
+    let view = &args.view;
+    quad_live::replay(&path, view.port, view.speed, view.live_linger, |port| {
+        stdout::eprint(&format!(
+            "live: serving {} at ws://127.0.0.1:{port} (Foxglove: Open connection, Foxglove \
+             WebSocket; layout docs/foxglove/quadsim-layout.json)\n",
+            path.display()
+        ));
+    })?;
+    Ok(Verdict::Success)
 }

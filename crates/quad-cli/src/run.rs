@@ -39,8 +39,8 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&plan.setup.name));
-    // The lock is held until the files are written (the end of `run`).
-    let _lock = if formats.is_empty() {
+    // The lock is held until the files are written.
+    let lock = if formats.is_empty() {
         None
     } else {
         crate::out_dir::prepare(&dir)?;
@@ -56,9 +56,29 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     };
 
     timings.lap("load and validate");
+    let setup_error = |source| CliError::Setup {
+        origin: args.scenario.display().to_string(),
+        source,
+    };
+    let live = if args.live {
+        Some(start_live(args, &plan).map_err(|e| match e {
+            LiveStart::Setup(source) => setup_error(source),
+            LiveStart::Live(e) => CliError::Live(e),
+        })?)
+    } else {
+        None
+    };
     let mut progress = Progress::new(args.quiet, plan.setup.timing.duration);
     let pil = pil_target(args)?;
     let (flight, pil_report) = match &pil {
+        None if live.is_some() => {
+            let live = live.as_ref().expect("checked");
+            let mut recorder = live.recorder();
+            let flight = plan
+                .fly_watched(keep_log, &mut recorder, |f| progress.update(f))
+                .map_err(setup_error)?;
+            (flight, None)
+        }
         None => {
             let flight = plan
                 .fly_keeping(keep_log, |f| progress.update(f))
@@ -132,11 +152,63 @@ pub fn run(args: &RunArgs) -> Result<Verdict, CliError> {
     }
     timings.lap("report");
     timings.print();
-    Ok(if evaluation.passed {
+    let verdict = if evaluation.passed {
         Verdict::Success
     } else {
         Verdict::Failed
-    })
+    };
+    drop(lock);
+    if let Some(live) = live {
+        finish_live(live, &args.view, verdict);
+    }
+    Ok(verdict)
+}
+
+/// Why the live view did not start.
+enum LiveStart {
+    Setup(quad_sim::SetupError),
+    Live(quad_live::LiveError),
+}
+
+/// Starts the live view of `plan`'s run and says where on stderr.
+fn start_live(args: &RunArgs, plan: &quad_scenario::Plan) -> Result<quad_live::Live, LiveStart> {
+    let layout = quad_sim::Simulation::new(plan.setup.clone())
+        .map_err(LiveStart::Setup)?
+        .layout();
+    let live = quad_live::Live::start(
+        &plan.setup.name,
+        &layout,
+        quad_live::Geometry::of(&plan.setup.plant),
+        args.view.port,
+        args.view.speed,
+    )
+    .map_err(LiveStart::Live)?;
+    crate::stdout::eprint(&format!(
+        "live: serving the run at {} (Foxglove: Open connection, Foxglove WebSocket; \
+         layout docs/foxglove/quadsim-layout.json)\n",
+        live.url()
+    ));
+    Ok(live)
+}
+
+/// Sends the rest of the run at the view's pace, then serves its last
+/// state for `--live-linger` or until a signal (which then exits with the
+/// run's code: its files are written).
+fn finish_live(live: quad_live::Live, view: &crate::cli::LiveArgs, verdict: Verdict) {
+    crate::signals::serving_after_run(match verdict {
+        Verdict::Failed => 1,
+        _ => 0,
+    });
+    let until = match view.live_linger {
+        Some(d) => format!("for {} s", d.as_secs_f64()),
+        None => "until Ctrl-C".into(),
+    };
+    crate::stdout::eprint(&format!(
+        "live: the run is over and its files are written; its rows are sent at the view's pace, \
+         then its last state is served at {} {until}\n",
+        live.url()
+    ));
+    live.finish(view.live_linger);
 }
 
 /// Where `--pil` or `--pil-host` fly the flight software, if they do.

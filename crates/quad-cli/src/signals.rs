@@ -6,13 +6,29 @@
 //! sweep stops between batches at the first signal (its runs kept for
 //! `--resume`), and at the second like `quad run`.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
 /// Exit code of a command stopped by a signal (128 + SIGINT).
 pub const EXIT_INTERRUPTED: i32 = 130;
 
-/// Removes what this process was writing, says so, exits 130.
+/// The exit code of a run whose files are written and whose live view is
+/// still being served (-1: none such).
+static SERVING: AtomicI32 = AtomicI32::new(-1);
+
+/// From now on, a signal ends the process with `code` (the run's verdict):
+/// its files are written, only its live view is still being served.
+pub fn serving_after_run(code: u8) {
+    SERVING.store(i32::from(code), Ordering::SeqCst);
+}
+
+/// Removes what this process was writing, says so, exits 130; or, once the
+/// files are written and only the live view runs, exits with the run's code.
 fn stop_now() -> ! {
+    let serving = SERVING.load(Ordering::SeqCst);
+    if serving >= 0 {
+        crate::stdout::eprint("quad: live view stopped\n");
+        std::process::exit(serving);
+    }
     quad_pil_host::stop_emulators();
     let removed = quad_output::remove_temporaries();
     crate::stdout::eprint(&format!(

@@ -11,6 +11,7 @@ use crate::evaluation::pil::PilReport;
 use crate::evaluation::{Evaluation, EvaluationPlan, Evaluator};
 use crate::log::Log;
 use crate::metrics::{self, Metrics, MetricsError, Window};
+use crate::record::Recorder;
 use crate::setup::Setup;
 use crate::simulation::{SetupError, Simulation};
 use crate::termination::Termination;
@@ -85,6 +86,51 @@ pub fn fly_keeping(
     Ok(Some(Flight {
         log: Log::new(layout),
         evaluation: evaluator.finish(termination, || whole_run_again(setup, evaluation)),
+        pil: None,
+    }))
+}
+
+/// [`fly_keeping`] with `watcher` shown every row too, after the log and
+/// the evaluator (the live view: quad-live's recorder). The run is the
+/// same, row for row, with or without a watcher; a run without one never
+/// comes here, so its loop is [`fly_keeping`]'s.
+///
+/// # Errors
+///
+/// See [`fly`].
+pub fn fly_watched(
+    setup: &Setup,
+    evaluation: &EvaluationPlan,
+    keep_log: bool,
+    watcher: &mut impl Recorder,
+    progress: impl FnMut(f64),
+    stop: &AtomicBool,
+) -> Result<Option<Flight>, SetupError> {
+    let mut simulation = Simulation::new(setup.clone())?;
+    let layout = simulation.layout();
+    let evaluator = Evaluator::with_capacity(evaluation, evaluator_room(&simulation));
+    if keep_log {
+        let mut recorder = ((Log::new(layout), evaluator), watcher);
+        let Some(termination) = simulation.run_until(&mut recorder, progress, stop) else {
+            return Ok(None);
+        };
+        let ((log, evaluator), _) = recorder;
+        let evaluation = evaluator.finish(termination, || whole_log(evaluation, &log));
+        return Ok(Some(Flight {
+            log,
+            evaluation,
+            pil: None,
+        }));
+    }
+    let mut recorder = (evaluator, watcher);
+    let Some(termination) = simulation.run_until(&mut recorder, progress, stop) else {
+        return Ok(None);
+    };
+    Ok(Some(Flight {
+        log: Log::new(layout),
+        evaluation: recorder
+            .0
+            .finish(termination, || whole_run_again(setup, evaluation)),
         pil: None,
     }))
 }

@@ -309,6 +309,33 @@ impl RowMessages {
     }
 }
 
+/// The [`topics::STATE`] message of a row, as this file writes it (the
+/// live view, quad-live, sends the same bytes): one JSON object with every
+/// channel of the layout in file order.
+pub struct StateJson {
+    keys: Vec<String>,
+    order: Vec<usize>,
+    json: Json,
+}
+
+impl StateJson {
+    /// The encoder of rows of `layout`.
+    pub fn new(layout: &Layout) -> Self {
+        Self {
+            keys: state_keys(layout),
+            order: layout.file_order().collect(),
+            json: Json::with_capacity(4096),
+        }
+    }
+
+    /// The message of `row` (`layout.width()` values in row-index order).
+    pub fn encode(&mut self, row: &[f64]) -> &[u8] {
+        self.json.buf.clear();
+        self.json.state(&self.keys, &self.order, row);
+        &self.json.buf
+    }
+}
+
 /// The JSON schema of [`topics::STATE`]: an object with one `number`
 /// property per channel of `layout` (in file order), its unit and meaning in
 /// the description, all required.

@@ -100,6 +100,30 @@ impl Plan {
         Ok(flight.expect("`never` is never set"))
     }
 
+    /// [`Plan::fly_keeping`] with `watcher` shown every row too
+    /// ([`flight::fly_watched`]: the live view).
+    ///
+    /// # Errors
+    ///
+    /// See [`Plan::fly`].
+    pub fn fly_watched(
+        &self,
+        keep_log: bool,
+        watcher: &mut impl quad_sim::Recorder,
+        progress: impl FnMut(f64),
+    ) -> Result<Flight, SetupError> {
+        let never = AtomicBool::new(false);
+        let flight = flight::fly_watched(
+            &self.setup,
+            &self.evaluation(),
+            keep_log,
+            watcher,
+            progress,
+            &never,
+        )?;
+        Ok(flight.expect("`never` is never set"))
+    }
+
     /// Flies the plan and evaluates it without keeping the log, as a sweep
     /// run does ([`flight::evaluate`]).
     ///
