@@ -6,8 +6,12 @@ Usage: check_mcap.py FILE.mcap [--allow-null] [--schemas DIR] [--quiet]
 Reads FILE with the PyPI `mcap` reader and checks that:
 
 - every channel uses message encoding "json" and schema encoding
-  "jsonschema", and the topics /tf, /reference/pose, /path,
-  /reference/path and /quadsim/state are all there with at least one message;
+  "jsonschema", but the vehicle's scene /quadsim/vehicle, protobuf under
+  the schema of Foxglove's SDK (`foxglove.SceneUpdate`, a FileDescriptorSet),
+  decoded here with `protobuf` and validated as its JSON twin against the
+  published foxglove.SceneUpdate.json; the topics /tf, /reference/pose,
+  /path, /reference/path and /quadsim/state are all there with at least one
+  message (and /quadsim/vehicle with --scene);
 - every foxglove.* schema in the file is byte for byte the published one
   kept in DIR (default: crates/quad-output/src/mcap/schemas/ of this repo,
   copied from the npm package @foxglove/schemas), and every message of a
@@ -19,7 +23,7 @@ Reads FILE with the PyPI `mcap` reader and checks that:
   bool; `null`, written for a non-finite value, fails unless --allow-null);
 - log times never decrease within a topic.
 
-Needs: pip install mcap jsonschema (and zstandard for zstd-compressed files;
+Needs: pip install mcap jsonschema protobuf (and zstandard for zstd-compressed files;
 lz4 comes with mcap). Exits 0 when every check passes, 1 when one fails, 2
 on bad usage or an unreadable file.
 """
@@ -37,6 +41,9 @@ from jsonschema import Draft202012Validator
 from mcap.reader import make_reader
 
 EXPECTED_TOPICS = ["/tf", "/reference/pose", "/path", "/reference/path", "/quadsim/state"]
+SCENE_TOPIC = "/quadsim/vehicle"
+# The protobuf channels a file may have: topic -> schema name.
+PROTOBUF_TOPICS = {SCENE_TOPIC: "foxglove.SceneUpdate"}
 DEFAULT_SCHEMAS = Path(__file__).resolve().parent.parent / "crates/quad-output/src/mcap/schemas"
 MAX_REPORTED = 20
 
@@ -48,6 +55,42 @@ def is_number(v: object) -> bool:
 def stamp_ns(message: dict) -> int:
     t = message["timestamp"]
     return t["sec"] * 1_000_000_000 + t["nsec"]
+
+
+def protobuf_decoder(schema):
+    """The decoder of a protobuf schema (a FileDescriptorSet) of the file."""
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+    files = descriptor_pb2.FileDescriptorSet.FromString(schema.data)
+    pool = descriptor_pool.DescriptorPool()
+    for f in files.file:
+        pool.Add(f)
+    cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(schema.name))
+    return cls.FromString
+
+
+def proto_to_json(message) -> dict:
+    """A decoded protobuf message as the JSON of Foxglove's JSON schemas:
+    every field (defaults too), times as {sec, nsec}, enums as numbers."""
+    from google.protobuf.descriptor import FieldDescriptor
+
+    def value(field, v):
+        if field.type == FieldDescriptor.TYPE_MESSAGE:
+            if field.message_type.full_name in ("google.protobuf.Timestamp", "google.protobuf.Duration"):
+                return {"sec": v.seconds, "nsec": v.nanos}
+            return proto_to_json(v)
+        return v
+
+    out = {}
+    for field in message.DESCRIPTOR.fields:
+        v = getattr(message, field.name)
+        # NOTE: protobuf 6 (upb) has `is_repeated`; older ones `label`.
+        repeated = field.is_repeated if hasattr(field, "is_repeated") else field.label == FieldDescriptor.LABEL_REPEATED
+        if repeated:
+            out[field.name] = [value(field, x) for x in v]
+        else:
+            out[field.name] = value(field, v)
+    return out
 
 
 def check_quaternion(q: dict) -> str | None:
@@ -63,6 +106,7 @@ def main() -> int:
     parser.add_argument("--schemas", type=Path, default=DEFAULT_SCHEMAS,
                         help="folder of the published foxglove.*.json schemas")
     parser.add_argument("--quiet", action="store_true", help="print failures only")
+    parser.add_argument("--scene", action="store_true", help=f"require the vehicle's scene {SCENE_TOPIC}")
     args = parser.parse_args()
 
     failures: list[str] = []
@@ -71,6 +115,7 @@ def main() -> int:
         failures.append(text)
 
     validators: dict[int, Draft202012Validator] = {}
+    decoders: dict[int, object] = {}
     counts: Counter[str] = Counter()
     last_time: dict[str, int] = {}
     state_fields: set[str] | None = None
@@ -81,12 +126,28 @@ def main() -> int:
                 topic = channel.topic
                 counts[topic] += 1
                 where = f"{topic} message {counts[topic] - 1} (log_time {message.log_time})"
-                if channel.message_encoding != "json":
+                protobuf = topic in PROTOBUF_TOPICS
+                if protobuf:
+                    if channel.message_encoding != "protobuf" or schema is None or schema.encoding != "protobuf":
+                        fail(f"{topic}: message encoding {channel.message_encoding!r}, not 'protobuf' under a protobuf schema")
+                        continue
+                    if schema.name != PROTOBUF_TOPICS[topic]:
+                        fail(f"{topic}: schema {schema.name!r}, not {PROTOBUF_TOPICS[topic]!r}")
+                        continue
+                elif channel.message_encoding != "json":
                     fail(f"{topic}: message encoding {channel.message_encoding!r}, not 'json'")
                     continue
-                if schema is None or schema.encoding != "jsonschema":
+                elif schema is None or schema.encoding != "jsonschema":
                     fail(f"{topic}: schema encoding is not 'jsonschema'")
                     continue
+                if protobuf and schema.id not in validators:
+                    decoders[schema.id] = protobuf_decoder(schema)
+                    published = args.schemas / f"{schema.name}.json"
+                    if not published.is_file():
+                        fail(f"{schema.name}: no published schema {published}")
+                        continue
+                    published_json = json.loads(published.read_bytes())
+                    validators[schema.id] = Draft202012Validator(published_json)
                 if schema.id not in validators:
                     schema_json = json.loads(schema.data)
                     Draft202012Validator.check_schema(schema_json)
@@ -103,7 +164,7 @@ def main() -> int:
                     fail(f"{where}: log time goes back from {last_time[topic]}")
                 last_time[topic] = message.log_time
 
-                data = json.loads(message.data)
+                data = proto_to_json(decoders[schema.id](message.data)) if protobuf else json.loads(message.data)
                 if topic == "/quadsim/state":
                     for key, value in data.items():
                         if value is None:
@@ -119,7 +180,13 @@ def main() -> int:
                 for error in validators[schema.id].iter_errors(data):
                     fail(f"{where}: {schema.name}: {error.message} at {list(error.absolute_path)}")
 
-                if schema.name.startswith("foxglove."):
+                if protobuf:
+                    for entity in data["entities"]:
+                        if stamp_ns(entity) != message.log_time:
+                            fail(f"{where}: entity {entity['id']} timestamp {stamp_ns(entity)} ns != log_time")
+                        if entity["frame_id"] not in ("world", "base_link"):
+                            fail(f"{where}: entity {entity['id']} in frame {entity['frame_id']!r}")
+                elif schema.name.startswith("foxglove."):
                     try:
                         if stamp_ns(data) != message.log_time:
                             fail(f"{where}: timestamp {stamp_ns(data)} ns != log_time")
@@ -144,7 +211,7 @@ def main() -> int:
         print(f"check_mcap: cannot read {args.file}: {type(e).__name__}: {e}", file=sys.stderr)
         return 2
 
-    for topic in EXPECTED_TOPICS:
+    for topic in EXPECTED_TOPICS + ([SCENE_TOPIC] if args.scene else []):
         if counts[topic] == 0:
             fail(f"topic {topic} is missing or empty")
 

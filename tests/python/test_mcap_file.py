@@ -1,6 +1,7 @@
 """The CLI's MCAP files pass the official reader (PyPI `mcap`), and their
 foxglove.* messages conform to Foxglove's published JSON schemas
-(scripts/check_mcap.py, which validates with `jsonschema`)."""
+(scripts/check_mcap.py, which validates with `jsonschema`; the vehicle's
+protobuf scene decoded with `protobuf` from the schema the file holds)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from conftest import ROOT
 
 pytest.importorskip("mcap")
 pytest.importorskip("jsonschema")
+pytest.importorskip("google.protobuf")
 
 
 @pytest.mark.parametrize("scenario", ["fig5-outer-loop", "full-mission"])
@@ -26,7 +28,7 @@ def test_cli_mcap_passes_the_official_reader_and_the_foxglove_schemas(quad_cli: 
     )
     assert proc.returncode == 0, proc.stderr
     check = subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / "check_mcap.py"), str(tmp_path / "run.mcap")],
+        [sys.executable, str(ROOT / "scripts" / "check_mcap.py"), str(tmp_path / "run.mcap"), "--scene"],
         capture_output=True,
         text=True,
         cwd=ROOT,

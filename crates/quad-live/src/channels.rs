@@ -16,11 +16,9 @@ use quad_sim::channels::{
     Layout, PITCH, PITCH_REF, ROLL, ROLL_REF, T, X, X_REF, Y, Y_REF, YAW, YAW_REF, Z, Z_REF,
 };
 
-use crate::scene::{Geometry, scene};
+use quad_output::mcap::scene::{Geometry, scene};
 
-/// The vehicle's scene, `foxglove.SceneUpdate` (live only: see
-/// docs/live-view.md).
-pub const SCENE: &str = "/quadsim/vehicle";
+pub use quad_output::mcap::topics::SCENE;
 
 /// Every topic the live view serves.
 pub const TOPICS: [&str; 6] = [

@@ -26,11 +26,10 @@ use quad_sim::channels::{Layout, T};
 
 pub mod channels;
 mod replay;
-pub mod scene;
 
 pub use channels::{SCENE, TOPICS};
+pub use quad_output::mcap::scene::{self, Geometry};
 pub use replay::{ReplayError, replay};
-pub use scene::Geometry;
 
 /// The port the live view listens on unless told otherwise (Foxglove's
 /// default for a WebSocket connection).

@@ -43,6 +43,7 @@ pub fn write(format: Format, path: &Path, plan: &Plan, flight: &Flight) -> Resul
         Format::Mcap => {
             let options = mcap::McapOptions {
                 decimation: plan.output.mcap_decimation,
+                vehicle: Some(mcap::scene::Geometry::of(&plan.setup.plant)),
                 ..mcap::McapOptions::default()
             };
             mcap::write_with(path, &flight.log, &options)

@@ -1,7 +1,8 @@
 //! The log as an MCAP recording that Foxglove opens and shows at once.
 //!
-//! All messages are JSON (`message_encoding = "json"`) under JSON schemas
-//! (`schema encoding = "jsonschema"`). The `foxglove.*` schemas are the
+//! All messages but the scene's are JSON (`message_encoding = "json"`)
+//! under JSON schemas (`schema encoding = "jsonschema"`); the scene is
+//! protobuf under the schema of Foxglove's SDK (the `foxglove` crate). The `foxglove.*` schemas are the
 //! published ones of the npm package `@foxglove/schemas` 2.1.0, embedded
 //! byte for byte from `src/output/mcap/schemas/`.
 //!
@@ -12,6 +13,7 @@
 //! | `/reference/path` | `foxglove.PosesInFrame` | the whole reference path, once, at the first row's time |
 //! | `/path` | `foxglove.PosesInFrame` | the flown path so far, [`McapOptions::path_updates`] times over the run, the last at the last row |
 //! | `/quadsim/state` | `quadsim.State` | every channel of the log's [`Layout`], in file order, as a JSON number field, one per row |
+//! | `/quadsim/vehicle` | `foxglove.SceneUpdate` (protobuf) | the vehicle in `base_link` (body, arms, rotor discs shaded by speed, thrust arrow) and the wind arrow ([`scene`]), at most [`SCENE_RATE`] per second of sim time and at the last row; written when [`McapOptions::vehicle`] is given |
 //!
 //! Every signal is plottable by message path, e.g. `/quadsim/state.z` or
 //! `/tf.translation.z`. Message `log_time` and `publish_time` are the sim
@@ -38,6 +40,7 @@ use ::mcap::{McapError, WriteOptions, Writer};
 
 mod json;
 mod pose;
+pub mod scene;
 #[cfg(test)]
 mod tests;
 
@@ -61,7 +64,13 @@ pub mod topics {
     pub const REFERENCE_PATH: &str = "/reference/path";
     /// Every channel, `quadsim.State`.
     pub const STATE: &str = "/quadsim/state";
+    /// The vehicle and the wind, `foxglove.SceneUpdate`.
+    pub const SCENE: &str = "/quadsim/vehicle";
 }
+
+/// Most scene messages per second of sim time in a file (the live view
+/// sends one per row).
+pub const SCENE_RATE: f64 = 20.0;
 
 /// Frame names.
 pub mod frames {
@@ -116,6 +125,9 @@ pub struct McapOptions {
     pub path_updates: usize,
     /// Chunk compression; none by default.
     pub compression: Compression,
+    /// The vehicle to draw on [`topics::SCENE`]; none by default (no scene
+    /// topic). `quad_output::write` gives the plan's.
+    pub vehicle: Option<scene::Geometry>,
 }
 
 impl Default for McapOptions {
@@ -125,6 +137,7 @@ impl Default for McapOptions {
             max_path_poses: 2000,
             path_updates: 20,
             compression: Compression::None,
+            vehicle: None,
         }
     }
 }
@@ -206,6 +219,20 @@ fn write_with_workers<W: Write + Seek>(
     let ref_path = out.add_channel(poses_schema, topics::REFERENCE_PATH, "json", &no_metadata)?;
     let path = out.add_channel(poses_schema, topics::PATH, "json", &no_metadata)?;
     let state = out.add_channel(state_schema, topics::STATE, "json", &no_metadata)?;
+    let scene = match options.vehicle {
+        Some(geometry) => {
+            use foxglove::Encode;
+            let schema =
+                foxglove::messages::SceneUpdate::get_schema().expect("the SDK's types have one");
+            let id = out.add_schema(&schema.name, &schema.encoding, &schema.data)?;
+            let encoding = foxglove::messages::SceneUpdate::get_message_encoding();
+            let channel = out.add_channel(id, topics::SCENE, &encoding, &no_metadata)?;
+            Some((channel, geometry, Vec::<u8>::with_capacity(2048)))
+        }
+        None => None,
+    };
+    let mut scene = scene;
+    let mut scene_slot: Option<f64> = None;
 
     let rows: Vec<&Row> = log.rows().collect();
     let rows = rows.as_slice();
@@ -271,6 +298,20 @@ fn write_with_workers<W: Write + Seek>(
                 for (&(start, end), (channel, sequence)) in spans.iter().zip(channels) {
                     if end > start {
                         write_msg(&mut out, channel, sequence, ns, &block.json.buf[start..end])?;
+                    }
+                }
+                if let Some((channel, geometry, buf)) = &mut scene {
+                    // At most SCENE_RATE a second: the first row of each slot, and the last.
+                    let slot = (rows[i][T] * SCENE_RATE).floor();
+                    let written = i % decimation == 0 || i == last;
+                    if written && (scene_slot.is_none_or(|s| slot > s) || i == last) {
+                        scene_slot = Some(slot);
+                        use foxglove::Encode;
+                        buf.clear();
+                        scene::scene(ns, rows[i], geometry)
+                            .encode(buf)
+                            .expect("a Vec grows");
+                        write_msg(&mut out, *channel, &mut seq.scene, ns, buf)?;
                     }
                 }
                 if next_update.next_if_eq(&i).is_some() {
@@ -392,4 +433,5 @@ struct Sequences {
     ref_path: u32,
     path: u32,
     state: u32,
+    scene: u32,
 }

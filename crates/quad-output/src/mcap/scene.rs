@@ -6,11 +6,11 @@
 //! Rotor `i` sits where ARCHITECTURE.md's numbering puts it: rotor 1 at
 //! `-l x_b`, 2 at `-l y_b`, 3 at `+l x_b` (the front), 4 at `+l y_b`.
 
+use super::frames;
 use foxglove::messages::{
     ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, Pose, Quaternion, SceneEntity,
     SceneUpdate, Timestamp, Vector3,
 };
-use quad_output::mcap::frames;
 use quad_sim::channels::{U1, W1, WIND_X, WIND_Y, WIND_Z, X, Y, Z};
 
 /// Entity ids of the scene.
