@@ -214,7 +214,6 @@ mod tests {
         // v' = q v q*, q = [x, y, z, w].
         let [x, y, z, w] = q;
         let u = [x, y, z];
-        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         let cross = |a: [f64; 3], b: [f64; 3]| {
             [
                 a[1] * b[2] - a[2] * b[1],
@@ -224,7 +223,6 @@ mod tests {
         };
         let uv = cross(u, v);
         let uuv = cross(u, uv);
-        let _ = dot;
         [
             v[0] + 2.0 * (w * uv[0] + uuv[0]),
             v[1] + 2.0 * (w * uv[1] + uuv[1]),
@@ -234,13 +232,14 @@ mod tests {
 
     #[test]
     fn an_arrow_turned_onto_a_direction_points_along_it() {
-        for v in [
+        let directions: [[f64; 3]; 5] = [
             [1.0, 0.0, 0.0],
             [0.0, 2.0, 0.0],
             [0.0, 0.0, -3.0],
             [-1.0, 0.0, 0.0],
             [1.0, -2.0, 0.5],
-        ] {
+        ];
+        for v in directions {
             let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             let got = rotate(x_onto(v), [1.0, 0.0, 0.0]);
             for k in 0..3 {

@@ -331,3 +331,51 @@ fn write_to_path_is_readable() {
     let topics = read_back(&std::fs::read(&path).unwrap());
     assert_eq!(topics[topics::STATE].len(), 50);
 }
+
+#[test]
+fn the_scene_is_the_sdks_protobuf_and_decodes_with_the_sdk() {
+    use foxglove::{Decode, Encode};
+    use foxglove::messages::SceneUpdate;
+    let geometry = scene::Geometry {
+        arm_length: 0.23,
+        rotor_speed_max: 400.0,
+        thrust_max: 20.0,
+    };
+    let log = helix_log(2000); // 2 s at 1 kHz
+    let options = McapOptions {
+        vehicle: Some(geometry),
+        ..McapOptions::default()
+    };
+    let bytes = to_bytes(&log, &options);
+    let published = SceneUpdate::get_schema().unwrap();
+    let mut times = Vec::new();
+    for message in ::mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        if message.channel.topic != topics::SCENE {
+            continue;
+        }
+        assert_eq!(message.channel.message_encoding, "protobuf");
+        let schema = message.channel.schema.as_ref().unwrap();
+        assert_eq!(schema.name, "foxglove.SceneUpdate");
+        assert_eq!(schema.encoding, "protobuf");
+        assert_eq!(&schema.data[..], &published.data[..], "the SDK's FileDescriptorSet");
+        let update = SceneUpdate::decode(&message.data[..]).unwrap();
+        let row = log
+            .rows()
+            .find(|r| (r[T] * 1e9).round() as u64 == message.log_time)
+            .unwrap();
+        let ns = message.log_time;
+        assert_eq!(update, scene::scene(ns, row, &geometry));
+        times.push(message.log_time);
+    }
+    // 20 a second over 2 s (slots 0..39), and the last row's.
+    assert_eq!(times.len(), 41, "{times:?}");
+    assert_eq!(*times.last().unwrap(), 1_999_000_000);
+    // No scene without a vehicle.
+    let plain = to_bytes(&log, &McapOptions::default());
+    assert!(
+        ::mcap::MessageStream::new(&plain)
+            .unwrap()
+            .all(|m| m.unwrap().channel.topic != topics::SCENE)
+    );
+}
