@@ -6,6 +6,8 @@
 //   MODE read:  subscribe to TOPICs (every advertised one if none), print each
 //               message as a JSON line {topic, log_time, message}, until the server
 //               closes the connection or SECONDS pass.
+//   MODE advertise: print {"advertised": [{topic, encoding, schemaName}, ...]} once the
+//               server has advertised its channels, and disconnect.
 //   MODE stall: subscribe, then stop reading the socket after the first message
 //               (the server's queue for this viewer fills), after SECONDS read
 //               again for a second, then disconnect abruptly. Prints {"stalled": N,
@@ -57,6 +59,11 @@ function finish(code) {
 }
 
 client.on("advertise", (channels) => {
+  if (mode === "advertise") {
+    const advertised = channels.map((c) => ({ topic: c.topic, encoding: c.encoding, schemaName: c.schemaName }));
+    process.stdout.write(JSON.stringify({ advertised }) + "\n", () => process.exit(0));
+    return;
+  }
   for (const channel of channels) {
     if (wanted.length > 0 && !wanted.includes(channel.topic)) continue;
     const id = client.subscribe(channel.id);

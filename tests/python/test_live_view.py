@@ -197,3 +197,20 @@ def test_a_port_in_use_is_exit_4_naming_it(quad_cli: Path, tmp_path: Path):
     assert proc.returncode == 4, proc.stderr
     assert f"127.0.0.1:{port}" in proc.stderr and "--port" in proc.stderr
     assert not (tmp_path / "x" / "run.csv").exists()
+
+
+def test_the_live_server_serves_every_topic_of_the_shipped_layout(quad_cli: Path, node: str, tmp_path: Path):
+    from test_foxglove_layout import load_layout, references
+
+    proc, port = start_live(
+        quad_cli,
+        ["run", str(SCENARIOS / "full-mission.toml"), "--out", str(tmp_path / "run"), "--quiet", "--live", "--port", "0", "--live-linger", "0", "--speed", "20"],
+    )
+    viewer = client(node, port, "advertise", 10, [])
+    assert proc.wait(timeout=60) == 0, proc.stderr.read()
+    advertised = {c["topic"]: c for c in json.loads(viewer.stdout)["advertised"]}
+    topics, _, _ = references(load_layout())
+    assert topics <= set(advertised), sorted(topics - set(advertised))
+    # The plots' topic is the file's JSON; the rest the SDK's protobuf.
+    assert advertised["/quadsim/state"]["encoding"] == "json"
+    assert advertised["/quadsim/vehicle"]["schemaName"] == "foxglove.SceneUpdate"
