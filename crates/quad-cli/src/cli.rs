@@ -42,8 +42,11 @@ Examples:
   quad run scenarios/starter.toml --out /tmp/run1 --format csv,summary
   quad run scenarios/starter.toml --set sim.seed=7 --set vehicle.mass=0.8 --quiet
   quad run scenarios/full-mission.toml --set 'mission[2].points=[[1, 0, 1], [1, 1, 1]]'
-  quad run scenarios/full-mission.toml --live          watch it in Foxglove at real time
-  quad run scenarios/full-mission.toml --live --speed 5 --port 9000 --live-linger 10";
+  quad run scenarios/fig3-inner-loop.toml --live --speed max --port 0 --live-linger 0
+
+Live view (docs/live-view.md), then in Foxglove: Open connection, ws://127.0.0.1:8765:
+  quad run scenarios/full-mission.toml --live            at real time, then until Ctrl-C
+  quad run scenarios/full-mission.toml --live --speed 10 --live-linger 30";
 
 /// `quad run`'s after-help: examples, the output files (from
 /// [`Format::ALL`]), exit codes.
@@ -181,7 +184,7 @@ fn speed(text: &str) -> Result<quad_live::Speed, String> {
         return Ok(quad_live::Speed::Max);
     }
     match text.trim().parse::<f64>() {
-        Ok(x) if x.is_finite() && x >= 1e-3 && x <= 1e6 => Ok(quad_live::Speed::Factor(x)),
+        Ok(x) if (1e-3..=1e6).contains(&x) => Ok(quad_live::Speed::Factor(x)),
         _ => {
             Err("must be `max` or a number from 0.001 to 1e6 (sim seconds per wall second)".into())
         }
