@@ -151,7 +151,7 @@ impl Channels {
         })
     }
 
-    /// Sends the messages of `row`; the paths every [`PATH_PERIOD`] of sim
+    /// Sends the messages of `row`; the paths every 0.5 s of sim
     /// time (`last_path`: the time of the last ones, updated).
     pub fn publish(&mut self, row: &[f64], last_path: &mut Option<f64>) {
         let t = row[T];

@@ -197,7 +197,7 @@ impl Drop for Live {
 }
 
 /// The closed loop's side of a live view: copies each row into a chunk,
-/// sent to the player every [`CHUNK_ROWS`] rows (one allocation per
+/// sent to the player every 32 rows (one allocation per
 /// chunk; no I/O, no formatting) and when dropped.
 pub struct LiveRecorder {
     sender: Option<Sender<Vec<f64>>>,

@@ -334,8 +334,8 @@ fn write_to_path_is_readable() {
 
 #[test]
 fn the_scene_is_the_sdks_protobuf_and_decodes_with_the_sdk() {
-    use foxglove::{Decode, Encode};
     use foxglove::messages::SceneUpdate;
+    use foxglove::{Decode, Encode};
     let geometry = scene::Geometry {
         arm_length: 0.23,
         rotor_speed_max: 400.0,
@@ -358,7 +358,11 @@ fn the_scene_is_the_sdks_protobuf_and_decodes_with_the_sdk() {
         let schema = message.channel.schema.as_ref().unwrap();
         assert_eq!(schema.name, "foxglove.SceneUpdate");
         assert_eq!(schema.encoding, "protobuf");
-        assert_eq!(&schema.data[..], &published.data[..], "the SDK's FileDescriptorSet");
+        assert_eq!(
+            &schema.data[..],
+            &published.data[..],
+            "the SDK's FileDescriptorSet"
+        );
         let update = SceneUpdate::decode(&message.data[..]).unwrap();
         let row = log
             .rows()
