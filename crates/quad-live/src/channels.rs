@@ -239,3 +239,29 @@ impl Channels {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(x: f64) -> Pose {
+        Pose {
+            position: Some(Vector3 { x, y: 0.0, z: 0.0 }),
+            orientation: None,
+        }
+    }
+
+    #[test]
+    fn a_long_path_is_thinned_evenly_and_keeps_its_start() {
+        let mut path = Path::default();
+        for k in 0..100_000 {
+            path.push(at(k as f64));
+        }
+        assert!(path.poses.len() <= MAX_PATH_POSES);
+        assert!(path.poses.len() > MAX_PATH_POSES / 2);
+        assert_eq!(path.poses[0], at(0.0));
+        let xs: Vec<f64> = path.poses.iter().map(|p| p.position.unwrap().x).collect();
+        let step = xs[1] - xs[0];
+        assert!(xs.windows(2).all(|w| w[1] - w[0] == step), "even strides");
+    }
+}

@@ -283,3 +283,50 @@ impl Pace {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quad_sim::channels::CORE_COUNT;
+
+    fn geometry() -> Geometry {
+        Geometry {
+            arm_length: 0.23,
+            rotor_speed_max: 400.0,
+            thrust_max: 20.0,
+        }
+    }
+
+    #[test]
+    fn a_port_in_use_is_a_bind_error_naming_it() {
+        let layout = Layout::new(&[]);
+        let first = Live::start("a", &layout, geometry(), 0, Speed::Max).unwrap();
+        let port = first.port();
+        let Err(e) = Live::start("b", &layout, geometry(), port, Speed::Max) else {
+            panic!("the second server bound port {port} too");
+        };
+        assert!(
+            matches!(e, LiveError::Bind { port: p, .. } if p == port),
+            "{e}"
+        );
+        assert!(e.to_string().contains(&format!("127.0.0.1:{port}")), "{e}");
+    }
+
+    #[test]
+    fn every_recorded_row_is_played_and_the_view_ends_without_viewers() {
+        let layout = Layout::new(&[]);
+        let live = Live::start("rows", &layout, geometry(), 0, Speed::Factor(1000.0)).unwrap();
+        {
+            let mut recorder = live.recorder();
+            for k in 0..1000 {
+                let mut row = [0.0; CORE_COUNT];
+                row[T] = k as f64 * 1e-3;
+                recorder.record(&row);
+            }
+        }
+        let start = Instant::now();
+        // 1 s of sim time at 1000x, then no lingering.
+        live.finish(Some(Duration::ZERO));
+        assert!(start.elapsed() < Duration::from_secs(5));
+    }
+}
