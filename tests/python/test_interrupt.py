@@ -125,7 +125,7 @@ def test_ctrl_c_stops_a_sweep_on_an_executor_within_100_ms_and_frees_its_workers
             tries.append((late, free))
             if late < 0.1 and free < 0.1:
                 break
-        late, free = min(tries)
+        late, free = min(tries, key=max)  # the try whose worse figure is the best
         closing = time.perf_counter()
     closing = time.perf_counter() - closing
     assert late < 0.1, f"{kind}: KeyboardInterrupt {late * 1000:.0f} ms after the signal (tries: {tries})"

@@ -235,7 +235,7 @@ TAPLO_MISTAKES = [
     (
         "an unknown controller kind",
         '[controller]\nkind = "lqr"  # <-\n',
-        '"lqr" is not one of ["smc","pid","se3"]',
+        '"lqr" is not one of ["smc","pid","se3","python"]',
         'kind = "se3"',
     ),
     (

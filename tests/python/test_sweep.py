@@ -470,7 +470,7 @@ def test_robustness_map_of_a_random_sweep_is_binned(local: quadsim.SweepResult, 
     z = np.ma.getdata(ax.collections[0].get_array())
     assert z.size == 2 * 3
     assert fig.axes[1].get_ylabel() == "mean of x_rmse [m]"
-    counts = [int(t.get_text().split("n=")[1]) for t in ax.texts]
+    counts = [int(t.get_text().split("n=")[1]) for t in ax.texts if t.get_text().startswith("n=")]
     assert sum(counts) == RUNS  # every run lands in a cell
     _png(fig, tmp_path / "binned.png")
     with pytest.raises(KeyError, match="no column"):

@@ -11,13 +11,14 @@
   ``quad sweep`` with a Python controller built for each run, here or on a
   process pool or a Dask LocalCluster of N workers.
 
-Exit codes of ``run`` and ``sweep`` (those of ``quad``, and one more): 0 the
-run passed (a sweep: it ran, every row written); 1 the run diverged or
-failed a pass criterion; 2 bad input (scenario, sweep, argument, a
-controller that cannot be imported or built); 3 the controller failed in
-flight (``quadsim.ControllerError``: it raised, returned what is not a
-command, or exceeded ``--timeout``; the traceback is printed); 4 a file
-could not be written; 130 stopped by Ctrl-C (no file written).
+Exit codes of ``run`` and ``sweep`` (those of ``quad``): 0 the run passed
+(a sweep: it ran, every row written); 1 the run diverged or failed a pass
+criterion; 2 bad input (scenario, sweep, argument, a controller that cannot
+be imported or built) or a file that could not be written; 3 the controller
+failed in flight (``quadsim.ControllerError``: it raised, returned what is
+not a command, or exceeded ``--timeout``; the traceback is printed), as
+``quad``'s 3 is a processor-in-the-loop board that failed; 130 stopped by
+Ctrl-C (no file written).
 """
 
 from __future__ import annotations
@@ -30,7 +31,9 @@ from typing import Any, Callable, List, Optional, Sequence
 
 
 #: Exit codes of ``run`` and ``sweep`` (the module doc).
-EXIT_PASSED, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_CONTROLLER, EXIT_OUTPUT, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
+# NOTE: an output that cannot be written is 2, as it is for `quad` (whose 4
+# is the live view's port); 3 is the controller, as `quad`'s 3 is the board's.
+EXIT_PASSED, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_CONTROLLER, EXIT_OUTPUT, EXIT_INTERRUPTED = 0, 1, 2, 3, 2, 130
 
 
 def _value(text: str) -> Any:
