@@ -22,10 +22,13 @@ def test_the_out_of_tree_rust_controller_builds_flies_and_sweeps(tmp_path):
     cargo = shutil.which("cargo")
     if cargo is None:
         pytest.skip("no cargo on the PATH")
-    target = Path(os.environ.get("CARGO_TARGET_DIR", CRATE / "target"))
+    # NOTE: the workspace's target folder unless one is given: the quad
+    # crates and their dependencies, at the same versions (the test below)
+    # and features, are the ones the test command has built already.
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     build = subprocess.run(
         [cargo, "build", "--offline", "--quiet", "--manifest-path", str(CRATE / "Cargo.toml")],
-        capture_output=True, text=True, timeout=1800,
+        capture_output=True, text=True, timeout=1800, env=dict(os.environ, CARGO_TARGET_DIR=str(target)),
     )
     assert build.returncode == 0, build.stderr
     run = subprocess.run([str(target / "debug" / "my-controller"), str(tmp_path)], capture_output=True, text=True,
@@ -37,3 +40,18 @@ def test_the_out_of_tree_rust_controller_builds_flies_and_sweeps(tmp_path):
     assert summary["passed"] and summary["termination"]["reason"] == "landed"
     header = (tmp_path / "run.csv").read_text().split("\n", 1)[0].split(",")
     assert header[header.index("wind_z") + 1] == "pd_e_z"
+
+
+def test_the_examples_lock_holds_only_what_the_workspace_locks():
+    """`cargo build --offline` of the example works on a machine that has
+    built only the workspace: every registry package of its Cargo.lock is
+    in the workspace's at the same version (a `cargo update` of the
+    example that picked a newer one, as itertools 0.15 once did, fails
+    here, not on a fresh machine)."""
+    tomllib = pytest.importorskip("tomllib")
+
+    def packages(lock: Path) -> set:
+        return {(p["name"], p["version"]) for p in tomllib.loads(lock.read_text())["package"] if p.get("source")}
+
+    extra = packages(CRATE / "Cargo.lock") - packages(ROOT / "Cargo.lock")
+    assert not extra, f"examples/rust-controller/Cargo.lock has packages the workspace does not lock: {sorted(extra)}"
