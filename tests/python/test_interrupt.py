@@ -107,11 +107,21 @@ def test_ctrl_c_stops_a_sweep_on_an_executor_within_100_ms_and_frees_its_workers
     with make() as executor:
         # Workers up first (a process pool forks on its first task).
         assert len(quadsim.sweep(ROBUSTNESS, runs=4, executor=executor, progress=False)) == 4
-        # NOTE: the best of three tries: on a loaded 2-core machine one
-        # try can lose its core for longer than the bound; the mechanism
-        # (a 20 ms poll) is what is measured.
+
+        def round_trip():
+            t = time.perf_counter()
+            assert [f.result(timeout=5) for f in [executor.submit(abs, -i) for i in range(4)]] == [0, 1, 2, 3]
+            return time.perf_counter() - t
+
+        # NOTE: `free` is the time four tiny tasks wait beyond their round
+        # trip on idle workers (the executor's own latency, tens of ms for
+        # Dask on a loaded machine, is not what is measured); a batch that
+        # did not stop would hold its worker for seconds. The best of five
+        # tries: on a loaded 2-core machine one try can lose its core for
+        # longer than the bound; the mechanism (a 20 ms poll) is measured.
+        idle = min(round_trip() for _ in range(3))
         tries = []
-        for _ in range(3):
+        for _ in range(5):
             timer = interrupt_after(0.5)
             start = time.perf_counter()
             with pytest.raises(KeyboardInterrupt):
@@ -119,9 +129,7 @@ def test_ctrl_c_stops_a_sweep_on_an_executor_within_100_ms_and_frees_its_workers
             late = time.perf_counter() - start - 0.5
             timer.cancel()
             # The running batches have stopped: both workers take new work at once.
-            free = time.perf_counter()
-            assert [f.result(timeout=5) for f in [executor.submit(abs, -i) for i in range(4)]] == [0, 1, 2, 3]
-            free = time.perf_counter() - free
+            free = max(0.0, round_trip() - idle)
             tries.append((late, free))
             if late < 0.1 and free < 0.1:
                 break
@@ -129,5 +137,8 @@ def test_ctrl_c_stops_a_sweep_on_an_executor_within_100_ms_and_frees_its_workers
         closing = time.perf_counter()
     closing = time.perf_counter() - closing
     assert late < 0.1, f"{kind}: KeyboardInterrupt {late * 1000:.0f} ms after the signal (tries: {tries})"
-    assert free < 0.1, f"{kind}: the workers were busy for {free * 1000:.0f} ms more (tries: {tries})"
+    assert free < 0.1, (
+        f"{kind}: the workers were busy for {free * 1000:.0f} ms more than an idle round trip "
+        f"of {idle * 1000:.0f} ms (tries: {tries})"
+    )
     assert closing < 2.0, f"{kind}: closing the executor took {closing:.1f} s"
