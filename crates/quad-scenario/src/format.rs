@@ -75,6 +75,41 @@ impl FromStr for Format {
     }
 }
 
+/// How `run.mcap` encodes its messages (`output.mcap_encoding`).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum McapEncoding {
+    /// Protobuf, written by Foxglove's SDK (the `foxglove` crate): its own
+    /// `foxglove.*` message types and a `quadsim.State` message with one
+    /// `double` field per channel. The default: the compact one.
+    #[default]
+    Protobuf,
+    /// JSON under JSON schemas (the published `foxglove.*` ones and
+    /// `quadsim.State`'s), readable without a protobuf decoder; about three
+    /// times the size (docs/live-view.md).
+    Json,
+}
+
+impl McapEncoding {
+    /// The name of `output.mcap_encoding`: `protobuf`, `json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            McapEncoding::Protobuf => "protobuf",
+            McapEncoding::Json => "json",
+        }
+    }
+}
+
 /// A set of formats.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Formats(u8);

@@ -128,6 +128,30 @@ impl Plan {
         Ok(flight.expect("`never` is never set"))
     }
 
+    /// [`Plan::fly_watched`], but `None` when `stop` was set before the
+    /// run ended (Python's `quadsim.run(..., live=True)`, which Ctrl-C
+    /// stops).
+    ///
+    /// # Errors
+    ///
+    /// See [`Plan::fly`].
+    pub fn fly_watched_until(
+        &self,
+        keep_log: bool,
+        watcher: &mut impl quad_sim::Recorder,
+        progress: impl FnMut(f64),
+        stop: &AtomicBool,
+    ) -> Result<Option<Flight>, SetupError> {
+        flight::fly_watched(
+            &self.setup,
+            &self.evaluation(),
+            keep_log,
+            watcher,
+            progress,
+            stop,
+        )
+    }
+
     /// Flies the plan and evaluates it without keeping the log, as a sweep
     /// run does ([`flight::evaluate`]).
     ///
@@ -157,6 +181,8 @@ pub struct OutputPlan {
     pub metrics_from: f64,
     /// Log rows per message on the per-row MCAP topics (≥ 1).
     pub mcap_decimation: usize,
+    /// Encoding of `run.mcap`'s messages.
+    pub mcap_encoding: crate::format::McapEncoding,
 }
 
 /// Whether a plan needs a mission.

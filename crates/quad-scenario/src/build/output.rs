@@ -50,6 +50,7 @@ pub(super) fn output(
         columns,
         metrics_from: cx.non_negative("output.metrics_from", o.metrics_from)?,
         mcap_decimation,
+        mcap_encoding: o.mcap_encoding,
     })
 }
 
@@ -106,5 +107,18 @@ mod tests {
         // A rate above the log's gives every row.
         assert_eq!(plan(&["output.mcap_rate=1e6"]).output.mcap_decimation, 1);
         accepted(&["output.metrics_from=2.0"]);
+    }
+
+    #[test]
+    fn the_mcap_encoding_is_protobuf_unless_json_is_asked_for() {
+        use crate::format::McapEncoding;
+        assert_eq!(plan(&[]).output.mcap_encoding, McapEncoding::Protobuf);
+        let json = plan(&["output.mcap_encoding=\"json\""]);
+        assert_eq!(json.output.mcap_encoding, McapEncoding::Json);
+        refused(
+            &["output.mcap_encoding=\"cbor\""],
+            "output.mcap_encoding",
+            "protobuf",
+        );
     }
 }

@@ -186,6 +186,10 @@ pub struct OutputSpec {
     /// of the file of a 1 kHz log. The CSV keeps every logged row.
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub mcap_rate: f64,
+    /// Encoding of `run.mcap`'s messages: `"protobuf"` (Foxglove's SDK, the
+    /// default) or `"json"` (hand-written JSON under JSON schemas, about
+    /// 2.3 times the size).
+    pub mcap_encoding: crate::format::McapEncoding,
     /// CSV columns to write (default all); `t` is always first.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub channels: Option<Vec<String>>,
@@ -215,6 +219,7 @@ impl Default for OutputSpec {
             summary: true,
             decimation: 1,
             mcap_rate: 100.0,
+            mcap_encoding: crate::format::McapEncoding::Protobuf,
             channels: None,
             metrics_from: 0.0,
         }
