@@ -5,22 +5,26 @@ Usage: check_mcap.py FILE.mcap [--allow-null] [--schemas DIR] [--quiet]
 
 Reads FILE with the PyPI `mcap` reader and checks that:
 
-- every channel uses message encoding "json" and schema encoding
-  "jsonschema", but the vehicle's scene /quadsim/vehicle, protobuf under
-  the schema of Foxglove's SDK (`foxglove.SceneUpdate`, a FileDescriptorSet),
-  decoded here with `protobuf` and validated as its JSON twin against the
-  published foxglove.SceneUpdate.json; the topics /tf, /reference/pose,
-  /path, /reference/path and /quadsim/state are all there with at least one
+- the file is of one encoding (`output.mcap_encoding`): every channel
+  protobuf under protobuf schemas (FileDescriptorSets: Foxglove's SDK's
+  for the foxglove.* types, quadsim's for quadsim.State), or every channel
+  JSON under JSON schemas but the vehicle's scene /quadsim/vehicle, which
+  is protobuf in both; every protobuf message is decoded here with
+  `protobuf`, and a foxglove.* one validated as its JSON twin against the
+  published JSON schema; the topics /tf, /reference/pose, /path,
+  /reference/path and /quadsim/state are all there with at least one
   message (and /quadsim/vehicle with --scene);
-- every foxglove.* schema in the file is byte for byte the published one
-  kept in DIR (default: crates/quad-output/src/mcap/schemas/ of this repo,
-  copied from the npm package @foxglove/schemas), and every message of a
-  foxglove.* schema validates against it (`jsonschema`);
+- every foxglove.* JSON schema in the file is byte for byte the published
+  one kept in DIR (default: crates/quad-output/src/mcap/schemas/ of this
+  repo, copied from the npm package @foxglove/schemas), and every message
+  of a foxglove.* schema validates against it (`jsonschema`);
 - foxglove messages have timestamp == log_time, frame ids world /
   base_link, unit quaternions;
 - every /quadsim/state message validates against the file's quadsim.State
   schema, has exactly its fields, and every field is a JSON number (not a
   bool; `null`, written for a non-finite value, fails unless --allow-null);
+  in protobuf, every field of the schema is a double and a non-finite
+  value fails unless --allow-null;
 - log times never decrease within a topic.
 
 Needs: pip install mcap jsonschema protobuf (and zstandard for zstd-compressed files;
@@ -120,18 +124,22 @@ def main() -> int:
     last_time: dict[str, int] = {}
     state_fields: set[str] | None = None
     nulls = 0
+    # The encoding of the channels other than the scene: one per file.
+    encodings: set[str] = set()
     try:
         with args.file.open("rb") as f:
             for schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
                 topic = channel.topic
                 counts[topic] += 1
                 where = f"{topic} message {counts[topic] - 1} (log_time {message.log_time})"
-                protobuf = topic in PROTOBUF_TOPICS
-                if protobuf:
+                protobuf = channel.message_encoding == "protobuf"
+                if topic not in PROTOBUF_TOPICS:
+                    encodings.add(channel.message_encoding)
+                if protobuf or topic in PROTOBUF_TOPICS:
                     if channel.message_encoding != "protobuf" or schema is None or schema.encoding != "protobuf":
                         fail(f"{topic}: message encoding {channel.message_encoding!r}, not 'protobuf' under a protobuf schema")
                         continue
-                    if schema.name != PROTOBUF_TOPICS[topic]:
+                    if topic in PROTOBUF_TOPICS and schema.name != PROTOBUF_TOPICS[topic]:
                         fail(f"{topic}: schema {schema.name!r}, not {PROTOBUF_TOPICS[topic]!r}")
                         continue
                 elif channel.message_encoding != "json":
@@ -140,14 +148,24 @@ def main() -> int:
                 elif schema is None or schema.encoding != "jsonschema":
                     fail(f"{topic}: schema encoding is not 'jsonschema'")
                     continue
-                if protobuf and schema.id not in validators:
+                if protobuf and schema.id not in decoders:
                     decoders[schema.id] = protobuf_decoder(schema)
-                    published = args.schemas / f"{schema.name}.json"
-                    if not published.is_file():
-                        fail(f"{schema.name}: no published schema {published}")
-                        continue
-                    published_json = json.loads(published.read_bytes())
-                    validators[schema.id] = Draft202012Validator(published_json)
+                    if schema.name == "quadsim.State":
+                        from google.protobuf.descriptor import FieldDescriptor
+
+                        fields = decoders[schema.id](b"").DESCRIPTOR.fields
+                        state_fields = {f.name for f in fields}
+                        for f in fields:
+                            if f.type != FieldDescriptor.TYPE_DOUBLE:
+                                fail(f"quadsim.State: field {f.name!r} is not a double")
+                        validators[schema.id] = None
+                    else:
+                        published = args.schemas / f"{schema.name}.json"
+                        if not published.is_file():
+                            fail(f"{schema.name}: no published schema {published}")
+                            continue
+                        published_json = json.loads(published.read_bytes())
+                        validators[schema.id] = Draft202012Validator(published_json)
                 if schema.id not in validators:
                     schema_json = json.loads(schema.data)
                     Draft202012Validator.check_schema(schema_json)
@@ -167,7 +185,7 @@ def main() -> int:
                 data = proto_to_json(decoders[schema.id](message.data)) if protobuf else json.loads(message.data)
                 if topic == "/quadsim/state":
                     for key, value in data.items():
-                        if value is None:
+                        if value is None or (protobuf and is_number(value) and not math.isfinite(value)):
                             nulls += 1
                             if not args.allow_null:
                                 fail(f"{where}: field {key!r} is null (a non-finite value)")
@@ -177,10 +195,11 @@ def main() -> int:
                         fail(f"{where}: fields differ from the schema: {sorted(set(data) ^ state_fields)}")
                     # nulls are reported above (or allowed); validate the rest
                     data = {k: (0.0 if v is None else v) for k, v in data.items()}
-                for error in validators[schema.id].iter_errors(data):
-                    fail(f"{where}: {schema.name}: {error.message} at {list(error.absolute_path)}")
+                if validators[schema.id] is not None:
+                    for error in validators[schema.id].iter_errors(data):
+                        fail(f"{where}: {schema.name}: {error.message} at {list(error.absolute_path)}")
 
-                if protobuf:
+                if schema.name == "foxglove.SceneUpdate":
                     for entity in data["entities"]:
                         if stamp_ns(entity) != message.log_time:
                             fail(f"{where}: entity {entity['id']} timestamp {stamp_ns(entity)} ns != log_time")
@@ -211,6 +230,8 @@ def main() -> int:
         print(f"check_mcap: cannot read {args.file}: {type(e).__name__}: {e}", file=sys.stderr)
         return 2
 
+    if len(encodings) > 1:
+        fail(f"the file mixes the encodings {sorted(encodings)} (the scene aside)")
     for topic in EXPECTED_TOPICS + ([SCENE_TOPIC] if args.scene else []):
         if counts[topic] == 0:
             fail(f"topic {topic} is missing or empty")

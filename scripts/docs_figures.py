@@ -1032,6 +1032,25 @@ def index() -> str:
     return "\n".join(out) + "\n"
 
 
+def mcap_sizes() -> str:
+    """run.mcap of the full mission in each `output.mcap_encoding`: its size
+    and the size per logged row (docs/live-view.md)."""
+    rows = ["| `output.mcap_encoding` | run.mcap of scenarios/full-mission.toml | per row of /quadsim/state |", "|---|---:|---:|"]
+    sizes = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for encoding in ("json", "protobuf"):
+            r = run("scenarios/full-mission.toml", [f'output.mcap_encoding="{encoding}"'])
+            file = Path(tmp) / f"{encoding}.mcap"
+            r.to_mcap(file)
+            sizes[encoding] = file.stat().st_size
+            rate = r.scenario["output.mcap_rate"]
+            states = math.floor(r.t[-1] * rate + 1e-9) + 1
+            default = " (the default)" if encoding == "protobuf" else ""
+            rows.append(f"| `{encoding}`{default} | {sizes[encoding] / 1e6:.1f} MB | {sizes[encoding] / states:,.0f} B |")
+    ratio = sizes["json"] / sizes["protobuf"]
+    return "\n".join(rows) + f"\n\nThe protobuf file is {ratio:.1f} times smaller; both are uncompressed.\n"
+
+
 # Blocks from scripts/firmware-test's emulator reports: checked by it, after
 # its runs, not by the check of every block (which runs before it).
 AFTER_FIRMWARE = {"emulator-readme", "emulator-table", "emulator-results"}
@@ -1063,6 +1082,7 @@ GENERATORS: Dict[str, Callable[[], str]] = {
     "se3-feedforward": se3_feedforward,
     "robustness-corners": robustness_corners,
     "tuning-candidates": tuning_candidates,
+    "mcap-sizes": mcap_sizes,
     "emulator-readme": emulator_readme,
     "emulator-table": emulator_table,
     "emulator-results": emulator_results,

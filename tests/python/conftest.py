@@ -40,3 +40,27 @@ def read_csv(path: Path) -> Dict[str, List[float]]:
         header = f.readline().strip().split(",")
         rows = [[float(v) for v in line.split(",")] for line in f if line.strip()]
     return {"header": header, "rows": rows}  # type: ignore[dict-item]
+
+
+def mcap_decoded(path: Path):
+    """Every message of the MCAP file at `path`, in file order, as
+    `(channel, message, value)`: `value` the message as a dict, JSON
+    parsed or protobuf decoded with the schema the file holds (every field,
+    defaults too, times as {sec, nsec}; scripts/check_mcap.py's decoding)."""
+    import sys
+
+    from mcap.reader import make_reader
+
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from check_mcap import proto_to_json, protobuf_decoder
+
+    decoders = {}
+    with open(path, "rb") as f:
+        for schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            if channel.message_encoding == "json":
+                yield channel, message, __import__("json").loads(message.data)
+                continue
+            assert channel.message_encoding == "protobuf", channel.message_encoding
+            if schema.id not in decoders:
+                decoders[schema.id] = protobuf_decoder(schema)
+            yield channel, message, proto_to_json(decoders[schema.id](message.data))

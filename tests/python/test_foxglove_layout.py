@@ -13,7 +13,7 @@ from typing import Dict, List, Set, Tuple
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, mcap_decoded
 
 LAYOUT = ROOT / "docs" / "foxglove" / "quadsim-layout.json"
 # The panels the layout configures, and what each config must hold.
@@ -70,7 +70,8 @@ def test_the_layouts_panel_tree_and_configs_name_the_same_panels():
 
 @pytest.fixture(scope="module")
 def mcap_messages(quad_cli: Path, tmp_path_factory) -> Dict[str, object]:
-    mcap = pytest.importorskip("mcap.reader")
+    pytest.importorskip("mcap.reader")
+    pytest.importorskip("google.protobuf")
     out = tmp_path_factory.mktemp("layout")
     subprocess.run(
         [str(quad_cli), "run", str(ROOT / "scenarios" / "full-mission.toml"), "--out", str(out), "--format", "mcap", "--quiet"],
@@ -79,12 +80,11 @@ def mcap_messages(quad_cli: Path, tmp_path_factory) -> Dict[str, object]:
     )
     first: Dict[str, object] = {}
     child_frames: Set[str] = set()
-    with (out / "run.mcap").open("rb") as f:
-        for schema, channel, message in mcap.make_reader(f).iter_messages():
-            if channel.topic == "/tf":
-                child_frames |= set(json.loads(message.data)[k] for k in ("parent_frame_id", "child_frame_id"))
-            if channel.topic not in first:
-                first[channel.topic] = (channel.message_encoding, message.data)
+    for channel, message, value in mcap_decoded(out / "run.mcap"):
+        if channel.topic == "/tf":
+            child_frames |= set(value[k] for k in ("parent_frame_id", "child_frame_id"))
+        if channel.topic not in first:
+            first[channel.topic] = (channel.message_encoding, value)
     first["frames"] = child_frames
     return first
 
@@ -95,9 +95,9 @@ def test_every_topic_frame_and_message_path_of_the_layout_is_in_the_mcap(mcap_me
     assert not missing, f"topics of the layout not in run.mcap: {sorted(missing)}"
     assert frames <= mcap_messages["frames"], (frames, mcap_messages["frames"])
     for topic, fields in paths:
-        encoding, data = mcap_messages[topic]
-        assert encoding == "json", (topic, encoding)
-        value = json.loads(data)
+        # The default encoding, the SDK's protobuf, decoded with the file's schema.
+        encoding, value = mcap_messages[topic]
+        assert encoding == "protobuf", (topic, encoding)
         for field in fields:
             assert field in value, f"{topic}.{'.'.join(fields)}: no {field!r} in {sorted(value)[:10]}..."
             value = value[field]

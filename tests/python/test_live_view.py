@@ -211,6 +211,9 @@ def test_the_live_server_serves_every_topic_of_the_shipped_layout(quad_cli: Path
     advertised = {c["topic"]: c for c in json.loads(viewer.stdout)["advertised"]}
     topics, _, _ = references(load_layout())
     assert topics <= set(advertised), sorted(topics - set(advertised))
-    # The plots' topic is the file's JSON; the rest the SDK's protobuf.
-    assert advertised["/quadsim/state"]["encoding"] == "json"
+    # Every topic is the SDK's protobuf, the plots' quadsim.State too (the
+    # channels run.mcap is written through).
+    assert advertised["/quadsim/state"]["encoding"] == "protobuf"
+    assert advertised["/quadsim/state"]["schemaName"] == "quadsim.State"
+    assert {c["encoding"] for c in advertised.values()} == {"protobuf"}
     assert advertised["/quadsim/vehicle"]["schemaName"] == "foxglove.SceneUpdate"

@@ -45,6 +45,13 @@ CASES: List[Tuple[str, Path, List[str]]] = [(p.stem, p, []) for p in SCENARIOS] 
         ['output.channels=["x", "z", "s_z", "status"]', "output.mcap_rate=25.0"],
     ),
     (
+        # The JSON run.mcap (the default is the SDK's protobuf): the same
+        # writer from both front ends too.
+        "json-mcap",
+        ROOT / "scenarios" / "fig5-outer-loop.toml",
+        ['output.mcap_encoding="json"'],
+    ),
+    (
         "diverges-before-the-metrics-window",
         ROOT / "scenarios" / "fig6-outer-loop-disturbed.toml",
         ["limits.max_position_error=0.3", "output.metrics_from=5.0", "pass.max_tilt=0.2"],

@@ -1,22 +1,19 @@
-//! The live view's channels and the messages of a row on each: the same
-//! topics and message paths as the MCAP file (quad-output), the poses and
-//! the scene in Foxglove's own types (protobuf, from the SDK), the state as
-//! the file's JSON under the file's schema.
+//! The live view's channels and the messages of a row on each: the run's
+//! SDK channels of quad-output ([`quad_output::mcap::channels::Channels`],
+//! those `run.mcap` is written through), on the server's context, with
+//! what pacing a live view needs (the paths as they grow, thinned; a scene
+//! every row; the last row again for a late viewer).
 
 use std::sync::Arc;
 
-use foxglove::messages::{
-    FrameTransform, Pose, PoseInFrame, PosesInFrame, Quaternion, Timestamp, Vector3,
-};
-use foxglove::{Channel, Context, PartialMetadata, RawChannel, Schema};
-use quad_output::mcap::{
-    STATE_SCHEMA_NAME, StateJson, frames, quaternion_zyx, state_schema, topics,
-};
-use quad_sim::channels::{
-    Layout, PITCH, PITCH_REF, ROLL, ROLL_REF, T, X, X_REF, Y, Y_REF, YAW, YAW_REF, Z, Z_REF,
-};
+use foxglove::Context;
+use foxglove::messages::Pose;
+use quad_output::mcap::channels::{self as file_channels, flown_pose, reference_pose};
+pub use quad_output::mcap::time_ns;
+use quad_output::mcap::topics;
+use quad_sim::channels::{Layout, T};
 
-use quad_output::mcap::scene::{Geometry, scene};
+use quad_output::mcap::scene::Geometry;
 
 pub use quad_output::mcap::topics::SCENE;
 
@@ -64,13 +61,7 @@ impl Path {
 /// The channels of one live view, on their own context, and what they
 /// have sent.
 pub struct Channels {
-    tf: Channel<FrameTransform>,
-    reference_pose: Channel<PoseInFrame>,
-    reference_path: Channel<PosesInFrame>,
-    path: Channel<PosesInFrame>,
-    scene: Channel<foxglove::messages::SceneUpdate>,
-    state: Arc<RawChannel>,
-    state_json: StateJson,
+    channels: file_channels::Channels,
     geometry: Geometry,
     flown: Path,
     reference: Path,
@@ -80,39 +71,6 @@ pub struct Channels {
 
 /// Seconds of sim time between two path messages.
 const PATH_PERIOD: f64 = 0.5;
-
-fn stamp(ns: u64) -> Timestamp {
-    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
-}
-
-/// Sim time `t` (s) as whole nanoseconds, as the MCAP file has it.
-pub fn time_ns(t: f64) -> u64 {
-    // NOTE: `as` saturates: NaN and negative times map to 0.
-    (t * 1e9).round() as u64
-}
-
-fn pose_of(row: &[f64], c: [usize; 6]) -> Option<Pose> {
-    let v = c.map(|i| row[i]);
-    v.iter().all(|x| x.is_finite()).then(|| {
-        let q = quaternion_zyx(v[3], v[4], v[5]);
-        Pose {
-            position: Some(Vector3 {
-                x: v[0],
-                y: v[1],
-                z: v[2],
-            }),
-            orientation: Some(Quaternion {
-                x: q[0],
-                y: q[1],
-                z: q[2],
-                w: q[3],
-            }),
-        }
-    })
-}
-
-const FLOWN: [usize; 6] = [X, Y, Z, ROLL, PITCH, YAW];
-const REFERENCE: [usize; 6] = [X_REF, Y_REF, Z_REF, ROLL_REF, PITCH_REF, YAW_REF];
 
 impl Channels {
     /// The channels of rows of `layout` on `context`, the vehicle drawn
@@ -126,24 +84,8 @@ impl Channels {
         layout: &Layout,
         geometry: Geometry,
     ) -> Result<Self, foxglove::FoxgloveError> {
-        let schema = Schema::new(
-            STATE_SCHEMA_NAME,
-            "jsonschema",
-            state_schema(layout).into_bytes(),
-        );
-        let state = context
-            .channel_builder(topics::STATE)
-            .message_encoding("json")
-            .schema(schema)
-            .build_raw()?;
         Ok(Self {
-            tf: context.channel_builder(topics::TF).build(),
-            reference_pose: context.channel_builder(topics::REFERENCE_POSE).build(),
-            reference_path: context.channel_builder(topics::REFERENCE_PATH).build(),
-            path: context.channel_builder(topics::PATH).build(),
-            scene: context.channel_builder(SCENE).build(),
-            state,
-            state_json: StateJson::new(layout),
+            channels: file_channels::Channels::new(context, layout)?,
             geometry,
             flown: Path::default(),
             reference: Path::default(),
@@ -155,10 +97,10 @@ impl Channels {
     /// time (`last_path`: the time of the last ones, updated).
     pub fn publish(&mut self, row: &[f64], last_path: &mut Option<f64>) {
         let t = row[T];
-        if let Some(p) = pose_of(row, FLOWN) {
+        if let Some(p) = flown_pose(row) {
             self.flown.push(p);
         }
-        if let Some(p) = pose_of(row, REFERENCE) {
+        if let Some(p) = reference_pose(row) {
             self.reference.push(p);
         }
         self.send_row(row);
@@ -193,56 +135,24 @@ impl Channels {
     /// and the state.
     fn send_row(&mut self, row: &[f64]) {
         let ns = time_ns(row[T]);
-        let meta = PartialMetadata::with_log_time(ns);
-        if let Some(p) = pose_of(row, FLOWN) {
-            self.tf.log_with_meta(
-                &FrameTransform {
-                    timestamp: Some(stamp(ns)),
-                    parent_frame_id: frames::WORLD.into(),
-                    child_frame_id: frames::BASE_LINK.into(),
-                    translation: p.position,
-                    rotation: p.orientation,
-                },
-                meta,
-            );
-        }
-        if let Some(p) = pose_of(row, REFERENCE) {
-            self.reference_pose.log_with_meta(
-                &PoseInFrame {
-                    timestamp: Some(stamp(ns)),
-                    frame_id: frames::WORLD.into(),
-                    pose: Some(p),
-                },
-                meta,
-            );
-        }
-        self.scene
-            .log_with_meta(&scene(ns, row, &self.geometry), meta);
-        self.state.log_with_meta(self.state_json.encode(row), meta);
+        self.channels.log_transform(ns, row);
+        self.channels.log_reference_pose(ns, row);
+        self.channels.log_scene(ns, row, &self.geometry);
+        self.channels.log_state(ns, row);
     }
 
     /// Sends the flown and the reference path so far, at `ns`.
     pub fn publish_paths(&self, ns: u64) {
-        let meta = PartialMetadata::with_log_time(ns);
-        for (channel, path) in [
-            (&self.path, &self.flown),
-            (&self.reference_path, &self.reference),
-        ] {
-            channel.log_with_meta(
-                &PosesInFrame {
-                    timestamp: Some(stamp(ns)),
-                    frame_id: frames::WORLD.into(),
-                    poses: path.poses.clone(),
-                },
-                meta,
-            );
-        }
+        self.channels.log_path(ns, self.flown.poses.clone());
+        self.channels
+            .log_reference_path(ns, self.reference.poses.clone());
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use foxglove::messages::Vector3;
 
     fn at(x: f64) -> Pose {
         Pose {

@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
         group.bench_function(format!("mcap_{name}_to_memory"), |b| {
             b.iter(|| {
                 let mut out = Cursor::new(Vec::with_capacity(32 << 20));
-                mcap::write_to(&mut out, black_box(&log), &options).unwrap();
+                mcap::write_json_to(&mut out, black_box(&log), &options).unwrap();
                 out
             })
         });
@@ -70,7 +70,7 @@ fn bench(c: &mut Criterion) {
         ("zstd", Compression::Zstd),
     ] {
         let mut out = Cursor::new(Vec::new());
-        mcap::write_to(
+        mcap::write_json_to(
             &mut out,
             &log,
             &McapOptions {

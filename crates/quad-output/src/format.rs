@@ -31,7 +31,8 @@ pub fn check(format: Format, path: &Path, flight: &Flight) -> Result<(), OutputE
 
 /// Writes `flight`, a run of `plan`, in `format` to the file at
 /// `path` (atomically: see [`atomic`](crate::atomic)), with the plan's
-/// output settings (`output.channels`, `output.mcap_rate`).
+/// output settings (`output.channels`, `output.mcap_rate`,
+/// `output.mcap_encoding`).
 ///
 /// # Errors
 ///
@@ -44,6 +45,7 @@ pub fn write(format: Format, path: &Path, plan: &Plan, flight: &Flight) -> Resul
             let options = mcap::McapOptions {
                 decimation: plan.output.mcap_decimation,
                 vehicle: Some(mcap::scene::Geometry::of(&plan.setup.plant)),
+                encoding: plan.output.mcap_encoding,
                 ..mcap::McapOptions::default()
             };
             mcap::write_with(path, &flight.log, &options)

@@ -50,6 +50,16 @@ pub enum OutputError {
         #[source]
         source: ::mcap::McapError,
     },
+    /// Foxglove's SDK could not write the MCAP file (its I/O errors
+    /// included).
+    #[error("cannot write MCAP file `{}`: {source}", path.display())]
+    Foxglove {
+        /// The final path of the file.
+        path: PathBuf,
+        /// The SDK's error.
+        #[source]
+        source: foxglove::FoxgloveError,
+    },
     /// Serializing the JSON summary failed.
     #[error("cannot write JSON summary `{}`: {source}", path.display())]
     Json {
@@ -78,6 +88,7 @@ impl OutputError {
         match self {
             Self::Io { source, .. } => Self::Io { path, source },
             Self::Mcap { source, .. } => Self::Mcap { path, source },
+            Self::Foxglove { source, .. } => Self::Foxglove { path, source },
             Self::Json { source, .. } => Self::Json { path, source },
             Self::NoMetrics { reason, .. } => Self::NoMetrics { path, reason },
         }
@@ -88,6 +99,7 @@ impl OutputError {
         match self {
             Self::Io { path, .. }
             | Self::Mcap { path, .. }
+            | Self::Foxglove { path, .. }
             | Self::Json { path, .. }
             | Self::NoMetrics { path, .. } => path,
         }

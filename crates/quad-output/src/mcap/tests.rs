@@ -1,15 +1,17 @@
 //! The file reads back with the `mcap` reader: the topics, schemas and
 //! message counts are as documented, and the JSON carries the logged
-//! values bit for bit.
+//! values bit for bit; the SDK's protobuf file holds the same messages, in
+//! the SDK's types, and the same values.
 
 use std::collections::HashMap;
 use std::io::Cursor;
 
+use super::json_file::write_with_workers;
 use super::pose::{decimate, path_update_rows};
 use super::*;
 use quad_sim::channels::{
-    CORE_COUNT, Channel, PITCH, PITCH_REF, ROLL, ROLL_REF, STATUS, U1, VZ, X, X_REF, Y, Y_REF, YAW,
-    YAW_REF, Z, Z_REF,
+    CORE_COUNT, Channel, PITCH, PITCH_REF, ROLL, ROLL_REF, STATUS, T, U1, VZ, X, X_REF, Y, Y_REF,
+    YAW, YAW_REF, Z, Z_REF,
 };
 
 const TELEMETRY: [Channel; 2] = [
@@ -51,10 +53,18 @@ fn wrap(a: f64) -> f64 {
     quad_sim::metrics::wrap_angle(a)
 }
 
+/// The JSON file of `log`.
 fn to_bytes(log: &Log, options: &McapOptions) -> Vec<u8> {
     let mut cursor = Cursor::new(Vec::new());
-    write_to(&mut cursor, log, options).unwrap();
+    write_json_to(&mut cursor, log, options).unwrap();
     cursor.into_inner()
+}
+
+/// The protobuf file of `log`, through the SDK.
+fn to_protobuf(log: &Log, options: &McapOptions) -> Vec<u8> {
+    write_protobuf_to(Cursor::new(Vec::new()), log, options)
+        .unwrap()
+        .into_inner()
 }
 
 /// Messages per topic, decoded as JSON, with their log times.
@@ -327,9 +337,17 @@ fn decimation_keeps_first_and_last_within_the_limit() {
 fn write_to_path_is_readable() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.mcap");
-    write(&path, &helix_log(50)).unwrap();
+    let json = McapOptions {
+        encoding: McapEncoding::Json,
+        ..McapOptions::default()
+    };
+    write_with(&path, &helix_log(50), &json).unwrap();
     let topics = read_back(&std::fs::read(&path).unwrap());
     assert_eq!(topics[topics::STATE].len(), 50);
+    // The default is the SDK's protobuf, the bytes of `write_protobuf_to`.
+    write(&path, &helix_log(50)).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(bytes, to_protobuf(&helix_log(50), &McapOptions::default()));
 }
 
 #[test]
@@ -382,4 +400,198 @@ fn the_scene_is_the_sdks_protobuf_and_decodes_with_the_sdk() {
             .unwrap()
             .all(|m| m.unwrap().channel.topic != topics::SCENE)
     );
+}
+
+/// Messages per topic of a protobuf file: (log time, schema name, data).
+fn read_protobuf(bytes: &[u8]) -> HashMap<String, Vec<(u64, String, Vec<u8>)>> {
+    let mut topics: HashMap<String, Vec<(u64, String, Vec<u8>)>> = HashMap::new();
+    for message in ::mcap::MessageStream::new(bytes).unwrap() {
+        let message = message.unwrap();
+        assert_eq!(message.channel.message_encoding, "protobuf");
+        let schema = message.channel.schema.as_ref().unwrap();
+        assert_eq!(schema.encoding, "protobuf");
+        assert_eq!(message.publish_time, message.log_time);
+        topics
+            .entry(message.channel.topic.clone())
+            .or_default()
+            .push((message.log_time, schema.name.clone(), message.data.to_vec()));
+    }
+    topics
+}
+
+#[test]
+fn the_protobuf_file_holds_the_json_files_messages_in_the_sdks_types() {
+    use foxglove::Decode;
+    use foxglove::messages::{FrameTransform, PoseInFrame, PosesInFrame};
+    let geometry = scene::Geometry {
+        arm_length: 0.23,
+        rotor_speed_max: 400.0,
+        thrust_max: 20.0,
+    };
+    let log = helix_log(3000);
+    let options = McapOptions {
+        decimation: 3,
+        vehicle: Some(geometry),
+        ..McapOptions::default()
+    };
+    let json = read_back(&to_bytes(
+        &log,
+        &McapOptions {
+            vehicle: None,
+            ..options.clone()
+        },
+    ));
+    let proto = read_protobuf(&to_protobuf(&log, &options));
+    // The scene: the JSON file's (the SDK's protobuf there too), byte for byte.
+    let scenes: Vec<(u64, Vec<u8>)> = ::mcap::MessageStream::new(&to_bytes(&log, &options))
+        .unwrap()
+        .map(|m| m.unwrap())
+        .filter(|m| m.channel.topic == topics::SCENE)
+        .map(|m| (m.log_time, m.data.to_vec()))
+        .collect();
+    let got: Vec<(u64, Vec<u8>)> = proto[topics::SCENE]
+        .iter()
+        .map(|(t, _, d)| (*t, d.clone()))
+        .collect();
+    assert!(scenes.len() > 50 && got == scenes, "{}", scenes.len());
+    let mut names: Vec<&String> = proto.keys().collect();
+    names.sort();
+    let mut want: Vec<&String> = json.keys().collect();
+    want.push(proto.keys().find(|k| *k == topics::SCENE).unwrap());
+    want.sort();
+    assert_eq!(names, want);
+    for (topic, messages) in &json {
+        let times: Vec<u64> = messages.iter().map(|m| m.0).collect();
+        let got: Vec<u64> = proto[topic].iter().map(|m| m.0).collect();
+        assert_eq!(got, times, "{topic}");
+    }
+    let num = |v: &serde_json::Value| v.as_f64().unwrap();
+    for ((_, json), (_, schema, data)) in json[topics::TF].iter().zip(&proto[topics::TF]) {
+        assert_eq!(schema, "foxglove.FrameTransform");
+        let tf = FrameTransform::decode(&data[..]).unwrap();
+        assert_eq!(tf.parent_frame_id, frames::WORLD);
+        assert_eq!(tf.child_frame_id, frames::BASE_LINK);
+        let t = tf.translation.unwrap();
+        let r = tf.rotation.unwrap();
+        assert_eq!(
+            [t.x, t.y, t.z, r.x, r.y, r.z, r.w],
+            [
+                num(&json["translation"]["x"]),
+                num(&json["translation"]["y"]),
+                num(&json["translation"]["z"]),
+                num(&json["rotation"]["x"]),
+                num(&json["rotation"]["y"]),
+                num(&json["rotation"]["z"]),
+                num(&json["rotation"]["w"]),
+            ]
+        );
+        let stamp = tf.timestamp.unwrap();
+        assert_eq!(
+            (u64::from(stamp.sec()), u64::from(stamp.nsec())),
+            (
+                json["timestamp"]["sec"].as_u64().unwrap(),
+                json["timestamp"]["nsec"].as_u64().unwrap()
+            )
+        );
+    }
+    for ((_, json), (_, _, data)) in json[topics::REFERENCE_POSE]
+        .iter()
+        .zip(&proto[topics::REFERENCE_POSE])
+    {
+        let pose = PoseInFrame::decode(&data[..]).unwrap().pose.unwrap();
+        assert_eq!(
+            pose.position.unwrap().z,
+            num(&json["pose"]["position"]["z"])
+        );
+        assert_eq!(
+            pose.orientation.unwrap().w,
+            num(&json["pose"]["orientation"]["w"])
+        );
+    }
+    for topic in [topics::PATH, topics::REFERENCE_PATH] {
+        for ((_, json), (_, _, data)) in json[topic].iter().zip(&proto[topic]) {
+            let poses = PosesInFrame::decode(&data[..]).unwrap().poses;
+            let want = json["poses"].as_array().unwrap();
+            assert_eq!(poses.len(), want.len(), "{topic}");
+            for (p, w) in poses.iter().zip(want) {
+                assert_eq!(p.position.unwrap().x, num(&w["position"]["x"]));
+                assert_eq!(p.orientation.unwrap().z, num(&w["orientation"]["z"]));
+            }
+        }
+    }
+    // The state: every channel, bit for bit, against the JSON file's.
+    let layout = *log.layout();
+    let names = layout.names();
+    for ((_, json), (_, schema, data)) in json[topics::STATE].iter().zip(&proto[topics::STATE]) {
+        assert_eq!(schema, STATE_SCHEMA_NAME);
+        let mut values = vec![0.0f64; names.len()];
+        let mut data = &data[..];
+        while !data.is_empty() {
+            let tag = prost::encoding::decode_varint(&mut data).unwrap();
+            let (v, rest) = data.split_at(8);
+            values[(tag >> 3) as usize - 1] = f64::from_le_bytes(v.try_into().unwrap());
+            data = rest;
+        }
+        for (name, v) in names.iter().zip(&values) {
+            assert_eq!(v.to_bits(), num(&json[*name]).to_bits(), "{name}");
+        }
+    }
+}
+
+#[test]
+fn the_protobuf_file_is_the_same_bytes_for_the_same_log() {
+    let log = helix_log(2000);
+    let options = McapOptions {
+        vehicle: Some(scene::Geometry {
+            arm_length: 0.23,
+            rotor_speed_max: 400.0,
+            thrust_max: 20.0,
+        }),
+        ..McapOptions::default()
+    };
+    let first = to_protobuf(&log, &options);
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    assert!(first == to_protobuf(&log, &options));
+    // No wall-clock time anywhere: every message's time is a row's.
+    let times: std::collections::HashSet<u64> = log.rows().map(|r| time_ns(r[T])).collect();
+    for message in ::mcap::MessageStream::new(&first).unwrap() {
+        assert!(times.contains(&message.unwrap().log_time));
+    }
+    let summary = ::mcap::Summary::read(&first).unwrap().unwrap();
+    let stats = summary.stats.unwrap();
+    assert_eq!(stats.message_start_time, 0);
+    assert_eq!(stats.message_end_time, 1_999_000_000);
+}
+
+#[test]
+fn an_io_error_mid_file_is_an_error_not_a_short_file() {
+    /// Fails every write after the first `budget` bytes.
+    struct Full {
+        inner: Cursor<Vec<u8>>,
+        budget: usize,
+    }
+    impl std::io::Write for Full {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.inner.get_ref().len() + buf.len() > self.budget {
+                return Err(std::io::Error::other("disk full"));
+            }
+            self.inner.write(buf)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    impl std::io::Seek for Full {
+        fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+            self.inner.seek(pos)
+        }
+    }
+    let out = Full {
+        inner: Cursor::new(Vec::new()),
+        budget: 100_000,
+    };
+    let e = write_protobuf_to(out, &helix_log(3000), &McapOptions::default())
+        .err()
+        .expect("the write failed");
+    assert!(e.to_string().contains("disk full"), "{e}");
 }

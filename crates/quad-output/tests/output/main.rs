@@ -95,8 +95,27 @@ fn run_outputs_are_written_side_by_side_and_read_back() {
     for message in ::mcap::MessageStream::new(&bytes).unwrap() {
         let message = message.unwrap();
         if message.channel.topic == mcap::topics::STATE {
-            let v: serde_json::Value = serde_json::from_slice(&message.data).unwrap();
-            assert_eq!(v["z"].as_f64(), Some(log.row(states).unwrap()[Z]));
+            // The default encoding: protobuf, `z` a double field of the schema.
+            use prost::Message;
+            let schema = message.channel.schema.as_ref().unwrap();
+            let set = prost_types::FileDescriptorSet::decode(&schema.data[..]).unwrap();
+            let field = set.file[0].message_type[0]
+                .field
+                .iter()
+                .find(|f| f.name() == "z")
+                .unwrap()
+                .number() as u64;
+            let mut data = &message.data[..];
+            let mut z = 0.0;
+            while !data.is_empty() {
+                let tag = prost::encoding::decode_varint(&mut data).unwrap();
+                let (v, rest) = data.split_at(8);
+                if tag >> 3 == field {
+                    z = f64::from_le_bytes(v.try_into().unwrap());
+                }
+                data = rest;
+            }
+            assert_eq!(z, log.row(states).unwrap()[Z]);
             states += 1;
         }
     }

@@ -34,9 +34,33 @@ class Log:
         return len(self.t)
 
 
+def _state_decoder(schema: Any) -> Any:
+    """The decoder of the protobuf ``quadsim.State`` of ``schema`` (its
+    FileDescriptorSet): message bytes to ``{channel: value}`` in field order."""
+    try:
+        from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "reading a protobuf run.mcap needs the protobuf package (pip install protobuf), "
+            "or write it with output.mcap_encoding = \"json\""
+        ) from e
+    pool = descriptor_pool.DescriptorPool()
+    for file in descriptor_pb2.FileDescriptorSet.FromString(schema.data).file:
+        pool.Add(file)
+    cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(schema.name))
+    names = [field.name for field in cls.DESCRIPTOR.fields]
+
+    def decode(data: bytes) -> Dict[str, Any]:
+        m = cls.FromString(data)
+        return {name: getattr(m, name) for name in names}
+
+    return decode
+
+
 def load(path: PathLike) -> Log:
     """Reads a ``run.csv`` (header = channel names) or a ``run.mcap`` (its
-    ``/quadsim/state`` JSON messages; needs the ``mcap`` package)."""
+    ``/quadsim/state`` messages, protobuf or JSON (``output.mcap_encoding``);
+    needs the ``mcap`` package, and ``protobuf`` for a protobuf file)."""
     path = os.fspath(path)
     name = os.path.basename(os.path.dirname(os.path.abspath(path))) or "run"
     if path.endswith(".mcap"):
@@ -45,9 +69,15 @@ def load(path: PathLike) -> Log:
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("reading .mcap files needs the mcap package (pip install mcap)") from e
         rows: List[Dict[str, Any]] = []
+        decode = None
         with open(path, "rb") as f:
-            for _schema, _channel, message in make_reader(f).iter_messages(topics=["/quadsim/state"]):
-                rows.append(json.loads(message.data))
+            for schema, channel, message in make_reader(f).iter_messages(topics=["/quadsim/state"]):
+                if channel.message_encoding == "json":
+                    rows.append(json.loads(message.data))
+                    continue
+                if decode is None:
+                    decode = _state_decoder(schema)
+                rows.append(decode(message.data))
         if not rows:
             raise ValueError(f"{path}: no /quadsim/state messages")
         keys = list(rows[0])
