@@ -16,6 +16,7 @@
 //! message.
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -78,6 +79,8 @@ pub struct Live {
     player: Option<JoinHandle<channels::Channels>>,
     width: usize,
     context: Arc<Context>,
+    /// Set to stop the player before its last row (a Ctrl-C in Python).
+    cancel: Arc<AtomicBool>,
 }
 
 /// Starts the SDK's WebSocket server on 127.0.0.1:`port` (0: a free
@@ -118,10 +121,12 @@ impl Live {
         let mut channels = channels::Channels::new(&context, layout, geometry)?;
         let (sender, rows) = channel::<Vec<f64>>();
         let width = layout.width();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let cancelled = Arc::clone(&cancel);
         let player = std::thread::Builder::new()
             .name("quad-live".into())
             .spawn(move || {
-                play(&rows, width, speed, &mut channels);
+                play(&rows, width, speed, &mut channels, &cancelled);
                 channels
             })
             .map_err(|e| LiveError::Sdk(foxglove::FoxgloveError::IoError(e)))?;
@@ -132,6 +137,7 @@ impl Live {
             player: Some(player),
             width,
             context,
+            cancel,
         })
     }
 
@@ -167,24 +173,47 @@ impl Live {
     /// then keeps serving the run's last state (its last row and whole
     /// paths, sent again every second, for a viewer that connects late)
     /// for `linger`, or until the process ends when `None`.
-    pub fn finish(mut self, linger: Option<Duration>) {
+    pub fn finish(self, linger: Option<Duration>) {
+        self.finish_until(linger, &AtomicBool::new(false));
+    }
+
+    /// [`Live::finish`], which ends within about 10 ms once `stop` is set
+    /// (the rows not sent yet are dropped): Python's Ctrl-C.
+    pub fn finish_until(mut self, linger: Option<Duration>, stop: &AtomicBool) {
         self.sender = None;
-        let Some(mut channels) = self.player.take().and_then(|p| p.join().ok()) else {
+        let Some(player) = self.player.take() else {
+            return;
+        };
+        while !player.is_finished() {
+            if stop.load(Ordering::Relaxed) {
+                self.cancel.store(true, Ordering::Relaxed);
+                break;
+            }
+            std::thread::sleep(TICK);
+        }
+        let Ok(mut channels) = player.join() else {
             return;
         };
         let deadline = linger.map(|d| Instant::now() + d);
-        loop {
-            channels.publish_last();
+        let mut next = Instant::now();
+        while !stop.load(Ordering::Relaxed) {
             let now = Instant::now();
+            if now >= next {
+                channels.publish_last();
+                next = now + Duration::from_secs(1);
+            }
             let wait = match deadline {
                 Some(end) if now >= end => break,
-                Some(end) => (end - now).min(Duration::from_secs(1)),
-                None => Duration::from_secs(1),
+                Some(end) => (end - now).min(TICK),
+                None => TICK,
             };
             std::thread::sleep(wait);
         }
     }
 }
+
+/// How often a finishing view checks its stop flag.
+const TICK: Duration = Duration::from_millis(10);
 
 impl Drop for Live {
     fn drop(&mut self) {
@@ -243,11 +272,15 @@ fn play(
     width: usize,
     speed: Speed,
     channels: &mut channels::Channels,
+    cancel: &AtomicBool,
 ) {
     let mut pace = Pace::new(speed);
     let mut last_path = None;
     for chunk in chunks {
         for row in chunk.chunks_exact(width) {
+            if cancel.load(Ordering::Relaxed) {
+                return;
+            }
             pace.wait_for(row[T]);
             channels.publish(row, &mut last_path);
         }
@@ -328,5 +361,34 @@ mod tests {
         // 1 s of sim time at 1000x, then no lingering.
         live.finish(Some(Duration::ZERO));
         assert!(start.elapsed() < Duration::from_secs(5));
+    }
+
+    #[test]
+    fn a_stop_ends_a_real_time_view_and_its_lingering_at_once() {
+        let layout = Layout::new(&[]);
+        let live = Live::start("stop", &layout, geometry(), 0, Speed::Factor(1.0)).unwrap();
+        {
+            let mut recorder = live.recorder();
+            for k in 0..10_000 {
+                let mut row = [0.0; CORE_COUNT];
+                row[T] = k as f64 * 1e-3;
+                recorder.record(&row);
+            }
+        }
+        let stop = AtomicBool::new(false);
+        let start = Instant::now();
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                std::thread::sleep(Duration::from_millis(200));
+                stop.store(true, Ordering::Relaxed);
+            });
+            // 10 s of sim time at real time, then until stopped.
+            live.finish_until(None, &stop);
+        });
+        assert!(
+            start.elapsed() < Duration::from_secs(3),
+            "{:?}",
+            start.elapsed()
+        );
     }
 }

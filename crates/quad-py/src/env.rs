@@ -307,6 +307,8 @@ type Pose<'py> = (
 pub struct NativeEnv {
     env: Env,
     obs: [f32; OBS_DIM],
+    /// The live view of `render_mode="foxglove"`, once served.
+    live: std::sync::Mutex<Option<crate::live::EnvView>>,
 }
 
 #[pymethods]
@@ -324,6 +326,7 @@ impl NativeEnv {
         Ok(Self {
             env,
             obs: [0.0; OBS_DIM],
+            live: std::sync::Mutex::new(None),
         })
     }
 
@@ -337,6 +340,9 @@ impl NativeEnv {
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let seed = convert::seed(seed, "seed")?;
         self.env.reset(seed, &mut self.obs);
+        if let Some(view) = self.live.get_mut().unwrap_or_else(|e| e.into_inner()) {
+            view.record(&self.env, 0.0);
+        }
         Ok(PyArray1::from_slice(py, &self.obs))
     }
 
@@ -348,8 +354,48 @@ impl NativeEnv {
     ) -> PyResult<Bound<'py, PyTuple>> {
         let a = self::action(action)?;
         let s = self.env.step(&a, &mut self.obs);
+        if let Some(view) = self.live.get_mut().unwrap_or_else(|e| e.into_inner()) {
+            view.record(&self.env, self.env.config().dt);
+        }
         let obs = PyArray1::from_slice(py, &self.obs);
         (obs, s.reward, s.terminated, s.truncated, PyDict::new(py)).into_pyobject(py)
+    }
+
+    /// Serves the episodes live to Foxglove (`render_mode="foxglove"`,
+    /// docs/live-view.md) on 127.0.0.1:`port` (8765; 0: a free one) at
+    /// `speed` (1: real time, or `"max"`), from the next step on; returns
+    /// the address. Served already: the same address.
+    #[pyo3(signature = (port = None, speed = None))]
+    fn serve_live(
+        &self,
+        py: Python<'_>,
+        port: Option<&Bound<'_, PyAny>>,
+        speed: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<String> {
+        let mut live = self.live.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(view) = &*live {
+            return Ok(view.url());
+        }
+        let options = crate::live::LiveOptions::from_args(port, speed, None)?;
+        let view = crate::live::EnvView::start(py, &self.env, &options)?;
+        let url = view.url();
+        *live = Some(view);
+        Ok(url)
+    }
+
+    /// Ends the live view, if served: its rows are sent at its pace, then
+    /// its last state for `linger` s (0 by default); Ctrl-C ends it.
+    #[pyo3(signature = (linger = None))]
+    fn close_live(&self, py: Python<'_>, linger: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let linger = match linger {
+            None => Some(std::time::Duration::ZERO),
+            Some(l) => crate::live::LiveOptions::from_args(None, None, Some(l))?.linger,
+        };
+        let view = self.live.lock().unwrap_or_else(|e| e.into_inner()).take();
+        match view {
+            Some(view) => view.finish(py, linger),
+            None => Ok(()),
+        }
     }
 
     /// The action that hovers the nominal vehicle (float32, 4).

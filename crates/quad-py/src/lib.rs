@@ -13,6 +13,7 @@ mod convert;
 mod env;
 mod errors;
 mod interrupt;
+mod live;
 mod plant;
 mod pycontroller;
 mod result;

@@ -21,6 +21,7 @@ use quad_sim::{Flight, Log, Termination};
 use crate::convert;
 use crate::errors;
 use crate::interrupt;
+use crate::live;
 use crate::pycontroller;
 use crate::scenario::{self, Scenario};
 
@@ -57,8 +58,17 @@ pub struct RunResult {
 /// in its control `abstraction` (`"cmd_motor_speeds"` by default).
 /// `timeout` (s) bounds one update's wall time. A controller that fails
 /// raises `ControllerError`; the GIL is held only for its calls.
+///
+/// `live=True` serves the run to Foxglove while it flies, as `quad run
+/// --live` does (docs/live-view.md): on 127.0.0.1:`port` (8765; 0 picks a
+/// free one, printed on stderr), paced at `speed` (sim seconds per wall
+/// second, 1 by default, or `"max"`); after the run its last state is
+/// served for `live_linger` seconds, or until Ctrl-C when `None` (the
+/// default), and then the result is returned. Ctrl-C while it flies
+/// raises `KeyboardInterrupt`, as without the view. The result is that of
+/// a run without the view.
 #[pyfunction]
-#[pyo3(signature = (scenario, overrides = None, *, controller = None, interface = None, abstraction = None, timeout = None, **kwargs))]
+#[pyo3(signature = (scenario, overrides = None, *, controller = None, interface = None, abstraction = None, timeout = None, live = None, port = None, speed = None, live_linger = None, **kwargs))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
@@ -68,9 +78,31 @@ pub fn run(
     interface: Option<&Bound<'_, PyAny>>,
     abstraction: Option<&Bound<'_, PyAny>>,
     timeout: Option<&Bound<'_, PyAny>>,
+    live: Option<&Bound<'_, PyAny>>,
+    port: Option<&Bound<'_, PyAny>>,
+    speed: Option<&Bound<'_, PyAny>>,
+    live_linger: Option<&Bound<'_, PyAny>>,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<RunResult> {
     let start = Instant::now();
+    let live = match live {
+        None => None,
+        Some(v) => match v.extract::<bool>() {
+            Ok(false) => None,
+            Ok(true) => Some(live::LiveOptions::from_args(port, speed, live_linger)?),
+            Err(_) => {
+                return Err(errors::argument(format!(
+                    "live = {}: True or False",
+                    crate::args::shown(v)
+                )));
+            }
+        },
+    };
+    if live.is_none() && (port.is_some() || speed.is_some() || live_linger.is_some()) {
+        return Err(errors::argument(
+            "port, speed and live_linger are options of the live view: pass live=True too",
+        ));
+    }
     let request = pycontroller::Request::from_args(controller, interface, abstraction, timeout)?;
     let overrides = convert::overrides(overrides, kwargs)?;
     let scenario = scenario::resolve(scenario, &overrides)?;
@@ -82,20 +114,48 @@ pub fn run(
         (None, None) => None,
     };
     if let Some(request) = request {
+        if live.is_some() {
+            return Err(errors::argument(
+                "live=True flies the scenario's own controller; a Python controller \
+                 cannot be watched live yet (write the run and use `quad replay run.mcap`)",
+            ));
+        }
         return run_python(py, start, &request, scenario, overrides, plan);
     }
+    let view = match &live {
+        Some(options) => {
+            let layout = quad_sim::Simulation::new(plan.setup.clone())
+                .map_err(|e| errors::from_setup(&scenario.origin, &e))?
+                .layout();
+            let geometry = quad_live::Geometry::of(&plan.setup.plant);
+            Some(live::start(
+                py,
+                &plan.setup.name,
+                &layout,
+                geometry,
+                options,
+            )?)
+        }
+        None => None,
+    };
+    let mut recorder = view.as_ref().map(quad_live::Live::recorder);
     // NOTE: off the GIL and interruptible: Ctrl-C stops the run within a
     // few milliseconds (`interrupt`), raising KeyboardInterrupt.
     let (flight, sim_seconds) = interrupt::interruptible(
         py,
         |stop| {
             let start = Instant::now();
-            plan.fly_until(|_| {}, stop)
-                .map(|f| (f, start.elapsed().as_secs_f64()))
+            match recorder.as_mut() {
+                Some(watcher) => plan.fly_watched_until(true, watcher, |_| {}, stop),
+                None => plan.fly_until(|_| {}, stop),
+            }
+            .map(|f| (f, start.elapsed().as_secs_f64()))
         },
         |_| Ok(()),
     )?
     .map_err(|e| errors::from_setup(&scenario.origin, &e))?;
+    // The recorder's last rows go to the view.
+    drop(recorder);
     // `None` only when stopped, and a stop raised above.
     let flight = flight.expect("an uninterrupted run ends");
     if let Some(oom) = flight.log.out_of_memory() {
@@ -107,13 +167,17 @@ pub fn run(
             oom.chunk_bytes
         )));
     }
+    let rust_seconds = start.elapsed().as_secs_f64();
+    if let (Some(view), Some(options)) = (view, &live) {
+        live::finish(py, view, options.linger)?;
+    }
     Ok(RunResult {
         flight,
         plan,
         scenario,
         overrides,
         sim_seconds,
-        rust_seconds: start.elapsed().as_secs_f64(),
+        rust_seconds,
         python_controller: None,
         data: PyOnceLock::new(),
     })

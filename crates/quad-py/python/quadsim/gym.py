@@ -64,19 +64,33 @@ class QuadEnv(gymnasium.Env):
     ``"attitude"``; the other keyword arguments are those of docs/rl.md
     (``dt``, ``max_episode_steps``, ``reward={...}``, ``randomize={...}``,
     ``vehicle={...}``, ``noise={...}``, ``wind={...}``, ``disturbance=[...]``,
-    ``world="scenario.toml"``, ...)."""
+    ``world="scenario.toml"``, ...).
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
+    ``render_mode="foxglove"`` streams every step to Foxglove over its
+    WebSocket protocol, as ``quad run --live`` does (docs/live-view.md): the
+    server starts at the first ``reset`` on 127.0.0.1:``live_port`` (8765;
+    0 picks a free one; the address is printed on stderr) and sends the
+    steps at ``live_speed`` (sim seconds per wall second, 1 by default, or
+    ``"max"``) while the env steps at full speed; ``close()`` ends it.
+    Like gymnasium's ``"human"`` mode, rendering happens in ``step`` and
+    ``render()`` returns None."""
+
+    metadata = {"render_modes": ["rgb_array", "foxglove"], "render_fps": 100}
 
     def __init__(
         self,
         task: str = "hover",
         action_mode: str = "rotor",
         render_mode: Optional[str] = None,
+        live_port: Optional[int] = None,
+        live_speed: Any = None,
         **kwargs: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ArgumentError(f"render_mode = {render_mode!r}: allowed: None, 'rgb_array'")
+            raise ArgumentError(f"render_mode = {render_mode!r}: allowed: None, 'rgb_array', 'foxglove'")
+        if render_mode != "foxglove" and (live_port is not None or live_speed is not None):
+            raise ArgumentError("live_port and live_speed are options of render_mode='foxglove'")
+        self._live = (live_port, live_speed)
         self.task = task
         self.action_mode = action_mode
         self.render_mode = render_mode
@@ -113,6 +127,8 @@ class QuadEnv(gymnasium.Env):
             seed = int(self.np_random.integers(_SEED_LIMIT))
         if seed is not None:
             self._seeded = True
+        if self.render_mode == "foxglove":
+            self._native.serve_live(*self._live)
         return self._native.reset(seed), {}
 
     def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
@@ -127,6 +143,8 @@ class QuadEnv(gymnasium.Env):
         return _frame(self)
 
     def close(self) -> None:
+        if self.render_mode == "foxglove":
+            self._native.close_live()
         if self._figure is not None:
             import matplotlib.pyplot as plt
 
