@@ -65,6 +65,34 @@ def test_quadsim_run_live_serves_the_runs_poses_and_states(node: str, tmp_path: 
             assert state[name] == column[i], (name, ns)
 
 
+def test_a_python_controllers_run_is_served_live_with_its_own_channels(node: str, tmp_path: Path):
+    # docs/your-controller.md's PD (examples/controllers/pd.py): its signals
+    # are channels of the view's /quadsim/state as of its run.csv.
+    csv_path = tmp_path / "run.csv"
+    code = (
+        "import sys, quadsim\n"
+        f"sys.path.insert(0, {str(ROOT / 'examples' / 'controllers')!r})\n"
+        "from pd import PD\n"
+        f"r = quadsim.run({str(SCENARIOS / 'fig5-outer-loop.toml')!r}, controller=PD(), live=True, port=0, "
+        "speed=4, live_linger=0)\n"
+        f"r.to_csv({str(csv_path)!r})\n"
+    )
+    proc, port = start_python(code)
+    viewer = client(node, port, "read", 20, ["/quadsim/state"])
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    assert viewer.returncode == 0, viewer.stderr
+    csv = columns(csv_path)
+    assert "pd_e_z" in csv
+    at = rows_by_time(csv)
+    states = [json.loads(line)["message"] | {"ns": int(json.loads(line)["log_time"])} for line in viewer.stdout.splitlines()]
+    assert len(states) > 100, viewer.stderr
+    for state in states:
+        i = at[state["ns"]]
+        for name in ("x", "z", "pd_e_x", "pd_e_z"):
+            assert state.get(name, 0.0) == csv[name][i], (name, state["ns"])
+
+
 def test_the_live_options_are_checked_naming_them():
     with pytest.raises(quadsim.ArgumentError, match="speed"):
         quadsim.run(str(SCENARIOS / "fig3-inner-loop.toml"), live=True, speed=0)

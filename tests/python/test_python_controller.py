@@ -61,15 +61,16 @@ def test_signals_are_logged_in_csv_mcap_summary_and_result(tmp_path):
     i = header.index("wind_z")
     assert header[i + 1 : i + 4] == ["pd_e_x", "pd_e_y", "pd_e_z"]
     assert r.columns == header
-    from mcap.reader import make_reader
+    # run.mcap's /quadsim/state (protobuf, at the MCAP's rate) holds the
+    # signals of the CSV's rows at its times, value for value.
+    from quadsim.plot.log import load
 
-    with open(tmp_path / "run.mcap", "rb") as f:
-        fields = set()
-        for _, channel, message in make_reader(f).iter_messages():
-            if channel.topic == "/quadsim/controller" or b"pd_e_x" in message.data:
-                fields |= set(json.loads(message.data))
-                break
-    assert "pd_e_x" in fields
+    state = load(tmp_path / "run.mcap")
+    csv = load(tmp_path / "run.csv")
+    rows = np.searchsorted(csv["t"], state["t"])
+    assert len(state) > 100 and np.array_equal(csv["t"][rows], state["t"])
+    for name in ("pd_e_x", "pd_e_y", "pd_e_z"):
+        assert name in state and np.array_equal(state[name], csv[name][rows]), name
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["metrics"] == r.summary["metrics"]
     # A pickled result keeps the controller's channels.

@@ -114,13 +114,15 @@ pub fn run(
         (None, None) => None,
     };
     if let Some(request) = request {
-        if live.is_some() {
-            return Err(errors::argument(
-                "live=True flies the scenario's own controller; a Python controller \
-                 cannot be watched live yet (write the run and use `quad replay run.mcap`)",
-            ));
-        }
-        return run_python(py, start, &request, scenario, overrides, plan);
+        return run_python(
+            py,
+            start,
+            &request,
+            scenario,
+            overrides,
+            plan,
+            live.as_ref(),
+        );
     }
     let view = match &live {
         Some(options) => {
@@ -184,6 +186,9 @@ pub fn run(
 }
 
 /// [`run`] with a Python controller.
+///
+/// With `live`, the view shows the Python controller's own telemetry
+/// channels, as its files do.
 fn run_python(
     py: Python<'_>,
     start: Instant,
@@ -191,6 +196,7 @@ fn run_python(
     scenario: Scenario,
     overrides: Vec<String>,
     mut plan: Plan,
+    live: Option<&live::LiveOptions>,
 ) -> PyResult<RunResult> {
     let object = request.object.bind(py);
     let (controller, slot) = request.build(object, &scenario, &plan)?;
@@ -198,9 +204,32 @@ fn run_python(
     let from = ch::Layout::new(plan.setup.controller.telemetry_channels());
     let to = ch::Layout::new(controller.telemetry_channels());
     plan.output.columns = pycontroller::remap_columns(from, to, &plan.output.columns)?;
+    let view = match live {
+        Some(options) => Some(live::start(
+            py,
+            &plan.setup.name,
+            &to,
+            quad_live::Geometry::of(&plan.setup.plant),
+            options,
+        )?),
+        None => None,
+    };
+    let mut recorder = view.as_ref().map(quad_live::Live::recorder);
     let flown = Instant::now();
-    let flight = pycontroller::fly(py, &plan, &scenario.origin, controller, &slot)?;
+    let flight = pycontroller::fly(
+        py,
+        &plan,
+        &scenario.origin,
+        controller,
+        &slot,
+        recorder.as_mut(),
+    )?;
     let sim_seconds = flown.elapsed().as_secs_f64();
+    // The recorder's last rows go to the view.
+    drop(recorder);
+    if let (Some(view), Some(options)) = (view, live) {
+        live::finish(py, view, options.linger)?;
+    }
     Ok(RunResult {
         flight,
         plan,

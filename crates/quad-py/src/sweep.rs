@@ -409,6 +409,7 @@ impl Sweep {
                     &this.inner.scenario_origin(),
                     controller,
                     &slot,
+                    None,
                 )?;
                 Ok(flight.evaluation)
             })?;

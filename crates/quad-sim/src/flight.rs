@@ -75,7 +75,7 @@ pub fn fly_keeping(
 ) -> Result<Option<Flight>, SetupError> {
     let simulation = Simulation::new(setup.clone())?;
     if keep_log {
-        return fly_simulation(evaluation, simulation, progress, stop);
+        return fly_simulation(evaluation, simulation, &mut (), progress, stop);
     }
     let layout = simulation.layout();
     let mut simulation = simulation;
@@ -162,21 +162,43 @@ pub fn fly_with(
     progress: impl FnMut(f64),
     stop: &AtomicBool,
 ) -> Result<Option<Flight>, SetupError> {
+    fly_with_watched(setup, evaluation, controller, &mut (), progress, stop)
+}
+
+/// [`fly_with`] with `watcher` shown every row too, after the log and the
+/// evaluator (a Python controller's run in the live view). The run is the
+/// same, row for row, with or without a watcher.
+///
+/// # Errors
+///
+/// See [`fly_with`].
+pub fn fly_with_watched(
+    setup: &Setup,
+    evaluation: &EvaluationPlan,
+    controller: DynController,
+    watcher: &mut impl Recorder,
+    progress: impl FnMut(f64),
+    stop: &AtomicBool,
+) -> Result<Option<Flight>, SetupError> {
     let simulation = Simulation::with_controller(setup.clone(), controller)?;
-    fly_simulation(evaluation, simulation, progress, stop)
+    fly_simulation(evaluation, simulation, watcher, progress, stop)
 }
 
 fn fly_simulation(
     plan: &EvaluationPlan,
     mut simulation: Simulation,
+    watcher: &mut impl Recorder,
     progress: impl FnMut(f64),
     stop: &AtomicBool,
 ) -> Result<Option<Flight>, SetupError> {
     // NOTE: nothing the length of the run is reserved up front: the log
     // grows a chunk at a time, the evaluator as it needs.
     let mut recorder = (
-        Log::new(simulation.layout()),
-        Evaluator::with_capacity(plan, evaluator_room(&simulation)),
+        (
+            Log::new(simulation.layout()),
+            Evaluator::with_capacity(plan, evaluator_room(&simulation)),
+        ),
+        watcher,
     );
     let Some(termination) = simulation.run_until(&mut recorder, progress, stop) else {
         return match simulation.fault() {
@@ -184,7 +206,7 @@ fn fly_simulation(
             None => Ok(None),
         };
     };
-    let (log, evaluator) = recorder;
+    let ((log, evaluator), _) = recorder;
     let evaluation = evaluator.finish(termination, || whole_log(plan, &log));
     Ok(Some(Flight {
         log,

@@ -13,6 +13,12 @@ pub trait Recorder {
     fn record(&mut self, row: &[f64]);
 }
 
+/// No recorder: a run without a watcher.
+impl Recorder for () {
+    #[inline(always)]
+    fn record(&mut self, _row: &[f64]) {}
+}
+
 impl<A: Recorder, B: Recorder> Recorder for (A, B) {
     #[inline]
     fn record(&mut self, row: &[f64]) {

@@ -78,23 +78,33 @@ fn called(e: PyErr) -> Failure {
 /// Flies `plan` with `controller` through quad-sim's loop and evaluation
 /// (`flight::fly_with`, the GIL released between the controller's calls),
 /// raising its fault as `ControllerError` (or the `KeyboardInterrupt`).
+/// `watcher`, when given, is shown every row too (the live view's
+/// recorder, `run(..., live=True)`).
 pub(crate) fn fly(
     py: Python<'_>,
     plan: &quad_scenario::Plan,
     origin: &str,
     controller: PyController,
     slot: &Slot,
+    watcher: Option<&mut quad_live::LiveRecorder>,
 ) -> PyResult<quad_sim::Flight> {
     let evaluation = plan.evaluation();
     let flown = py.detach(|| {
         let never = std::sync::atomic::AtomicBool::new(false);
-        quad_sim::flight::fly_with(
-            &plan.setup,
-            &evaluation,
-            Box::new(controller),
-            |_| {},
-            &never,
-        )
+        let controller = Box::new(controller);
+        match watcher {
+            Some(w) => quad_sim::flight::fly_with_watched(
+                &plan.setup,
+                &evaluation,
+                controller,
+                w,
+                |_| {},
+                &never,
+            ),
+            None => {
+                quad_sim::flight::fly_with(&plan.setup, &evaluation, controller, |_| {}, &never)
+            }
+        }
     });
     match flown {
         Ok(flight) => Ok(flight.expect("a run that is never stopped ends or faults")),
