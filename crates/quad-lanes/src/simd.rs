@@ -338,7 +338,11 @@ mod tests {
         report("asin f32", u, e, ASIN_F32_ULPS);
 
         // atan2(sin a, cos a) around the circle, radius 1e-3 to 1e3.
-        let angles = grid(-0.9999 * core::f64::consts::PI, 0.9999 * core::f64::consts::PI, 100_000);
+        let angles = grid(
+            -0.9999 * core::f64::consts::PI,
+            0.9999 * core::f64::consts::PI,
+            100_000,
+        );
         for radius in [1e-3, 1.0, 1e3] {
             let ys: Vec<f64> = angles.iter().map(|a| radius * a.sin()).collect();
             let xs: Vec<f64> = angles.iter().map(|a| radius * a.cos()).collect();
