@@ -8,7 +8,6 @@ mod drag;
 mod free_fall;
 mod ground;
 mod hover;
-mod lanes;
 mod motor;
 mod rotation;
 mod torque;
