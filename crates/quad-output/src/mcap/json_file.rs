@@ -1,6 +1,6 @@
 //! `run.mcap` in JSON (`output.mcap_encoding = "json"`): every message but
 //! the scene's is JSON (`message_encoding = "json"`) under a JSON schema
-//! (`schema encoding = "jsonschema"`), formatted by hand ([`super::json`])
+//! (`schema encoding = "jsonschema"`), formatted by hand (`super::json`)
 //! in blocks of rows on worker threads; the scene is the SDK's protobuf.
 //! The `foxglove.*` schemas are the published ones of the npm package
 //! `@foxglove/schemas` 2.1.0, embedded byte for byte from `schemas/`.

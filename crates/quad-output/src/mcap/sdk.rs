@@ -11,7 +11,7 @@
 //! same log gives the same bytes.
 //!
 //! Errors: the SDK's sink reports a failed write of a message only to its
-//! log (the `tracing` crate), so the file goes through [`Sticky`], which
+//! log (the `tracing` crate), so the file goes through `Sticky`, which
 //! keeps the first I/O error and fails every write after it; the error is
 //! returned once the file is closed, and the atomic writer then discards
 //! the file.
