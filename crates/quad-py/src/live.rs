@@ -117,6 +117,18 @@ pub(crate) fn start(
     Ok(live)
 }
 
+/// [`start`] for a run of `plan` whose rows have `layout`'s channels (the
+/// scenario's controller's, or a Python controller's own).
+pub(crate) fn start_for(
+    py: Python<'_>,
+    plan: &quad_scenario::Plan,
+    layout: &quad_sim::channels::Layout,
+    options: &LiveOptions,
+) -> PyResult<Live> {
+    let geometry = quad_live::Geometry::of(&plan.setup.plant);
+    start(py, &plan.setup.name, layout, geometry, options)
+}
+
 /// Sends the rest of the rows at the view's pace and serves the last
 /// state for the linger time (`None`: until Ctrl-C), off the GIL. Ctrl-C
 /// ends the view: the run is over, so it is not an error (the CLI exits

@@ -129,14 +129,7 @@ pub fn run(
             let layout = quad_sim::Simulation::new(plan.setup.clone())
                 .map_err(|e| errors::from_setup(&scenario.origin, &e))?
                 .layout();
-            let geometry = quad_live::Geometry::of(&plan.setup.plant);
-            Some(live::start(
-                py,
-                &plan.setup.name,
-                &layout,
-                geometry,
-                options,
-            )?)
+            Some(live::start_for(py, &plan, &layout, options)?)
         }
         None => None,
     };
@@ -205,13 +198,7 @@ fn run_python(
     let to = ch::Layout::new(controller.telemetry_channels());
     plan.output.columns = pycontroller::remap_columns(from, to, &plan.output.columns)?;
     let view = match live {
-        Some(options) => Some(live::start(
-            py,
-            &plan.setup.name,
-            &to,
-            quad_live::Geometry::of(&plan.setup.plant),
-            options,
-        )?),
+        Some(options) => Some(live::start_for(py, &plan, &to, options)?),
         None => None,
     };
     let mut recorder = view.as_ref().map(quad_live::Live::recorder);
