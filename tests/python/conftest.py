@@ -64,3 +64,42 @@ def mcap_decoded(path: Path):
             if schema.id not in decoders:
                 decoders[schema.id] = protobuf_decoder(schema)
             yield channel, message, proto_to_json(decoders[schema.id](message.data))
+
+
+def rotorpy_vehicle(base: dict, vehicle: dict) -> dict:
+    """A copy of RotorPy's vehicle dict `base` (rotorpy/vehicles/*_params.py)
+    with quadsim's `[vehicle]` mass, inertia, rotor coefficients and limits,
+    and its rotors placed as ARCHITECTURE.md's "+" (rotor 1 on -x, turning
+    as RotorPy's `rotor_directions` say); the tests against RotorPy add the
+    keys of what they compare."""
+    import copy
+
+    import numpy as np
+
+    p = copy.deepcopy(base)
+    ixx, iyy, izz = vehicle["inertia"]
+    arm = vehicle["arm_length"]
+    p.update(
+        {
+            "mass": vehicle["mass"],
+            "Ixx": ixx,
+            "Iyy": iyy,
+            "Izz": izz,
+            "Ixy": 0.0,
+            "Ixz": 0.0,
+            "Iyz": 0.0,
+            "num_rotors": 4,
+            "rotor_pos": {
+                "r1": np.array([-arm, 0.0, 0.0]),
+                "r2": np.array([0.0, -arm, 0.0]),
+                "r3": np.array([arm, 0.0, 0.0]),
+                "r4": np.array([0.0, arm, 0.0]),
+            },
+            "rotor_directions": np.array([-1, 1, -1, 1]),
+            "k_eta": vehicle["thrust_coefficient"],
+            "k_m": vehicle["torque_coefficient"],
+            "rotor_speed_min": vehicle["rotor_speed_min"],
+            "rotor_speed_max": vehicle["rotor_speed_max"],
+        }
+    )
+    return p

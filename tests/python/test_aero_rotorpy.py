@@ -54,7 +54,6 @@ the test holds it to 1e-6 m too.
 
 from __future__ import annotations
 
-import copy
 
 import numpy as np
 import pytest
@@ -64,6 +63,8 @@ import quadsim
 pytest.importorskip("rotorpy")
 from rotorpy.vehicles.hummingbird_params import quad_params as hummingbird  # noqa: E402
 from rotorpy.vehicles.multirotor import Multirotor  # noqa: E402
+
+from conftest import rotorpy_vehicle  # noqa: E402
 
 RTOL = 1e-9
 DT = 1e-3  # s, quadsim's default plant step
@@ -108,30 +109,9 @@ def rotorpy_params(v: dict, drop: str = "") -> dict:
     """RotorPy's vehicle dict for quadsim's [vehicle] `v`, rotors at
     quadsim's "+" positions; `drop` zeroes one RotorPy coefficient
     (`k_d`, `k_z`, `k_h`, `k_flap` or `c_D`)."""
-    p = copy.deepcopy(hummingbird)
-    ixx, iyy, izz = v["inertia"]
-    l = v["arm_length"]
+    p = rotorpy_vehicle(hummingbird, v)
     p.update(
         {
-            "mass": v["mass"],
-            "Ixx": ixx,
-            "Iyy": iyy,
-            "Izz": izz,
-            "Ixy": 0.0,
-            "Ixz": 0.0,
-            "Iyz": 0.0,
-            "num_rotors": 4,
-            "rotor_pos": {
-                "r1": np.array([-l, 0.0, 0.0]),
-                "r2": np.array([0.0, -l, 0.0]),
-                "r3": np.array([l, 0.0, 0.0]),
-                "r4": np.array([0.0, l, 0.0]),
-            },
-            "rotor_directions": np.array([-1, 1, -1, 1]),
-            "k_eta": v["thrust_coefficient"],
-            "k_m": v["torque_coefficient"],
-            "rotor_speed_min": v["rotor_speed_min"],
-            "rotor_speed_max": v["rotor_speed_max"],
             "tau_m": v["motor_time_constant"],
             "motor_noise_std": 0.0,
             "c_Dx": v["parasitic_drag"][0],

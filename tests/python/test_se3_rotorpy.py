@@ -52,7 +52,6 @@ changes the moments of the first comparable case by 0.5 % to 30 %).
 
 from __future__ import annotations
 
-import copy
 
 import numpy as np
 
@@ -61,6 +60,8 @@ import rotorpy  # noqa: F401  (required: the reference implementation)
 from rotorpy.controllers.quadrotor_control import SE3Control
 from rotorpy.vehicles.crazyflie_params import quad_params as crazyflie_params
 from scipy.spatial.transform import Rotation
+
+from conftest import rotorpy_vehicle
 
 RTOL = 1e-9
 ATOL = 1e-12
@@ -103,30 +104,9 @@ DT = 0.005  # s
 def rotorpy_params(vehicle: dict, gains: dict) -> dict:
     """RotorPy's vehicle dict (the format of rotorpy/vehicles/*_params.py)
     for quadsim's `[vehicle]` keys, rotors placed as ARCHITECTURE.md's."""
-    p = copy.deepcopy(crazyflie_params)
-    ixx, iyy, izz = vehicle["inertia"]
-    l = vehicle["arm_length"]
+    p = rotorpy_vehicle(crazyflie_params, vehicle)
     p.update(
         {
-            "mass": vehicle["mass"],
-            "Ixx": ixx,
-            "Iyy": iyy,
-            "Izz": izz,
-            "Ixy": 0.0,
-            "Ixz": 0.0,
-            "Iyz": 0.0,
-            "num_rotors": 4,
-            "rotor_pos": {
-                "r1": np.array([-l, 0.0, 0.0]),
-                "r2": np.array([0.0, -l, 0.0]),
-                "r3": np.array([l, 0.0, 0.0]),
-                "r4": np.array([0.0, l, 0.0]),
-            },
-            "rotor_directions": np.array([-1, 1, -1, 1]),
-            "k_eta": vehicle["thrust_coefficient"],
-            "k_m": vehicle["torque_coefficient"],
-            "rotor_speed_min": vehicle["rotor_speed_min"],
-            "rotor_speed_max": vehicle["rotor_speed_max"],
             "c_Dx": 0.0,
             "c_Dy": 0.0,
             "c_Dz": 0.0,
