@@ -1,9 +1,18 @@
 //! The equations of motion: the time derivative of a [`State`] (rigid body,
 //! rotors, drag, ground-effect thrust gain). Derivation and citations of the
 //! paper's eqs. (3)-(9) in `docs/model.md`; conventions in ARCHITECTURE.md.
+//!
+//! Written once over lanes ([`crate::lanes`]): [`Model`] holds the
+//! coefficients of one vehicle (`Model<f64>`, the plant's) or of a block of
+//! vehicles side by side, and its derivative is the same arithmetic for
+//! both. Cheap branches are computed both ways and selected per lane
+//! (`L::select`); the flags that switch whole terms on (ground effect, rotor
+//! aerodynamics, parasitic drag, flapping) are one per block.
 
 use nalgebra::{Quaternion, Vector3};
+use quad_lanes::{Lane, Real};
 
+use crate::lanes::{LaneEnvironment, LaneState, PlantLane, Quat, Vec3};
 use crate::motor;
 use crate::{Environment, Params, State};
 
@@ -75,27 +84,27 @@ pub fn ground_effect_gain(params: &Params, z: f64) -> f64 {
 }
 
 /// `min(1 / (1 − (R / 4z)²), max)`, and `max` for `z ≤ 0` or below the
-/// formula's pole, written as `s / (s − R²)` with `s = 16 z²` (one division).
-#[inline]
-fn bounded_gain(max: f64, rotor_radius_sq: f64, z: f64) -> f64 {
-    let s = 16.0 * z * z;
-    if z <= 0.0 || s <= rotor_radius_sq {
-        return max;
-    }
+/// formula's pole, written as `s / (s − R²)` with `s = 16 z²` (one division,
+/// computed in every lane and selected away at and below the pole).
+#[inline(always)]
+fn bounded_gain<L: Lane>(max: L, rotor_radius_sq: L, z: L) -> L {
+    let s = L::lit(16.0) * z * z;
+    let at_pole = z.le(L::zero()) | s.le(rotor_radius_sq);
     let gain = s / (s - rotor_radius_sq);
-    if gain < max { gain } else { max }
+    L::select(at_pole, max, L::select(gain.lt(max), gain, max))
 }
 
 /// Body `z_b` axis in the world frame: the third column of `R_WB` for the
 /// quaternion `q` (assumed of unit norm; not renormalised, RK4 stage values
 /// are within O(dt²) of it).
-#[inline]
-pub(crate) fn body_z_axis(q: &Quaternion<f64>) -> Vector3<f64> {
+#[inline(always)]
+pub(crate) fn body_z_axis<L: Lane>(q: &Quat<L>) -> Vec3<L> {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
-    Vector3::new(
-        2.0 * (x * z + w * y),
-        2.0 * (y * z - w * x),
-        1.0 - 2.0 * (x * x + y * y),
+    let two = L::lit(2.0);
+    Vec3::new(
+        two * (x * z + w * y),
+        two * (y * z - w * x),
+        L::one() - two * (x * x + y * y),
     )
 }
 
@@ -107,9 +116,9 @@ pub fn drag_force(params: &Params, velocity: &Vector3<f64>, wind: &Vector3<f64>)
     let k = params.drag_gain();
     let v = velocity - wind;
     Vector3::new(
-        -k.x * v.x * abs(v.x),
-        -k.y * v.y * abs(v.y),
-        -k.z * v.z * abs(v.z),
+        -k.x * v.x * Lane::abs(v.x),
+        -k.y * v.y * Lane::abs(v.y),
+        -k.z * v.z * Lane::abs(v.z),
     )
 }
 
@@ -140,49 +149,93 @@ pub fn derivative(
     env: &Environment,
 ) -> StateDerivative {
     let model = Model::new(params);
-    let held = model.hold(&motor::clamp_command(params, rotor_command), env);
-    if model.aero {
-        model.derivative_aero(state, &held)
+    let held = model.hold(
+        &motor::clamp_command(params, rotor_command),
+        &LaneEnvironment::from(env),
+    );
+    let state = LaneState::from(state);
+    let d = if model.aero {
+        model.derivative_of::<true>(&state, &held)
     } else {
-        model.derivative(state, &held)
+        model.derivative_of::<false>(&state, &held)
+    };
+    let v = |v: &Vec3<f64>| Vector3::new(v.x, v.y, v.z);
+    let q = &d.attitude;
+    StateDerivative {
+        position: v(&d.position),
+        velocity: v(&d.velocity),
+        attitude: Quaternion::new(q.w, q.i, q.j, q.k),
+        body_rate: v(&d.body_rate),
+        rotor_speed: d.rotor_speed,
     }
+}
+
+/// The time derivative of a [`LaneState`]: [`StateDerivative`] over lanes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneDerivative<L> {
+    /// The velocity, world frame, m/s.
+    pub position: Vec3<L>,
+    /// Acceleration, world frame, m/s².
+    pub velocity: Vec3<L>,
+    /// Quaternion rate `q̇ = ½ q ⊗ (0, ω)`, 1/s.
+    pub attitude: Quat<L>,
+    /// Angular acceleration, body frame, rad/s².
+    pub body_rate: Vec3<L>,
+    /// Rotor accelerations, rad/s².
+    pub rotor_speed: [L; 4],
 }
 
 /// The coefficients of [`derivative`] computed once from [`Params`]
 /// (quotients by the mass and the inertias), so that an RK4 stage does no
-/// division but the ground-effect gain's. Units: those of the equations in
-/// `docs/model.md` divided by kg or kg·m².
+/// division but the ground-effect gain's, and the limits and constants of
+/// the motors and the ground contact. Units: those of the equations in
+/// `docs/model.md` divided by kg or kg·m². `Model<f64>` is one vehicle's
+/// ([`Model::new`]); a block's lanes may hold different vehicles
+/// ([`Model::from_models`]) of the same kind (the flags are the block's).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Model {
+pub struct Model<L> {
     /// `b / m`, m/s² per (rad/s)².
-    thrust_per_mass: f64,
+    thrust_per_mass: L,
     /// `−k / m` per world axis, 1/m.
-    drag_per_mass: Vector3<f64>,
-    inv_mass: f64,
-    gravity: f64,
+    drag_per_mass: Vec3<L>,
+    inv_mass: L,
+    gravity: L,
     /// `(Iyy − Izz)/Ixx, (Izz − Ixx)/Iyy, (Ixx − Iyy)/Izz`: eq. (9)'s
     /// cross-coupling factors.
-    coupling: Vector3<f64>,
+    coupling: Vec3<L>,
     /// `J_r / Ixx`, `J_r / Iyy`.
-    gyro_x: f64,
-    gyro_y: f64,
+    gyro_x: L,
+    gyro_y: L,
     /// `l b / Ixx`, `l b / Iyy`, `d / Izz`.
-    roll_gain: f64,
-    pitch_gain: f64,
-    yaw_gain: f64,
-    inv_inertia: Vector3<f64>,
+    roll_gain: L,
+    pitch_gain: L,
+    yaw_gain: L,
+    inv_inertia: Vec3<L>,
     /// `1 / τ_m` rising and falling, or 0 for ideal motors.
-    inv_tau: f64,
-    inv_tau_falling: f64,
+    inv_tau: L,
+    inv_tau_falling: L,
+    /// `τ_m` rising and falling, s (0: ideal motors).
+    pub(crate) tau: L,
+    pub(crate) tau_falling: L,
+    /// Rotor-speed limits, rad/s.
+    pub(crate) rotor_speed_min: L,
+    pub(crate) rotor_speed_max: L,
+    /// `b`, `m g` and the z drag gain `k_z`, for the force at rest.
+    thrust_coefficient: L,
+    weight: L,
+    drag_gain_z: L,
     ground_effect: bool,
-    ge_max: f64,
-    rotor_radius_sq: f64,
+    ge_max: L,
+    rotor_radius_sq: L,
     /// [`Params::has_aerodynamics`]: the plant steps
-    /// [`Model::derivative_aero`] instead of [`Model::derivative`].
+    /// [`Model::derivative_of`]`::<true>`.
     pub(crate) aero: bool,
-    aero_coeffs: Aero,
+    /// The aerodynamic coefficients per unit mass and inertia (the RK4
+    /// stages') and as they are (the force at rest).
+    aero_coeffs: Aero<L>,
+    aero_raw: Aero<L>,
     /// Whether the world-axis drag gain is non-zero on some axis (read by
-    /// [`Model::derivative_aero`] only).
+    /// the aerodynamic derivative only).
     world_drag: bool,
 }
 
@@ -190,228 +243,313 @@ pub(crate) struct Model {
 /// (rad/s), the wind (m/s), `F_dist / m − g e_z` (m/s²) and `I⁻¹ τ_dist`
 /// (rad/s²).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Held {
-    command: [f64; 4],
-    wind: Vector3<f64>,
-    accel: Vector3<f64>,
-    angular_accel: Vector3<f64>,
+pub(crate) struct Held<L> {
+    command: [L; 4],
+    wind: Vec3<L>,
+    accel: Vec3<L>,
+    angular_accel: Vec3<L>,
 }
 
-impl Model {
-    pub(crate) fn new(p: &Params) -> Self {
+/// `[x, y, z]` of an nalgebra vector as a [`Vec3`] of one lane.
+fn vec3(v: Vector3<f64>) -> Vec3<f64> {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+impl Model<f64> {
+    /// The coefficients of one vehicle.
+    pub fn new(p: &Params) -> Self {
         let tau = p.motor_time_constant;
         let i = p.inertia;
         let inv_m = 1.0 / p.mass;
         Self {
             thrust_per_mass: p.thrust_coefficient * inv_m,
-            drag_per_mass: -p.drag_gain() * inv_m,
+            drag_per_mass: vec3(-p.drag_gain() * inv_m),
             inv_mass: inv_m,
             gravity: p.gravity,
-            coupling: Vector3::new((i.y - i.z) / i.x, (i.z - i.x) / i.y, (i.x - i.y) / i.z),
+            coupling: Vec3::new((i.y - i.z) / i.x, (i.z - i.x) / i.y, (i.x - i.y) / i.z),
             gyro_x: p.rotor_inertia / i.x,
             gyro_y: p.rotor_inertia / i.y,
             roll_gain: p.arm_length * p.thrust_coefficient / i.x,
             pitch_gain: p.arm_length * p.thrust_coefficient / i.y,
             yaw_gain: p.torque_coefficient / i.z,
-            inv_inertia: i.map(|v| 1.0 / v),
+            inv_inertia: vec3(i.map(|v| 1.0 / v)),
             inv_tau: if tau > 0.0 { 1.0 / tau } else { 0.0 },
             inv_tau_falling: if tau > 0.0 {
                 1.0 / p.falling_time_constant()
             } else {
                 0.0
             },
+            tau,
+            tau_falling: p.falling_time_constant(),
+            rotor_speed_min: p.rotor_speed_min,
+            rotor_speed_max: p.rotor_speed_max,
+            thrust_coefficient: p.thrust_coefficient,
+            weight: p.mass * p.gravity,
+            drag_gain_z: p.drag_gain().z,
             ground_effect: p.ground_effect && p.ground_effect_max_gain > 1.0,
             ge_max: p.ground_effect_max_gain,
             rotor_radius_sq: p.rotor_radius * p.rotor_radius,
             aero: p.has_aerodynamics(),
             aero_coeffs: Aero::per_unit(p),
+            aero_raw: Aero::new(p),
             world_drag: p.drag_gain() != Vector3::zeros(),
         }
     }
+}
+
+impl<L: PlantLane> Model<L> {
+    /// A block's coefficients: lane `i` is vehicle `i`'s `model(i)`.
+    ///
+    /// # Panics
+    ///
+    /// If the vehicles differ in a flag (ground effect, rotor
+    /// aerodynamics, world-axis drag, parasitic drag, flapping): a block
+    /// holds vehicles of one kind.
+    pub fn from_models(model: impl Fn(usize) -> Model<f64>) -> Self {
+        // NOTE: each vehicle's model built once (16 is the widest lane).
+        assert!(L::LANES <= 16, "at most 16 lanes");
+        let first = model(0);
+        let models: [Model<f64>; 16] =
+            core::array::from_fn(|i| if i < L::LANES { model(i) } else { first });
+        let model = |i: usize| models[i];
+        for i in 1..L::LANES {
+            let m = model(i);
+            assert!(
+                m.ground_effect == first.ground_effect
+                    && m.aero == first.aero
+                    && m.world_drag == first.world_drag
+                    && m.aero_coeffs.parasitic == first.aero_coeffs.parasitic
+                    && m.aero_coeffs.flap == first.aero_coeffs.flap,
+                "a block of lanes holds vehicles of one kind"
+            );
+        }
+        let lit = <L::Scalar as Real>::lit;
+        let s = |f: &dyn Fn(&Model<f64>) -> f64| L::from_fn(|i| lit(f(&model(i))));
+        let v = |f: &dyn Fn(&Model<f64>) -> Vec3<f64>| {
+            Vec3::new(
+                L::from_fn(|i| lit(f(&model(i)).x)),
+                L::from_fn(|i| lit(f(&model(i)).y)),
+                L::from_fn(|i| lit(f(&model(i)).z)),
+            )
+        };
+        let aero = |f: &dyn Fn(&Model<f64>) -> Aero<f64>| Aero {
+            arm: s(&|m| f(m).arm),
+            force_d: s(&|m| f(m).force_d),
+            force_z: s(&|m| f(m).force_z),
+            force_h: s(&|m| f(m).force_h),
+            force_c: v(&|m| f(m).force_c),
+            moment_h: [s(&|m| f(m).moment_h[0]), s(&|m| f(m).moment_h[1])],
+            moment_z: [s(&|m| f(m).moment_z[0]), s(&|m| f(m).moment_z[1])],
+            moment_flap: [s(&|m| f(m).moment_flap[0]), s(&|m| f(m).moment_flap[1])],
+            yaw_d: s(&|m| f(m).yaw_d),
+            parasitic: f(&first).parasitic,
+            flap: f(&first).flap,
+        };
+        Self {
+            thrust_per_mass: s(&|m| m.thrust_per_mass),
+            drag_per_mass: v(&|m| m.drag_per_mass),
+            inv_mass: s(&|m| m.inv_mass),
+            gravity: s(&|m| m.gravity),
+            coupling: v(&|m| m.coupling),
+            gyro_x: s(&|m| m.gyro_x),
+            gyro_y: s(&|m| m.gyro_y),
+            roll_gain: s(&|m| m.roll_gain),
+            pitch_gain: s(&|m| m.pitch_gain),
+            yaw_gain: s(&|m| m.yaw_gain),
+            inv_inertia: v(&|m| m.inv_inertia),
+            inv_tau: s(&|m| m.inv_tau),
+            inv_tau_falling: s(&|m| m.inv_tau_falling),
+            tau: s(&|m| m.tau),
+            tau_falling: s(&|m| m.tau_falling),
+            rotor_speed_min: s(&|m| m.rotor_speed_min),
+            rotor_speed_max: s(&|m| m.rotor_speed_max),
+            thrust_coefficient: s(&|m| m.thrust_coefficient),
+            weight: s(&|m| m.weight),
+            drag_gain_z: s(&|m| m.drag_gain_z),
+            ground_effect: first.ground_effect,
+            ge_max: s(&|m| m.ge_max),
+            rotor_radius_sq: s(&|m| m.rotor_radius_sq),
+            aero: first.aero,
+            aero_coeffs: aero(&|m| m.aero_coeffs),
+            aero_raw: aero(&|m| m.aero_raw),
+            world_drag: first.world_drag,
+        }
+    }
+
+    /// Whether the block's vehicles have the rotor aerodynamics (the plant
+    /// steps `step::<true>` then).
+    pub fn has_aerodynamics(&self) -> bool {
+        self.aero
+    }
 
     /// The inputs held over a step; `command` must be clamped already.
-    #[inline]
-    pub(crate) fn hold(&self, command: &[f64; 4], env: &Environment) -> Held {
+    #[inline(always)]
+    pub(crate) fn hold(&self, command: &[L; 4], env: &LaneEnvironment<L>) -> Held<L> {
         let mut accel = env.force * self.inv_mass;
-        accel.z -= self.gravity;
+        accel.z = accel.z - self.gravity;
+        let t = &env.torque;
+        let ii = &self.inv_inertia;
         Held {
             command: *command,
             wind: env.wind,
             accel,
-            angular_accel: env.torque.component_mul(&self.inv_inertia),
+            angular_accel: Vec3::new(t.x * ii.x, t.y * ii.y, t.z * ii.z),
         }
     }
 
     /// [`ground_effect_gain`] with the precomputed coefficients.
-    #[inline]
-    fn ground_effect_gain(&self, z: f64) -> f64 {
+    #[inline(always)]
+    fn ground_effect_gain(&self, z: L) -> L {
         if !self.ground_effect {
-            return 1.0;
+            return L::one();
         }
         bounded_gain(self.ge_max, self.rotor_radius_sq, z)
     }
 
-    /// [`derivative`] with the held inputs.
-    // NOTE: always inlined into the four RK4 stages; measured faster than a
-    // call per stage (the result no longer goes through memory).
+    /// `−(k/m) ∘ v_rel ∘ |v_rel|`, world frame, m/s².
     #[inline(always)]
-    pub(crate) fn derivative(&self, state: &State, held: &Held) -> StateDerivative {
-        let w = &state.rotor_speed;
-        let w2 = squares(w);
-        let q = state.attitude.quaternion();
-
-        // Translation, world frame (eq. 5 with z up, drag on all axes):
-        // v̇ = G(z) (b/m) Σω² R e_z − (k/m) ∘ v_rel ∘ |v_rel| + F/m − g e_z.
-        let thrust_accel = self.thrust_per_mass
-            * (w2[0] + w2[1] + w2[2] + w2[3])
-            * self.ground_effect_gain(state.position.z);
-        let zb = body_z_axis(q);
-        let v = state.velocity - held.wind;
+    fn drag_accel(&self, v: &Vec3<L>) -> Vec3<L> {
         let k = &self.drag_per_mass;
-        let accel = zb * thrust_accel
-            + Vector3::new(
-                k.x * v.x * abs(v.x),
-                k.y * v.y * abs(v.y),
-                k.z * v.z * abs(v.z),
-            )
-            + held.accel;
-
-        // Rotation, body frame: I ω̇ = τ + τ_dist − ω × (I ω) − ω × h_r with
-        // −ω × h_r = J_r Ω_r (q, −p, 0), written out per axis as eq. (9) in
-        // body rates.
-        let om = state.body_rate;
-        let omega_r = residual_rotor_speed(w);
-        let c = &self.coupling;
-        let body_acc = Vector3::new(
-            c.x * om.y * om.z + self.gyro_x * omega_r * om.y + self.roll_gain * (w2[3] - w2[1]),
-            c.y * om.x * om.z - self.gyro_y * omega_r * om.x + self.pitch_gain * (w2[0] - w2[2]),
-            c.z * om.x * om.y + self.yaw_gain * (-w2[0] + w2[1] - w2[2] + w2[3]),
-        ) + held.angular_accel;
-
-        // q̇ = ½ q ⊗ (0, ω), Hamilton product.
-        let (qw, qx, qy, qz) = (q.w, q.i, q.j, q.k);
-        let h = om * 0.5;
-        let qdot = Quaternion::new(
-            -qx * h.x - qy * h.y - qz * h.z,
-            qw * h.x + qy * h.z - qz * h.y,
-            qw * h.y + qz * h.x - qx * h.z,
-            qw * h.z + qx * h.y - qy * h.x,
-        );
-
-        // Motors: first-order lag towards the held command, with the rising
-        // or the falling time constant (the same value unless the vehicle
-        // sets `motor_time_constant_falling`).
-        let (up, down) = (self.inv_tau, self.inv_tau_falling);
-        let cmd = &held.command;
-        let lag = |i: usize| {
-            let e = cmd[i] - w[i];
-            e * if e > 0.0 { up } else { down }
-        };
-        let rotor_rate = [lag(0), lag(1), lag(2), lag(3)];
-
-        StateDerivative {
-            position: state.velocity,
-            velocity: accel,
-            attitude: qdot,
-            body_rate: body_acc,
-            rotor_speed: rotor_rate,
-        }
+        Vec3::new(
+            k.x * v.x * v.x.abs(),
+            k.y * v.y * v.y.abs(),
+            k.z * v.z * v.z.abs(),
+        )
     }
 
-    /// [`Model::derivative`] plus RotorPy's rotor aerodynamics
-    /// ([`Aero::wrench`], per unit mass and inertia): the thrust and the
-    /// aerodynamic force summed in the body frame and rotated to the world
-    /// once, the aerodynamic moment added to the angular acceleration.
-    /// Stepped only when [`Model::aero`] is set, so that a vehicle without
-    /// them computes exactly what it did before they existed.
+    /// Rotation, body frame: `I ω̇ = τ + τ_dist − ω × (I ω) − ω × h_r` with
+    /// `−ω × h_r = J_r Ω_r (q, −p, 0)`, written out per axis as eq. (9) in
+    /// body rates, divided by the inertias.
     #[inline(always)]
-    pub(crate) fn derivative_aero(&self, state: &State, held: &Held) -> StateDerivative {
-        let w = &state.rotor_speed;
-        let w2 = squares(w);
-        let q = state.attitude.quaternion();
-        let r = rotation_matrix(q);
-        let v = state.velocity - held.wind;
-        // R_WBᵀ v as the rows of R_WB times the components of v (the
-        // form the compiler packs best, measured: scripts/aero-cost).
-        let v_b = Vector3::new(r.m11, r.m12, r.m13) * v.x
-            + Vector3::new(r.m21, r.m22, r.m23) * v.y
-            + Vector3::new(r.m31, r.m32, r.m33) * v.z;
-        let om = state.body_rate;
-        let aw = self.aero_coeffs.wrench(&v_b, &om, w);
-
-        // Translation: v̇ = R_WB (G(z) (b/m) Σω² e_z + F_aero/m) −
-        // (k/m) ∘ v_rel ∘ |v_rel| + F/m − g e_z.
-        let thrust_accel = self.thrust_per_mass
-            * (w2[0] + w2[1] + w2[2] + w2[3])
-            * self.ground_effect_gain(state.position.z);
-        let mut f_b = aw.force;
-        f_b.z += thrust_accel;
-        let mut accel = Vector3::new(
-            r.m11 * f_b.x + r.m12 * f_b.y + r.m13 * f_b.z,
-            r.m21 * f_b.x + r.m22 * f_b.y + r.m23 * f_b.z,
-            r.m31 * f_b.x + r.m32 * f_b.y + r.m33 * f_b.z,
-        ) + held.accel;
-        // NOTE: the vehicles with the rotor aerodynamics leave the paper's
-        // world-axis drag at 0 (they would count the drag twice); a test of
-        // a flag computed once skips it then.
-        if self.world_drag {
-            let k = &self.drag_per_mass;
-            accel += Vector3::new(
-                k.x * v.x * abs(v.x),
-                k.y * v.y * abs(v.y),
-                k.z * v.z * abs(v.z),
-            );
-        }
-
-        // Rotation, as in `derivative`, plus I⁻¹ M_aero.
-        let omega_r = residual_rotor_speed(w);
+    fn body_acceleration(&self, om: &Vec3<L>, w: &[L; 4], w2: &[L; 4], held: &Held<L>) -> Vec3<L> {
+        let omega_r = residual_rotor_speed_lanes(w);
         let c = &self.coupling;
-        let body_acc = Vector3::new(
+        Vec3::new(
             c.x * om.y * om.z + self.gyro_x * omega_r * om.y + self.roll_gain * (w2[3] - w2[1]),
             c.y * om.x * om.z - self.gyro_y * omega_r * om.x + self.pitch_gain * (w2[0] - w2[2]),
             c.z * om.x * om.y + self.yaw_gain * (-w2[0] + w2[1] - w2[2] + w2[3]),
         ) + held.angular_accel
-            + aw.moment;
+    }
 
+    /// Motors: first-order lag towards the held command, with the rising
+    /// or the falling time constant (the same value unless the vehicle sets
+    /// `motor_time_constant_falling`).
+    #[inline(always)]
+    fn lag(&self, w: &[L; 4], held: &Held<L>) -> [L; 4] {
+        let (up, down) = (self.inv_tau, self.inv_tau_falling);
+        let lag = |i: usize| {
+            let e = held.command[i] - w[i];
+            e * L::select(e.gt(L::zero()), up, down)
+        };
+        [lag(0), lag(1), lag(2), lag(3)]
+    }
+
+    /// [`derivative`] with the held inputs, without (`AERO = false`) or
+    /// with RotorPy's rotor aerodynamics ([`Aero::wrench`], per unit mass
+    /// and inertia: the thrust and the aerodynamic force summed in the body
+    /// frame and rotated to the world once, the aerodynamic moment added to
+    /// the angular acceleration). Resolved at compile time: the RK4 step is
+    /// monomorphised once per case, so that a vehicle without them computes
+    /// exactly what it did before they existed.
+    // NOTE: always inlined into the four RK4 stages; measured faster than a
+    // call per stage (the result no longer goes through memory).
+    #[inline(always)]
+    pub(crate) fn derivative_of<const AERO: bool>(
+        &self,
+        state: &LaneState<L>,
+        held: &Held<L>,
+    ) -> LaneDerivative<L> {
+        let w = &state.rotor_speed;
+        let w2 = squares(w);
+        let q = &state.attitude;
+        let om = state.body_rate;
+        let v = state.velocity - held.wind;
+        // G(z) (b/m) Σω².
+        let thrust_accel = self.thrust_per_mass
+            * (w2[0] + w2[1] + w2[2] + w2[3])
+            * self.ground_effect_gain(state.position.z);
+
+        let (accel, body_acc) = if AERO {
+            let r = rotation_matrix(q);
+            let v_b = r.transpose_mul(&v);
+            let aw = self.aero_coeffs.wrench(&v_b, &om, w);
+            // Translation: v̇ = R_WB (G(z) (b/m) Σω² e_z + F_aero/m) −
+            // (k/m) ∘ v_rel ∘ |v_rel| + F/m − g e_z.
+            let mut f_b = aw.force;
+            f_b.z = f_b.z + thrust_accel;
+            let mut accel = r.mul(&f_b) + held.accel;
+            // NOTE: the vehicles with the rotor aerodynamics leave the
+            // paper's world-axis drag at 0 (they would count the drag
+            // twice); a test of a flag computed once skips it then.
+            if self.world_drag {
+                accel = accel + self.drag_accel(&v);
+            }
+            // Rotation, plus I⁻¹ M_aero.
+            (accel, self.body_acceleration(&om, w, &w2, held) + aw.moment)
+        } else {
+            // Translation, world frame (eq. 5 with z up, drag on all axes):
+            // v̇ = G(z) (b/m) Σω² R e_z − (k/m) ∘ v_rel ∘ |v_rel| + F/m − g e_z.
+            let zb = body_z_axis(q);
+            let accel = zb * thrust_accel + self.drag_accel(&v) + held.accel;
+            (accel, self.body_acceleration(&om, w, &w2, held))
+        };
+
+        // q̇ = ½ q ⊗ (0, ω), Hamilton product.
         let (qw, qx, qy, qz) = (q.w, q.i, q.j, q.k);
-        let h = om * 0.5;
-        let qdot = Quaternion::new(
+        let h = om * L::lit(0.5);
+        let qdot = Quat::new(
             -qx * h.x - qy * h.y - qz * h.z,
             qw * h.x + qy * h.z - qz * h.y,
             qw * h.y + qz * h.x - qx * h.z,
             qw * h.z + qx * h.y - qy * h.x,
         );
 
-        let (up, down) = (self.inv_tau, self.inv_tau_falling);
-        let cmd = &held.command;
-        let lag = |i: usize| {
-            let e = cmd[i] - w[i];
-            e * if e > 0.0 { up } else { down }
-        };
-        StateDerivative {
+        LaneDerivative {
             position: state.velocity,
             velocity: accel,
             attitude: qdot,
             body_rate: body_acc,
-            rotor_speed: [lag(0), lag(1), lag(2), lag(3)],
+            rotor_speed: self.lag(w, held),
         }
     }
 
-    /// [`Model::derivative`] or, for `AERO`, [`Model::derivative_aero`]
-    /// (resolved at compile time: the RK4 step is monomorphised once per
-    /// case).
-    #[inline(always)]
-    pub(crate) fn derivative_of<const AERO: bool>(
+    /// Net vertical force on the vehicle at rest (zero velocity and body
+    /// rate) in `state`'s position, attitude and rotor speeds, world frame,
+    /// N: `G(z) U1 (R_WB e_z)_z − m g + F_dist,z + F_drag,z`, plus for
+    /// `AERO` the rotor aerodynamics' force at rest (the wind's). The
+    /// ground contact decides with it whether a vehicle on the ground stays
+    /// there.
+    #[inline]
+    pub(crate) fn vertical_force_at_rest<const AERO: bool>(
         &self,
-        state: &State,
-        held: &Held,
-    ) -> StateDerivative {
-        if AERO {
-            self.derivative_aero(state, held)
-        } else {
-            self.derivative(state, held)
+        state: &LaneState<L>,
+        env: &LaneEnvironment<L>,
+    ) -> L {
+        let w2 = squares(&state.rotor_speed);
+        let u1 = self.thrust_coefficient * (w2[0] + w2[1] + w2[2] + w2[3]);
+        let thrust = u1 * self.ground_effect_gain(state.position.z);
+        let q = &state.attitude;
+        let zb = body_z_axis(q);
+        // The drag of the still vehicle in the wind: v_rel = 0 − wind.
+        let v = Vec3::zeros() - env.wind;
+        let drag_z = -self.drag_gain_z * v.z * v.z.abs();
+        let force = thrust * zb.z - self.weight + env.force.z + drag_z;
+        if !AERO {
+            return force;
         }
+        let r = rotation_matrix(q);
+        let v_b = r.transpose_mul(&v);
+        let aw = self
+            .aero_raw
+            .wrench(&v_b, &Vec3::zeros(), &state.rotor_speed);
+        force + r.mul(&aw.force).z
     }
+}
+
+/// `Ω_r = −ω1 + ω2 − ω3 + ω4`, rad/s ([`residual_rotor_speed`] over lanes).
+#[inline(always)]
+fn residual_rotor_speed_lanes<L: Lane>(w: &[L; 4]) -> L {
+    -w[0] + w[1] - w[2] + w[3]
 }
 
 /// The force and moment of the rotor aerodynamics on the body, body frame
@@ -434,26 +572,26 @@ pub struct AeroWrench {
 /// accelerations the RK4 stages add, so that a stage does no scaling). The
 /// pairs are the roll and pitch (x and y) coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Aero {
+pub(crate) struct Aero<L> {
     /// The arm `l`, m (for `ω × r_i`).
-    arm: f64,
+    arm: L,
     /// Force: `k_d`, `k_z`, `4 k_h`, `c_D` (over `m`).
-    force_d: f64,
-    force_z: f64,
-    force_h: f64,
-    force_c: Vector3<f64>,
+    force_d: L,
+    force_z: L,
+    force_h: L,
+    force_c: Vec3<L>,
     /// Roll and pitch moments: `4 l k_h`, `l k_z`, `−k_flap` and `k_flap`
     /// (over `Ixx`, `Iyy`); yaw: `l k_d` (over `Izz`).
-    moment_h: [f64; 2],
-    moment_z: [f64; 2],
-    moment_flap: [f64; 2],
-    yaw_d: f64,
+    moment_h: [L; 2],
+    moment_z: [L; 2],
+    moment_flap: [L; 2],
+    yaw_d: L,
     /// Whether `c_D` and `k_flap` are non-zero.
     parasitic: bool,
     flap: bool,
 }
 
-impl Aero {
+impl Aero<f64> {
     fn new(p: &Params) -> Self {
         Self::scaled(p, 1.0, Vector3::new(1.0, 1.0, 1.0))
     }
@@ -476,7 +614,7 @@ impl Aero {
             force_d: k_d * per_mass,
             force_z: k_z * per_mass,
             force_h: 4.0 * k_h * per_mass,
-            force_c: p.parasitic_drag * per_mass,
+            force_c: vec3(p.parasitic_drag * per_mass),
             moment_h: [4.0 * l * k_h * ix, 4.0 * l * k_h * iy],
             moment_z: [l * k_z * ix, l * k_z * iy],
             moment_flap: [-k_flap * ix, k_flap * iy],
@@ -485,7 +623,16 @@ impl Aero {
             flap: k_flap != 0.0,
         }
     }
+}
 
+/// [`AeroWrench`] over lanes.
+#[derive(Clone, Copy, Debug)]
+struct LaneAeroWrench<L> {
+    force: Vec3<L>,
+    moment: Vec3<L>,
+}
+
+impl<L: Lane> Aero<L> {
     /// The aerodynamic wrench for the body-frame airspeed `v_b = R_WBᵀ (v −
     /// v_wind)` (m/s), the body rates `om` (rad/s) and the rotor speeds `w`
     /// (rad/s) (in N and N·m, or per unit mass and inertia, as built).
@@ -500,7 +647,7 @@ impl Aero {
     /// loop over the rotors; the x and y (roll and pitch) parts are written
     /// as pairs of the same operations, which the compiler packs.
     #[inline(always)]
-    fn wrench(&self, v_b: &Vector3<f64>, om: &Vector3<f64>, w: &[f64; 4]) -> AeroWrench {
+    fn wrench(&self, v_b: &Vec3<L>, om: &Vec3<L>, w: &[L; 4]) -> LaneAeroWrench<L> {
         let l = self.arm;
         let (vx, vy, vz) = (v_b.x, v_b.y, v_b.z);
         // ω × r_i adds (0, −a, b_y), (a, 0, −b_x), (0, a, −b_y), (−a, 0, b_x)
@@ -530,11 +677,11 @@ impl Aero {
         // (every preset but the Hummingbird has no parasitic drag, none a
         // flapping moment).
         if self.parasitic {
-            let speed = libm::sqrt(hor + vz * vz);
+            let speed = (hor + vz * vz).fsqrt();
             let c = &self.force_c;
-            fxy[0] -= c.x * speed * v[0];
-            fxy[1] -= c.y * speed * v[1];
-            fz -= c.z * speed * vz;
+            fxy[0] = fxy[0] - c.x * speed * v[0];
+            fxy[1] = fxy[1] - c.y * speed * v[1];
+            fz = fz - c.z * speed * vz;
         }
         // Σ r_i × F_i: l (F_4,z − F_2,z), l (F_1,z − F_3,z), and the yaw of
         // the in-plane forces, −l k_d (v_y (ω_3 − ω_1) + v_x (ω_2 − ω_4) +
@@ -546,13 +693,13 @@ impl Aero {
             -(mh[1] * av[1] + mz[1] * m_z[1]),
         ];
         if self.flap {
-            mxy[0] += mf[0] * s[1];
-            mxy[1] += mf[1] * s[0];
+            mxy[0] = mxy[0] + mf[0] * s[1];
+            mxy[1] = mxy[1] + mf[1] * s[0];
         }
         let yaw = self.yaw_d * (vy * d[1] + vx * d[0] - a * sum);
-        AeroWrench {
-            force: Vector3::new(fxy[0], fxy[1], fz),
-            moment: Vector3::new(mxy[0], mxy[1], yaw),
+        LaneAeroWrench {
+            force: Vec3::new(fxy[0], fxy[1], fz),
+            moment: Vec3::new(mxy[0], mxy[1], yaw),
         }
     }
 }
@@ -565,71 +712,77 @@ pub fn aero_wrench(params: &Params, state: &State, wind: &Vector3<f64>) -> AeroW
     if !params.has_aerodynamics() {
         return AeroWrench::default();
     }
-    let r = rotation_matrix(state.attitude.quaternion());
-    let v_b = r.tr_mul(&(state.velocity - wind));
-    Aero::new(params).wrench(&v_b, &state.body_rate, &state.rotor_speed)
+    let s = LaneState::from(state);
+    let r = rotation_matrix(&s.attitude);
+    let v_b = r.transpose_mul(&(s.velocity - vec3(*wind)));
+    let aw = Aero::new(params).wrench(&v_b, &s.body_rate, &s.rotor_speed);
+    let v = |v: &Vec3<f64>| Vector3::new(v.x, v.y, v.z);
+    AeroWrench {
+        force: v(&aw.force),
+        moment: v(&aw.moment),
+    }
+}
+
+/// `R_WB` over lanes, row by row (`m12` is row 1, column 2).
+#[derive(Clone, Copy, Debug)]
+struct Rotation<L> {
+    m11: L,
+    m12: L,
+    m13: L,
+    m21: L,
+    m22: L,
+    m23: L,
+    m31: L,
+    m32: L,
+    m33: L,
+}
+
+impl<L: Lane> Rotation<L> {
+    /// `R v`, each row's products summed left to right (nalgebra's order).
+    #[inline(always)]
+    fn mul(&self, v: &Vec3<L>) -> Vec3<L> {
+        Vec3::new(
+            self.m11 * v.x + self.m12 * v.y + self.m13 * v.z,
+            self.m21 * v.x + self.m22 * v.y + self.m23 * v.z,
+            self.m31 * v.x + self.m32 * v.y + self.m33 * v.z,
+        )
+    }
+
+    /// `Rᵀ v`, each column's products summed top to bottom (nalgebra's
+    /// `tr_mul`).
+    #[inline(always)]
+    fn transpose_mul(&self, v: &Vec3<L>) -> Vec3<L> {
+        Vec3::new(
+            self.m11 * v.x + self.m21 * v.y + self.m31 * v.z,
+            self.m12 * v.x + self.m22 * v.y + self.m32 * v.z,
+            self.m13 * v.x + self.m23 * v.y + self.m33 * v.z,
+        )
+    }
 }
 
 /// `R_WB` for the quaternion `q`, by the same formula as [`body_z_axis`]
 /// (its third column; not renormalised).
 #[inline(always)]
-fn rotation_matrix(q: &Quaternion<f64>) -> nalgebra::Matrix3<f64> {
+fn rotation_matrix<L: Lane>(q: &Quat<L>) -> Rotation<L> {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
     let (xx, yy, zz) = (x * x, y * y, z * z);
     let (xy, xz, yz) = (x * y, x * z, y * z);
     let (wx, wy, wz) = (w * x, w * y, w * z);
-    nalgebra::Matrix3::new(
-        1.0 - 2.0 * (yy + zz),
-        2.0 * (xy - wz),
-        2.0 * (xz + wy),
-        2.0 * (xy + wz),
-        1.0 - 2.0 * (xx + zz),
-        2.0 * (yz - wx),
-        2.0 * (xz - wy),
-        2.0 * (yz + wx),
-        1.0 - 2.0 * (xx + yy),
-    )
+    let (one, two) = (L::one(), L::lit(2.0));
+    Rotation {
+        m11: one - two * (yy + zz),
+        m12: two * (xy - wz),
+        m13: two * (xz + wy),
+        m21: two * (xy + wz),
+        m22: one - two * (xx + zz),
+        m23: two * (yz - wx),
+        m31: two * (xz - wy),
+        m32: two * (yz + wx),
+        m33: one - two * (xx + yy),
+    }
 }
 
-/// `|x|` by clearing the sign bit (core-only, always inlined).
 #[inline(always)]
-fn abs(x: f64) -> f64 {
-    f64::from_bits(x.to_bits() & !(1u64 << 63))
-}
-
-/// Net vertical force on the vehicle at rest (zero velocity and body rate)
-/// in `state`'s position, attitude and rotor speeds, world frame, N:
-/// `G(z) U1 (R_WB e_z)_z − m g + F_dist,z + F_drag,z`. The ground contact
-/// decides with it whether a vehicle on the ground stays there.
-#[inline]
-pub(crate) fn vertical_force_at_rest(params: &Params, state: &State, env: &Environment) -> f64 {
-    let wr = rotor_wrench(params, &state.rotor_speed);
-    let thrust = wr.u1 * ground_effect_gain(params, state.position.z);
-    let zb = body_z_axis(state.attitude.quaternion());
-    let drag_z = drag_force(params, &Vector3::zeros(), &env.wind).z;
-    thrust * zb.z - params.mass * params.gravity + env.force.z + drag_z
-}
-
-/// [`vertical_force_at_rest`] with the rotor aerodynamics' force at rest
-/// (zero velocity and body rate: the wind's), N; the ground contact of
-/// [`Plant::step`](crate::Plant::step) with them.
-#[inline]
-pub(crate) fn vertical_force_at_rest_aero(
-    params: &Params,
-    state: &State,
-    env: &Environment,
-) -> f64 {
-    let at_rest = State {
-        velocity: Vector3::zeros(),
-        body_rate: Vector3::zeros(),
-        ..*state
-    };
-    let aw = aero_wrench(params, &at_rest, &env.wind);
-    vertical_force_at_rest(params, state, env)
-        + (rotation_matrix(state.attitude.quaternion()) * aw.force).z
-}
-
-#[inline]
-fn squares(w: &[f64; 4]) -> [f64; 4] {
+fn squares<L: Lane>(w: &[L; 4]) -> [L; 4] {
     [w[0] * w[0], w[1] * w[1], w[2] * w[2], w[3] * w[3]]
 }

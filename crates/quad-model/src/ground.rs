@@ -10,10 +10,11 @@
 //!   same settling (z = 0, at rest, level, yaw kept), a perfectly inelastic
 //!   landing.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use quad_lanes::Lane;
 
-use crate::dynamics::{vertical_force_at_rest, vertical_force_at_rest_aero};
-use crate::{Environment, Params, State};
+use crate::State;
+use crate::lanes::{LaneState, PlantLane, PlantScalar, Vec3, map_quaternion};
 
 /// Height below which the vehicle counts as touching the ground, m (1 nm):
 /// absorbs rounding, nothing physical.
@@ -26,42 +27,40 @@ pub fn on_ground(state: &State) -> bool {
     state.position.z <= GROUND_TOLERANCE && state.velocity.z <= 0.0
 }
 
-/// True when a step starting from `state` is a resting step: on the ground,
-/// and the net vertical force (N) with the rotor speeds of `state` does not
-/// lift the vehicle.
-#[inline]
-pub(crate) fn stays_resting(params: &Params, state: &State, env: &Environment) -> bool {
-    on_ground(state) && vertical_force_at_rest(params, state, env) <= 0.0
+/// [`on_ground`] per lane.
+#[inline(always)]
+pub(crate) fn on_ground_lanes<L: Lane>(state: &LaneState<L>) -> L::Mask {
+    state.position.z.le(L::lit(GROUND_TOLERANCE)) & state.velocity.z.le(L::zero())
 }
 
-/// [`stays_resting`] for a vehicle with the rotor aerodynamics (their force
-/// at rest, the wind's, counts).
+/// Puts the lanes of `mask` at rest on the ground: z = 0, velocity and body
+/// rates zero, roll and pitch zero with the yaw kept ([`level`], lane by
+/// lane: touchdowns are rare). Rotor speeds are untouched.
 #[inline]
-pub(crate) fn stays_resting_aero(params: &Params, state: &State, env: &Environment) -> bool {
-    on_ground(state) && vertical_force_at_rest_aero(params, state, env) <= 0.0
-}
-
-/// Puts the vehicle at rest on the ground: z = 0, velocity and body rates
-/// zero, roll and pitch zero with the yaw kept. Rotor speeds are untouched.
-#[inline]
-pub(crate) fn settle(state: &mut State) {
-    state.position.z = 0.0;
-    state.velocity = Vector3::zeros();
-    state.body_rate = Vector3::zeros();
-    state.attitude = level(&state.attitude);
+pub(crate) fn settle<L: PlantLane>(state: &mut LaneState<L>, mask: L::Mask) {
+    let zero = L::zero();
+    state.position.z = L::select(mask, zero, state.position.z);
+    state.velocity = Vec3::select(mask, Vec3::zeros(), state.velocity);
+    state.body_rate = Vec3::select(mask, Vec3::zeros(), state.body_rate);
+    state.attitude = map_quaternion(&state.attitude, mask, level_quaternion::<L::Scalar>);
 }
 
 /// The attitude with roll and pitch removed and the Z-Y-X yaw kept: the
 /// rotation about world z that points `x_b` at the horizontal heading of the
 /// given attitude. A level attitude is returned unchanged (bit for bit).
 pub fn level(attitude: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
-    let q = attitude.quaternion();
-    if q.i == 0.0 && q.j == 0.0 {
-        return *attitude;
+    UnitQuaternion::new_unchecked(level_quaternion(*attitude.quaternion()))
+}
+
+/// [`level`] of a unit quaternion, in `f64` or `f32`.
+fn level_quaternion<T: PlantScalar>(q: Quaternion<T>) -> Quaternion<T> {
+    let (zero, one, two) = (T::lit(0.0), T::lit(1.0), T::lit(2.0));
+    if q.i == zero && q.j == zero {
+        return q;
     }
     // Yaw of R_WB = Rz(ψ) Ry(θ) Rx(φ): ψ = atan2(R10, R00).
-    let r00 = 1.0 - 2.0 * (q.j * q.j + q.k * q.k);
-    let r10 = 2.0 * (q.i * q.j + q.w * q.k);
-    let yaw = libm::atan2(r10, r00);
-    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+    let r00 = one - two * (q.j * q.j + q.k * q.k);
+    let r10 = two * (q.i * q.j + q.w * q.k);
+    let yaw = T::ground_atan2(r10, r00);
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw).into_inner()
 }

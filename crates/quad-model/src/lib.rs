@@ -5,6 +5,7 @@ pub mod dynamics;
 pub mod environment;
 pub mod ground;
 pub mod integrator;
+pub mod lanes;
 pub mod motor;
 pub mod params;
 pub mod plant;
@@ -12,8 +13,8 @@ pub mod sensors;
 pub mod state;
 pub mod wind;
 
-pub use dynamics::{AeroWrench, StateDerivative, Wrench, aero_wrench, derivative};
+pub use dynamics::{AeroWrench, Model, StateDerivative, Wrench, aero_wrench, derivative};
 pub use environment::Environment;
 pub use params::{ParamError, Params};
-pub use plant::Plant;
+pub use plant::{Plant, step};
 pub use state::{Euler, State};

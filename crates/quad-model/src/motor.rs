@@ -3,7 +3,10 @@
 //! command is above the rotor speed and the falling one where it is below
 //! (equal unless `motor_time_constant_falling` is set).
 
+use quad_lanes::Lane;
+
 use crate::Params;
+use crate::dynamics::Model;
 
 /// Clamps a rotor-speed command (rad/s) to `[rotor_speed_min,
 /// rotor_speed_max]`. A NaN command counts as `rotor_speed_min` (the motor
@@ -20,12 +23,24 @@ pub fn clamp_command(params: &Params, rotor_command: &[f64; 4]) -> [f64; 4] {
 /// Clamps one rotor speed (rad/s) to the limits; NaN becomes the minimum.
 #[inline]
 pub fn clamp_speed(params: &Params, speed: f64) -> f64 {
-    let (lo, hi) = (params.rotor_speed_min, params.rotor_speed_max);
+    clamp_speed_lanes(params.rotor_speed_min, params.rotor_speed_max, speed)
+}
+
+/// [`clamp_speed`] over lanes, with the limits `lo ≤ hi` (rad/s).
+#[inline(always)]
+pub(crate) fn clamp_speed_lanes<L: Lane>(lo: L, hi: L, speed: L) -> L {
     // NOTE: written as a min then a max that maps NaN to `lo` (each a
     // single instruction, no branch) rather than three tests; the same
     // value for every input, as `lo ≤ hi`.
-    let below_hi = if speed > hi { hi } else { speed };
-    if below_hi >= lo { below_hi } else { lo }
+    let below_hi = L::select(speed.gt(hi), hi, speed);
+    L::select(below_hi.ge(lo), below_hi, lo)
+}
+
+/// [`clamp_command`] over lanes, with the model's limits.
+#[inline(always)]
+pub(crate) fn clamp_command_lanes<L: Lane>(model: &Model<L>, rotor_command: &[L; 4]) -> [L; 4] {
+    let (lo, hi) = (model.rotor_speed_min, model.rotor_speed_max);
+    rotor_command.map(|c| clamp_speed_lanes(lo, hi, c))
 }
 
 /// Rotor accelerations of the lag, rad/s²: `(clamp(ω_cmd) − ω) / τ_m`
@@ -51,29 +66,28 @@ pub fn lag_rate(params: &Params, rotor_speed: &[f64; 4], rotor_command: &[f64; 4
 /// `ω + (ω_cmd − ω)(1 − P(−dt/τ_m))` with `P` the degree-4 Taylor polynomial
 /// of `exp`, so a resting step and a free-flight step integrate the motors
 /// identically. `rotor_command` must be clamped already; ideal motors take
-/// the command at once. Result saturated to the limits, rad/s.
+/// the command at once (their lanes' polynomial, of `−dt/0`, is selected
+/// away). Result saturated to the limits, rad/s.
 #[inline]
-pub(crate) fn lag_step(
-    params: &Params,
-    rotor_speed: &mut [f64; 4],
-    rotor_command: &[f64; 4],
-    dt: f64,
+pub(crate) fn lag_step<L: Lane>(
+    model: &Model<L>,
+    rotor_speed: &mut [L; 4],
+    rotor_command: &[L; 4],
+    dt: L,
 ) {
-    let tau = params.motor_time_constant;
-    if tau <= 0.0 {
-        *rotor_speed = *rotor_command;
-        return;
-    }
-    let factor = |tau: f64| {
+    let factor = |tau: L| {
         let z = -dt / tau;
-        1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z * (1.0 / 24.0))))
+        L::one()
+            + z * (L::one() + z * (L::lit(0.5) + z * (L::lit(1.0 / 6.0) + z * L::lit(1.0 / 24.0))))
     };
     // NOTE: the direction of a linear lag does not change within a step, so
     // the time constant of the step's start applies to the whole step.
-    let (up, down) = (factor(tau), factor(params.falling_time_constant()));
+    let (up, down) = (factor(model.tau), factor(model.tau_falling));
+    let ideal = model.tau.le(L::zero());
+    let (lo, hi) = (model.rotor_speed_min, model.rotor_speed_max);
     for (w, &c) in rotor_speed.iter_mut().zip(rotor_command) {
-        let p = if c > *w { up } else { down };
-        *w = clamp_speed(params, c + (*w - c) * p);
+        let p = L::select(c.gt(*w), up, down);
+        *w = L::select(ideal, c, clamp_speed_lanes(lo, hi, c + (*w - c) * p));
     }
 }
 

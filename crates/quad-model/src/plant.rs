@@ -1,6 +1,9 @@
 //! The plant: validated parameters, the state, the clock, and the step.
 
+use quad_lanes::Mask;
+
 use crate::dynamics::{self, Model, StateDerivative, Wrench};
+use crate::lanes::{LaneEnvironment, LaneState, PlantLane};
 use crate::{Environment, ParamError, Params, State, ground, integrator, motor};
 
 /// The simulated quadrotor: parameters, state and time, advanced by
@@ -20,7 +23,7 @@ use crate::{Environment, ParamError, Params, State, ground, integrator, motor};
 #[derive(Clone, Debug)]
 pub struct Plant {
     params: Params,
-    model: Model,
+    model: Model<f64>,
     state: State,
     initial: State,
     time: f64,
@@ -56,29 +59,15 @@ impl Plant {
     /// leaves the plant unchanged. Does not allocate and cannot fail.
     #[inline]
     pub fn step(&mut self, rotor_command: &[f64; 4], env: &Environment, dt: f64) {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return;
-        }
         if self.model.aero {
             self.step_aero(rotor_command, env, dt);
             return;
         }
-        let p = &self.params;
-        let command = motor::clamp_command(p, rotor_command);
-        if p.motor_time_constant <= 0.0 {
-            self.state.rotor_speed = command;
+        let mut state = LaneState::from(&self.state);
+        if step::<f64, false>(&self.model, &mut state, rotor_command, &env.into(), dt) {
+            self.state = State::from(&state);
+            self.time += dt;
         }
-        if ground::stays_resting(p, &self.state, env) {
-            ground::settle(&mut self.state);
-            motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
-        } else {
-            self.state =
-                integrator::rk4_step_model::<false>(&self.model, p, &self.state, &command, env, dt);
-            if self.state.position.z < 0.0 {
-                ground::settle(&mut self.state);
-            }
-        }
-        self.time += dt;
     }
 
     /// [`Plant::step`] with the rotor aerodynamics: the same step, with
@@ -88,22 +77,11 @@ impl Plant {
     /// a precomputed flag.
     #[inline(never)]
     fn step_aero(&mut self, rotor_command: &[f64; 4], env: &Environment, dt: f64) {
-        let p = &self.params;
-        let command = motor::clamp_command(p, rotor_command);
-        if p.motor_time_constant <= 0.0 {
-            self.state.rotor_speed = command;
+        let mut state = LaneState::from(&self.state);
+        if step::<f64, true>(&self.model, &mut state, rotor_command, &env.into(), dt) {
+            self.state = State::from(&state);
+            self.time += dt;
         }
-        if ground::stays_resting_aero(p, &self.state, env) {
-            ground::settle(&mut self.state);
-            motor::lag_step(p, &mut self.state.rotor_speed, &command, dt);
-        } else {
-            self.state =
-                integrator::rk4_step_model::<true>(&self.model, p, &self.state, &command, env, dt);
-            if self.state.position.z < 0.0 {
-                ground::settle(&mut self.state);
-            }
-        }
-        self.time += dt;
     }
 
     /// Advances the plant by `dt_total` seconds in `n` equal steps of
@@ -183,6 +161,68 @@ impl Plant {
     pub fn derivative(&self, rotor_command: &[f64; 4], env: &Environment) -> StateDerivative {
         dynamics::derivative(&self.params, &self.state, rotor_command, env)
     }
+}
+
+/// One plant step over lanes: [`Plant::step`] for one vehicle (`L = f64`)
+/// or for a block of vehicles side by side, with the block's model, rotor
+/// commands (rad/s, clamped here), environments and the step `dt` (s, one
+/// for the block). `AERO` must be [`Model::has_aerodynamics`]. Returns
+/// false, leaving `state` unchanged, when `dt` is not positive and finite.
+///
+/// Per lane: ideal motors take the clamped command; a lane that starts on
+/// the ground without net upward force rests (only the motors evolve,
+/// [`motor`]); the others take one RK4 step, and a lane that ends below
+/// z = 0 touches down ([`ground`]). Resting and touchdown are rare paths:
+/// a block computes them when some lane is in them, and a block that rests
+/// whole skips the RK4 step.
+#[inline(always)]
+pub fn step<L: PlantLane, const AERO: bool>(
+    model: &Model<L>,
+    state: &mut LaneState<L>,
+    rotor_command: &[L; 4],
+    env: &LaneEnvironment<L>,
+    dt: L::Scalar,
+) -> bool {
+    if !(dt > <L::Scalar as quad_lanes::Real>::lit(0.0)
+        && quad_lanes::Real::to_f64_lossy(dt).is_finite())
+    {
+        return false;
+    }
+    let dt = L::splat(dt);
+    let command = motor::clamp_command_lanes(model, rotor_command);
+    let ideal = model.tau.le(L::zero());
+    if ideal.any() {
+        for (w, c) in state.rotor_speed.iter_mut().zip(command) {
+            *w = L::select(ideal, c, *w);
+        }
+    }
+    let on_ground = ground::on_ground_lanes(state);
+    let resting = if on_ground.any() {
+        on_ground
+            & model
+                .vertical_force_at_rest::<AERO>(state, env)
+                .le(L::zero())
+    } else {
+        on_ground
+    };
+    if resting.all() {
+        ground::settle(state, resting);
+        motor::lag_step(model, &mut state.rotor_speed, &command, dt);
+        return true;
+    }
+    let mut next = integrator::rk4_step_model::<L, AERO>(model, state, &command, env, dt);
+    let below = next.position.z.lt(L::zero());
+    if below.any() {
+        ground::settle(&mut next, below);
+    }
+    if resting.any() {
+        let mut rest = *state;
+        ground::settle(&mut rest, resting);
+        motor::lag_step(model, &mut rest.rotor_speed, &command, dt);
+        next = LaneState::select(resting, &rest, &next);
+    }
+    *state = next;
+    true
 }
 
 fn checked_state(params: &Params, mut state: State) -> Result<State, ParamError> {

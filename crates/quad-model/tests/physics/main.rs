@@ -8,6 +8,7 @@ mod drag;
 mod free_fall;
 mod ground;
 mod hover;
+mod lanes;
 mod motor;
 mod rotation;
 mod torque;
