@@ -132,6 +132,19 @@ pub trait Lane:
 
     /// `if_true` where `mask` is true, `if_false` elsewhere, per lane.
     fn select(mask: Self::Mask, if_true: Self, if_false: Self) -> Self;
+
+    /// [`Lane::select`] of two sides computed on demand: a scalar computes
+    /// only the side its mask takes (a branch, as scalar code would be
+    /// written), a block computes both and selects. For a side that costs
+    /// more than a few instructions; neither side may have a side effect.
+    #[inline(always)]
+    fn select_with(
+        mask: Self::Mask,
+        if_true: impl FnOnce() -> Self,
+        if_false: impl FnOnce() -> Self,
+    ) -> Self {
+        Self::select(mask, if_true(), if_false())
+    }
 }
 
 /// [`Lane`] for `f32` and `f64`: a lane of one, whose operations are
@@ -222,6 +235,14 @@ macro_rules! scalar_lane {
             #[inline(always)]
             fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
                 if mask { if_true } else { if_false }
+            }
+            #[inline(always)]
+            fn select_with(
+                mask: bool,
+                if_true: impl FnOnce() -> Self,
+                if_false: impl FnOnce() -> Self,
+            ) -> Self {
+                if mask { if_true() } else { if_false() }
             }
         }
     };

@@ -90,8 +90,14 @@ pub fn ground_effect_gain(params: &Params, z: f64) -> f64 {
 fn bounded_gain<L: Lane>(max: L, rotor_radius_sq: L, z: L) -> L {
     let s = L::lit(16.0) * z * z;
     let at_pole = z.le(L::zero()) | s.le(rotor_radius_sq);
-    let gain = s / (s - rotor_radius_sq);
-    L::select(at_pole, max, L::select(gain.lt(max), gain, max))
+    L::select_with(
+        at_pole,
+        || max,
+        || {
+            let gain = s / (s - rotor_radius_sq);
+            L::select(gain.lt(max), gain, max)
+        },
+    )
 }
 
 /// Body `z_b` axis in the world frame: the third column of `R_WB` for the

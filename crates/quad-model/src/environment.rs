@@ -6,6 +6,9 @@ use nalgebra::Vector3;
 /// start of a plant step and held constant over it (zero-order hold, like the
 /// rotor command).
 #[derive(Clone, Copy, Debug, PartialEq)]
+// NOTE: `repr(C)`: the plant steps it in place as its lanes' type
+// (`lanes.rs` asserts the two layouts equal).
+#[repr(C)]
 pub struct Environment {
     /// Wind velocity in the world frame, m/s. Aerodynamic drag acts on the
     /// velocity of the vehicle relative to this air.

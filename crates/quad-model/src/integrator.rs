@@ -35,7 +35,7 @@ fn add_scaled<L: Lane>(state: &LaneState<L>, rate: &LaneDerivative<L>, h: L) -> 
 /// square root and a division; a lane with a larger δ takes the exact path
 /// (nalgebra's normalisation, lane by lane: a rare path).
 #[inline(always)]
-fn renormalise<L: PlantLane>(q: &Quat<L>) -> Quat<L> {
+fn renormalise<L: PlantLane>(q: Quat<L>) -> Quat<L> {
     let n2 = q.norm_squared();
     let delta = n2 - L::one();
     let near = delta.gt(L::lit(-1e-6)) & delta.lt(L::lit(1e-6));
@@ -43,7 +43,7 @@ fn renormalise<L: PlantLane>(q: &Quat<L>) -> Quat<L> {
     if near.all() {
         return newton;
     }
-    let exact = map_quaternion(q, !near, exact_normalise::<L::Scalar>);
+    let exact = map_quaternion(&q, !near, exact_normalise::<L::Scalar>);
     Quat::select(near, newton, exact)
 }
 
@@ -121,10 +121,17 @@ pub(crate) fn rk4_step_model<L: PlantLane, const AERO: bool>(
     let k2 = model.derivative_of::<AERO>(&add_scaled(state, &k1, half), &held);
     let k3 = model.derivative_of::<AERO>(&add_scaled(state, &k2, half), &held);
     let k4 = model.derivative_of::<AERO>(&add_scaled(state, &k3, dt), &held);
-    let mut next = add_scaled(state, &weighted_sum(&k1, &k2, &k3, &k4), dt / L::lit(6.0));
-    next.attitude = renormalise(&next.attitude);
-    for w in &mut next.rotor_speed {
-        *w = motor::clamp_speed_lanes(model.rotor_speed_min, model.rotor_speed_max, *w);
+    let next = add_scaled(state, &weighted_sum(&k1, &k2, &k3, &k4), dt / L::lit(6.0));
+    // NOTE: built as one value from its parts, never a local changed in
+    // place: a local whose address reaches a call (the renormalisation's
+    // rare path) lives in memory and is copied out (136 bytes in f64, a
+    // `memcpy` call per step).
+    let (lo, hi) = (model.rotor_speed_min, model.rotor_speed_max);
+    LaneState {
+        attitude: renormalise(next.attitude),
+        rotor_speed: next
+            .rotor_speed
+            .map(|w| motor::clamp_speed_lanes(lo, hi, w)),
+        ..next
     }
-    next
 }

@@ -16,6 +16,7 @@ use crate::{Environment, State};
 
 /// A vector of three lanes, world or body frame as its name says.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Vec3<L> {
     /// x component.
     pub x: L,
@@ -98,6 +99,7 @@ impl<L: Lane> Mul<L> for Vec3<L> {
 /// A quaternion of lanes in nalgebra's storage order (`[i, j, k, w]`): an
 /// attitude (unit norm) or a quaternion rate.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Quat<L> {
     /// First imaginary part.
     pub i: L,
@@ -176,6 +178,7 @@ impl<L: Lane> Quat<L> {
 
 /// [`State`] over lanes.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct LaneState<L> {
     /// Position, world frame, m.
     pub position: Vec3<L>,
@@ -263,6 +266,7 @@ impl From<&LaneState<f64>> for State {
 /// [`Environment`] over lanes: wind (world, m/s), disturbance force (world,
 /// N) and torque (body, N·m), held over a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct LaneEnvironment<L> {
     /// Wind velocity, world frame, m/s.
     pub wind: Vec3<L>,
@@ -344,4 +348,56 @@ pub(crate) fn map_quaternion<L: PlantLane>(
         L::from_fn(|n| out[n][2]),
         L::from_fn(|n| out[n][3]),
     )
+}
+
+// The scalar plant steps its `State` in place as a `LaneState<f64>`, and
+// reads its `Environment` as a `LaneEnvironment<f64>`: a copy into the
+// lanes' types and back costs more per step (about 40 instructions, two
+// `memcpy` calls, callgrind) than the step's own arithmetic changed when it
+// was written over lanes. Both pairs are `repr(C)` structs of the same
+// `f64`s in the same order, which these assertions check at compile time
+// (nalgebra's `Vector3` is a `repr(C)` `[f64; 3]` and its quaternion a
+// `repr(C)` `[i, j, k, w]`, `Unit` is `repr(transparent)`).
+const _: () = {
+    use core::mem::{align_of, offset_of, size_of};
+    assert!(size_of::<State>() == size_of::<LaneState<f64>>());
+    assert!(align_of::<State>() == align_of::<LaneState<f64>>());
+    assert!(offset_of!(State, position) == offset_of!(LaneState<f64>, position));
+    assert!(offset_of!(State, velocity) == offset_of!(LaneState<f64>, velocity));
+    assert!(offset_of!(State, attitude) == offset_of!(LaneState<f64>, attitude));
+    assert!(offset_of!(State, body_rate) == offset_of!(LaneState<f64>, body_rate));
+    assert!(offset_of!(State, rotor_speed) == offset_of!(LaneState<f64>, rotor_speed));
+    assert!(size_of::<Vector3<f64>>() == size_of::<Vec3<f64>>());
+    assert!(offset_of!(Vec3<f64>, x) == 0 && offset_of!(Vec3<f64>, z) == 16);
+    assert!(size_of::<UnitQuaternion<f64>>() == size_of::<Quat<f64>>());
+    assert!(offset_of!(Quat<f64>, i) == 0 && offset_of!(Quat<f64>, w) == 24);
+    assert!(size_of::<Environment>() == size_of::<LaneEnvironment<f64>>());
+    assert!(offset_of!(Environment, wind) == offset_of!(LaneEnvironment<f64>, wind));
+    assert!(offset_of!(Environment, force) == offset_of!(LaneEnvironment<f64>, force));
+    assert!(offset_of!(Environment, torque) == offset_of!(LaneEnvironment<f64>, torque));
+};
+
+impl LaneState<f64> {
+    /// `state` as a lane of one, in place: no copy.
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    pub(crate) fn in_place(state: &mut State) -> &mut Self {
+        // SAFETY: `State` and `LaneState<f64>` have one layout (the
+        // assertions above); every bit pattern is a valid `f64`, so any
+        // value written through either is valid for the other; the unit
+        // norm of `State`'s attitude is a logical invariant
+        // (`UnitQuaternion::new_unchecked`), which the step keeps as it
+        // does for the lanes' quaternion. The borrow is `state`'s.
+        unsafe { &mut *core::ptr::from_mut(state).cast::<Self>() }
+    }
+}
+
+impl LaneEnvironment<f64> {
+    /// `env` as a lane of one, in place: no copy.
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    pub(crate) fn in_place(env: &Environment) -> &Self {
+        // SAFETY: one layout (the assertions above), `f64`s only.
+        unsafe { &*core::ptr::from_ref(env).cast::<Self>() }
+    }
 }

@@ -63,9 +63,14 @@ impl Plant {
             self.step_aero(rotor_command, env, dt);
             return;
         }
-        let mut state = LaneState::from(&self.state);
-        if step::<f64, false>(&self.model, &mut state, rotor_command, &env.into(), dt) {
-            self.state = State::from(&state);
+        let state = LaneState::in_place(&mut self.state);
+        if step::<f64, false>(
+            &self.model,
+            state,
+            rotor_command,
+            LaneEnvironment::in_place(env),
+            dt,
+        ) {
             self.time += dt;
         }
     }
@@ -77,9 +82,14 @@ impl Plant {
     /// a precomputed flag.
     #[inline(never)]
     fn step_aero(&mut self, rotor_command: &[f64; 4], env: &Environment, dt: f64) {
-        let mut state = LaneState::from(&self.state);
-        if step::<f64, true>(&self.model, &mut state, rotor_command, &env.into(), dt) {
-            self.state = State::from(&state);
+        let state = LaneState::in_place(&mut self.state);
+        if step::<f64, true>(
+            &self.model,
+            state,
+            rotor_command,
+            LaneEnvironment::in_place(env),
+            dt,
+        ) {
             self.time += dt;
         }
     }
@@ -210,18 +220,26 @@ pub fn step<L: PlantLane, const AERO: bool>(
         motor::lag_step(model, &mut state.rotor_speed, &command, dt);
         return true;
     }
-    let mut next = integrator::rk4_step_model::<L, AERO>(model, state, &command, env, dt);
-    let below = next.position.z.lt(L::zero());
-    if below.any() {
-        ground::settle(&mut next, below);
-    }
-    if resting.any() {
+    // NOTE: the resting lanes' step is taken from a copy before the RK4
+    // step overwrites the state, and the RK4 step's result is stored into
+    // the state at once: a result kept in a local of its own would be
+    // copied (136 bytes in f64, a `memcpy` call) to reach the state.
+    let rest = if resting.any() {
         let mut rest = *state;
         ground::settle(&mut rest, resting);
         motor::lag_step(model, &mut rest.rotor_speed, &command, dt);
-        next = LaneState::select(resting, &rest, &next);
+        Some(rest)
+    } else {
+        None
+    };
+    *state = integrator::rk4_step_model::<L, AERO>(model, state, &command, env, dt);
+    let below = state.position.z.lt(L::zero());
+    if below.any() {
+        ground::settle(state, below);
     }
-    *state = next;
+    if let Some(rest) = rest {
+        *state = LaneState::select(resting, &rest, state);
+    }
     true
 }
 

@@ -15,6 +15,9 @@ pub struct Euler {
 
 /// The full state of the plant: rigid body plus rotor speeds.
 #[derive(Clone, Copy, Debug, PartialEq)]
+// NOTE: `repr(C)`: the plant steps it in place as its lanes' type
+// (`lanes.rs` asserts the two layouts equal).
+#[repr(C)]
 pub struct State {
     /// Position of the centre of gravity in the world frame, m.
     pub position: Vector3<f64>,
