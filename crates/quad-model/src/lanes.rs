@@ -401,3 +401,34 @@ impl LaneEnvironment<f64> {
         unsafe { &*core::ptr::from_ref(env).cast::<Self>() }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The in-place views read every field of `State` and `Environment`
+    /// where the copies do, and a write through the view is the state's.
+    #[test]
+    fn the_in_place_views_are_the_copies() {
+        let mut s = State {
+            position: Vector3::new(1.0, 2.0, 3.0),
+            velocity: Vector3::new(4.0, 5.0, 6.0),
+            attitude: UnitQuaternion::new_unchecked(Quaternion::new(0.7, 0.1, -0.2, 0.3)),
+            body_rate: Vector3::new(7.0, 8.0, 9.0),
+            rotor_speed: [10.0, 11.0, 12.0, 13.0],
+        };
+        let copy = LaneState::from(&s);
+        let view = LaneState::in_place(&mut s);
+        assert_eq!(*view, copy);
+        view.attitude.k = -0.5;
+        view.rotor_speed[3] = 14.0;
+        assert_eq!(s.attitude.quaternion().k, -0.5);
+        assert_eq!(s.rotor_speed[3], 14.0);
+        let e = Environment {
+            wind: Vector3::new(1.0, 2.0, 3.0),
+            force: Vector3::new(4.0, 5.0, 6.0),
+            torque: Vector3::new(7.0, 8.0, 9.0),
+        };
+        assert_eq!(*LaneEnvironment::in_place(&e), LaneEnvironment::from(&e));
+    }
+}

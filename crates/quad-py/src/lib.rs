@@ -17,6 +17,7 @@ mod live;
 mod plant;
 mod pycontroller;
 mod result;
+mod run;
 mod scenario;
 mod sweep;
 mod sweep_result;
@@ -38,7 +39,7 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<env::NativeVecEnv>()?;
     m.add_class::<sweep::Sweep>()?;
     m.add_class::<sweep_result::SweepResult>()?;
-    m.add_function(wrap_pyfunction!(result::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(pycontroller::run_info, m)?)?;
     m.add_function(wrap_pyfunction!(result::restore_result, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::restore_scenario, m)?)?;

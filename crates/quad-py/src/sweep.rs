@@ -394,7 +394,7 @@ impl Sweep {
             }
             let row = this.inner.run_one_with(index, |plan| -> PyResult<_> {
                 let object = factory.call0()?;
-                let name = crate::result::controller_name(&object);
+                let name = crate::run::controller_name(&object);
                 if name.starts_with("rotorpy") {
                     return Err(errors::argument(format!(
                         "controller: {name} speaks RotorPy's interface; in a sweep, whose runs may \

@@ -114,7 +114,7 @@ impl Request {
         plan: &quad_scenario::Plan,
     ) -> PyResult<(PyController, Slot)> {
         let py = object.py();
-        let name = crate::result::controller_name(object);
+        let name = crate::run::controller_name(object);
         let module = name.split(':').next().unwrap_or_default().to_owned();
         let rotorpy = match self.interface {
             Some(i) => i == Interface::Rotorpy,
@@ -157,7 +157,7 @@ impl Request {
             *plan.setup.controller.model(),
             plan.setup.timing,
             Options {
-                name: format!("`{}`", crate::result::controller_name(object)),
+                name: format!("`{}`", crate::run::controller_name(object)),
                 timeout: self.timeout,
             },
         )
