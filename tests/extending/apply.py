@@ -71,7 +71,7 @@ after(
     "            /// A cascaded PD controller (quad-pd, docs/extending.md's fixture).\n"
     "            Pd, \"pd\", quad_pd, PdSpec;\n",
 )
-after("ARCHITECTURE.md", "2. `quad-guidance`, `quad-smc`, `quad-pid`, `quad-se3`", ", `quad-pd`")
+after("ARCHITECTURE.md", "`quad-guidance`, `quad-smc`, `quad-pid`, `quad-se3`", ", `quad-pd`")
 copy("controller/pd.rs", "crates/quad-scenario/src/controller/pd.rs")
 copy("controller/pd.toml", "crates/quad-scenario/src/controller/pd.toml")
 after("crates/quad-scenario/src/controller/mod.rs", "mod model;\n", "mod pd;\n")
