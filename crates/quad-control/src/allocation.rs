@@ -30,12 +30,17 @@
 //! above `max(lower, raise) / m` rejects: persistent yaw demands cannot
 //! climb the vehicle (docs/control-law.md, section 7). With a zero trade it is
 //! [`allocate`], bit for bit.
+//!
+//! Written over lanes ([`Lane`]): one vehicle (`f32`, `f64`, the flags
+//! `bool`) or a block side by side (the flags masks). The saturated slow
+//! path runs when some lane's demand does not fit, its branches as selects.
 
-use crate::{ModelParams, Real, clip};
+use crate::{Lane, Mask, ModelParams, Real, clip};
 
-/// The rotor speeds and what the limits left of the demand.
+/// The rotor speeds and what the limits left of the demand (`M`: `bool` for
+/// one vehicle, a mask for a block).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Allocation<T> {
+pub struct Allocation<T, M = bool> {
     /// Rotor speed commands ω1..ω4, rad/s, within the model's limits.
     pub rotor_speed: [T; 4],
     /// `[U1 N, τφ, τθ, τψ N·m]` that these rotor speeds produce (eq. (8)).
@@ -43,18 +48,18 @@ pub struct Allocation<T> {
     /// U1 was not delivered: it was outside [4bω_min², 4bω_max²] and was
     /// clamped, or the collective level was moved to make room for roll and
     /// pitch.
-    pub thrust_saturated: bool,
+    pub thrust_saturated: M,
     /// The unconstrained inversion asked for a rotor speed outside the limits.
-    pub rotor_saturated: bool,
+    pub rotor_saturated: M,
     /// Roll and pitch torques were scaled down.
-    pub roll_pitch_reduced: bool,
+    pub roll_pitch_reduced: M,
     /// The yaw torque was scaled down.
-    pub yaw_reduced: bool,
+    pub yaw_reduced: M,
 }
 
 /// Eq. (8) with ARCHITECTURE.md's conventions: `[U1, τφ, τθ, τψ]` of the
 /// rotor speeds ω1..ω4 (rad/s).
-pub fn wrench<T: Real>(model: &ModelParams<T>, rotor_speed: [T; 4]) -> [T; 4] {
+pub fn wrench<L: Lane>(model: &ModelParams<L>, rotor_speed: [L; 4]) -> [L; 4] {
     let [f1, f2, f3, f4] = rotor_speed.map(|w| w * w);
     let b = model.thrust_coefficient;
     let lb = model.arm_length * b;
@@ -67,24 +72,24 @@ pub fn wrench<T: Real>(model: &ModelParams<T>, rotor_speed: [T; 4]) -> [T; 4] {
 }
 
 /// Residual rotor speed Ω_r = −ω1 + ω2 − ω3 + ω4, rad/s.
-pub fn residual_rotor_speed<T: Real>(rotor_speed: [T; 4]) -> T {
+pub fn residual_rotor_speed<L: Lane>(rotor_speed: [L; 4]) -> L {
     -rotor_speed[0] + rotor_speed[1] - rotor_speed[2] + rotor_speed[3]
 }
 
 /// Largest k in [0, 1] with `base_i + k delta_i` in `[lo, hi]` for every
 /// rotor, assuming `base` itself is feasible (then k = 0 always is).
-fn feasible_fraction<T: Real>(base: [T; 4], delta: [T; 4], lo: T, hi: T) -> T {
-    let mut k = T::one();
+fn feasible_fraction<L: Lane>(base: [L; 4], delta: [L; 4], lo: L, hi: L) -> L {
+    let zero = L::zero();
+    let mut k = L::one();
     for (b, d) in base.iter().zip(delta.iter()) {
         // Numerator and denominator have the same sign when `b` is feasible;
-        // a tiny denominator gives +inf, which `min` discards.
-        if *d > T::zero() {
-            k = k.fmin((hi - *b) / *d);
-        } else if *d < T::zero() {
-            k = k.fmin((lo - *b) / *d);
-        }
+        // a tiny denominator gives +inf, which `min` discards. A zero (or
+        // NaN) delta leaves k.
+        let up = d.gt(zero);
+        let bound = (L::select(up, hi, lo) - *b) / *d;
+        k = L::select(up | d.lt(zero), k.fmin(bound), k);
     }
-    k.fmax(T::zero())
+    k.fmax(zero)
 }
 
 /// How far [`allocate_trading`] may move the collective thrust U1 away from
@@ -121,24 +126,21 @@ impl<T: Real> ThrustTrade<T> {
 /// max − min fits in hi − lo. The yaw part is ±y on the two rotor pairs, so
 /// the spread grows as the gap between the pair that yaw raises and the pair
 /// it lowers, by 2 k |y|. δ is the smallest shift that then fits.
-fn yaw_with_shift<T: Real>(
-    base: [T; 4],
-    yw: [T; 4],
-    (lo, hi): (T, T),
-    (lower, raise): (T, T),
-) -> (T, T) {
+fn yaw_with_shift<L: Lane>(
+    base: [L; 4],
+    yw: [L; 4],
+    (lo, hi): (L, L),
+    (lower, raise): (L, L),
+) -> (L, L) {
     let k_bounds = feasible_fraction(base, yw, lo - raise, hi + lower);
     // Rotors 2 and 4 (indices 1, 3) carry +y, rotors 1 and 3 carry −y.
-    let (up, down) = if yw[1] > T::zero() {
-        ((1, 3), (0, 2))
-    } else {
-        ((0, 2), (1, 3))
-    };
-    let gap = base[up.0].fmax(base[up.1]) - base[down.0].fmin(base[down.1]);
-    let two_y = T::lit(2.0) * yw[1].abs();
+    let gap_24 = base[1].fmax(base[3]) - base[0].fmin(base[2]);
+    let gap_13 = base[0].fmax(base[2]) - base[1].fmin(base[3]);
+    let gap = L::select(yw[1].gt(L::zero()), gap_24, gap_13);
+    let two_y = L::lit(2.0) * yw[1].abs();
     // span − gap ≥ 0 since `base` is feasible; y ≠ 0 here (its demand did
     // not fit), and a tiny y gives +inf, which `fmin` discards.
-    let k_spread = ((hi - lo - gap) / two_y).fmax(T::zero());
+    let k_spread = ((hi - lo - gap) / two_y).fmax(L::zero());
     let k = k_bounds.fmin(k_spread);
     let v = [
         base[0] + k * yw[0],
@@ -149,16 +151,17 @@ fn yaw_with_shift<T: Real>(
     let v_min = v[0].fmin(v[1]).fmin(v[2]).fmin(v[3]);
     let v_max = v[0].fmax(v[1]).fmax(v[2]).fmax(v[3]);
     // Smallest |δ| in [lo − v_min, hi − v_max], within the trade's bounds.
-    let delta = (lo - v_min).fmax((hi - v_max).fmin(T::zero()));
+    let delta = (lo - v_min).fmax((hi - v_max).fmin(L::zero()));
     (k, delta.fmax(-lower).fmin(raise))
 }
 
-fn finite_or_zero<T: Real>(x: T) -> T {
-    if x.is_finite() { x } else { T::zero() }
+fn finite_or_zero<L: Lane>(x: L) -> L {
+    L::select(x.is_finite(), x, L::zero())
 }
 
-fn feasible<T: Real>(f: &[T; 4], lo: T, hi: T) -> bool {
-    f.iter().all(|v| *v >= lo && *v <= hi)
+fn feasible<L: Lane>(f: &[L; 4], lo: L, hi: L) -> L::Mask {
+    let fits = |v: L| v.ge(lo) & v.le(hi);
+    fits(f[0]) & fits(f[1]) & fits(f[2]) & fits(f[3])
 }
 
 /// Allocates `u = [U1 N, τφ, τθ, τψ N·m]` to rotor speeds with the priorities
@@ -171,13 +174,14 @@ pub fn allocate<T: Real>(model: &ModelParams<T>, u: [T; 4]) -> Allocation<T> {
 /// [`allocate`], except that a yaw demand that does not fit may move the
 /// collective thrust by at most `trade` (module doc). The thrust moved is
 /// flagged as `thrust_saturated`. `trade`'s fields must be finite and ≥ 0.
-pub fn allocate_trading<T: Real>(
-    model: &ModelParams<T>,
-    u: [T; 4],
-    trade: ThrustTrade<T>,
-) -> Allocation<T> {
-    let two = T::lit(2.0);
-    let four = T::lit(4.0);
+pub fn allocate_trading<L: Lane>(
+    model: &ModelParams<L>,
+    u: [L; 4],
+    trade: ThrustTrade<L>,
+) -> Allocation<L, L::Mask> {
+    let zero = L::zero();
+    let two = L::lit(2.0);
+    let four = L::lit(4.0);
     let b = model.thrust_coefficient;
     let l = model.arm_length;
     let d = model.torque_coefficient;
@@ -187,7 +191,7 @@ pub fn allocate_trading<T: Real>(
 
     let u1_in = finite_or_zero(u[0]);
     let u1 = u1_in.fmax(four * b * lo).fmin(four * b * hi);
-    let mut thrust_saturated = u1 != u[0];
+    let mut thrust_saturated = u1.ne(u[0]);
 
     // Each torque alone can be at most this (one rotor pair from lo to hi).
     let rp_max = l * b * span;
@@ -198,12 +202,12 @@ pub fn allocate_trading<T: Real>(
     let t_phi = clip(t_phi_in, rp_max);
     let t_theta = clip(t_theta_in, rp_max);
     let t_psi = clip(t_psi_in, y_max);
-    let mut roll_pitch_reduced = t_phi != t_phi_in || t_theta != t_theta_in;
-    let mut yaw_reduced = t_psi != t_psi_in;
+    let mut roll_pitch_reduced = t_phi.ne(t_phi_in) | t_theta.ne(t_theta_in);
+    let mut yaw_reduced = t_psi.ne(t_psi_in);
 
     let c = u1 / (four * b);
-    let kr = T::one() / (two * l * b);
-    let ky = T::one() / (four * d);
+    let kr = L::one() / (two * l * b);
+    let ky = L::one() / (four * d);
     let rp = [t_theta * kr, -t_phi * kr, -t_theta * kr, t_phi * kr];
     let yw = [-t_psi * ky, t_psi * ky, -t_psi * ky, t_psi * ky];
 
@@ -213,70 +217,71 @@ pub fn allocate_trading<T: Real>(
         c + rp[2] + yw[2],
         c + rp[3] + yw[3],
     ];
-    let rotor_saturated = !feasible(&wanted, lo, hi) || roll_pitch_reduced || yaw_reduced;
+    let fits = feasible(&wanted, lo, hi);
+    let rotor_saturated = !fits | roll_pitch_reduced | yaw_reduced;
 
-    let f = if feasible(&wanted, lo, hi) {
+    let f = if fits.all() {
         wanted
     } else {
+        // The slow path, for the lanes whose demand does not fit (`slow`).
+        let slow = !fits;
         let with_rp = [c + rp[0], c + rp[1], c + rp[2], c + rp[3]];
-        let base = if feasible(&with_rp, lo, hi) {
-            with_rp
-        } else {
+        let rp_fits = feasible(&with_rp, lo, hi);
+        let mut base = with_rp;
+        if !rp_fits.all() {
             // Lower (never raise) the collective level until the roll and
             // pitch differentials fit under the top: c' = min(c, hi − max r).
             let rp_hi = rp[0].fmax(rp[1]).fmax(rp[2]).fmax(rp[3]);
             let lowered = c.fmin(hi - rp_hi).fmax(lo);
-            if lowered < c {
-                thrust_saturated = true;
-            }
+            let lowering = slow & !rp_fits;
+            thrust_saturated = thrust_saturated | (lowering & lowered.lt(c));
             let with_rp = [
                 lowered + rp[0],
                 lowered + rp[1],
                 lowered + rp[2],
                 lowered + rp[3],
             ];
-            if feasible(&with_rp, lo, hi) {
-                with_rp
-            } else {
+            let lowered_fits = feasible(&with_rp, lo, hi);
+            let mut lowered_base = with_rp;
+            if !(lowered_fits | rp_fits).all() {
                 // Not enough room above ω_min²: scale roll and pitch.
                 let k_rp = feasible_fraction([lowered; 4], rp, lo, hi);
-                roll_pitch_reduced = true;
-                [
-                    lowered + k_rp * rp[0],
-                    lowered + k_rp * rp[1],
-                    lowered + k_rp * rp[2],
-                    lowered + k_rp * rp[3],
-                ]
+                let scaling = !lowered_fits;
+                roll_pitch_reduced = roll_pitch_reduced | (lowering & scaling);
+                for (f, r) in lowered_base.iter_mut().zip(rp) {
+                    *f = L::select(scaling, lowered + k_rp * r, *f);
+                }
             }
-        };
-        let mut base = base;
+            for (f, l) in base.iter_mut().zip(lowered_base) {
+                *f = L::select(rp_fits, *f, l);
+            }
+        }
         let mut k_y = feasible_fraction(base, yw, lo, hi);
-        if k_y < T::one() && trade.is_some() {
+        let trading = k_y.lt(L::one()) & (trade.lower.gt(zero) | trade.raise.gt(zero));
+        if trading.any() {
             let bounds = (trade.lower / (four * b), trade.raise / (four * b));
             let (k, delta) = yaw_with_shift(base, yw, (lo, hi), bounds);
             // Never less yaw than without the trade (rounding).
-            if k > k_y {
-                k_y = k;
-                base = base.map(|f| f + delta);
-                thrust_saturated |= delta != T::zero();
-            }
+            let better = trading & k.gt(k_y);
+            k_y = L::select(better, k, k_y);
+            base = base.map(|f| L::select(better, f + delta, f));
+            thrust_saturated = thrust_saturated | (slow & better & delta.ne(zero));
         }
-        if k_y < T::one() {
-            yaw_reduced = true;
-        }
-        [
+        yaw_reduced = yaw_reduced | (slow & k_y.lt(L::one()));
+        let slow_f = [
             base[0] + k_y * yw[0],
             base[1] + k_y * yw[1],
             base[2] + k_y * yw[2],
             base[3] + k_y * yw[3],
-        ]
+        ];
+        core::array::from_fn(|i| L::select(fits, wanted[i], slow_f[i]))
     };
 
     let (w_lo, w_hi) = (model.rotor_speed_min, model.rotor_speed_max);
     let rotor_speed = f.map(|fi| {
         fi.fmax(lo)
             .fmin(hi)
-            .fmax(T::zero())
+            .fmax(zero)
             .fsqrt()
             .fmax(w_lo)
             .fmin(w_hi)

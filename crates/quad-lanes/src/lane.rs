@@ -80,7 +80,7 @@ pub trait Lane:
     /// [`Real::lit`] rounds it.
     #[inline(always)]
     fn lit(x: f64) -> Self {
-        Self::splat(Self::Scalar::lit(x))
+        Self::splat(<Self::Scalar as Real>::lit(x))
     }
     /// Zero in every lane.
     #[inline(always)]
@@ -147,109 +147,109 @@ pub trait Lane:
     }
 }
 
-/// [`Lane`] for `f32` and `f64`: a lane of one, whose operations are
-/// [`Real`]'s.
-macro_rules! scalar_lane {
-    ($t:ty) => {
-        impl Lane for $t {
-            type Scalar = $t;
-            type Mask = bool;
-            const LANES: usize = 1;
+/// Every [`Real`] (`f32`, `f64`) is a lane of one whose operations are
+/// [`Real`]'s and whose mask is `bool`. A blanket implementation, so that
+/// code generic over `T: Real` (the PID, the SE(3) controller) can call
+/// functions written over lanes with `L = T`, and code over `L: Lane`
+/// never sees [`Real`]'s (or num-traits') methods of the same names.
+impl<T: Real> Lane for T {
+    type Scalar = T;
+    type Mask = bool;
+    const LANES: usize = 1;
 
-            #[inline(always)]
-            fn splat(x: $t) -> Self {
-                x
-            }
-            #[inline(always)]
-            fn from_fn(mut f: impl FnMut(usize) -> $t) -> Self {
-                f(0)
-            }
-            #[inline(always)]
-            fn lane(self, _i: usize) -> $t {
-                self
-            }
-            #[inline(always)]
-            fn map(self, mut f: impl FnMut($t) -> $t) -> Self {
-                f(self)
-            }
-            #[inline(always)]
-            fn abs(self) -> Self {
-                num_traits::Float::abs(self)
-            }
-            #[inline(always)]
-            fn fsqrt(self) -> Self {
-                Real::fsqrt(self)
-            }
-            #[inline(always)]
-            fn fmax(self, other: Self) -> Self {
-                Real::fmax(self, other)
-            }
-            #[inline(always)]
-            fn fmin(self, other: Self) -> Self {
-                Real::fmin(self, other)
-            }
-            #[inline(always)]
-            fn sincos(self) -> (Self, Self) {
-                Real::sincos(self)
-            }
-            #[inline(always)]
-            fn fasin(self) -> Self {
-                Real::fasin(self)
-            }
-            #[inline(always)]
-            fn fatan2(self, x: Self) -> Self {
-                Real::fatan2(self, x)
-            }
-            #[inline(always)]
-            fn ftanh(self) -> Self {
-                Real::ftanh(self)
-            }
-            #[inline(always)]
-            fn lt(self, other: Self) -> bool {
-                self < other
-            }
-            #[inline(always)]
-            fn le(self, other: Self) -> bool {
-                self <= other
-            }
-            #[inline(always)]
-            fn gt(self, other: Self) -> bool {
-                self > other
-            }
-            #[inline(always)]
-            fn ge(self, other: Self) -> bool {
-                self >= other
-            }
-            #[inline(always)]
-            fn eq(self, other: Self) -> bool {
-                self == other
-            }
-            #[inline(always)]
-            fn ne(self, other: Self) -> bool {
-                self != other
-            }
-            #[inline(always)]
-            fn is_finite(self) -> bool {
-                <$t>::is_finite(self)
-            }
-            #[inline(always)]
-            fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
-                if mask { if_true } else { if_false }
-            }
-            #[inline(always)]
-            fn select_with(
-                mask: bool,
-                if_true: impl FnOnce() -> Self,
-                if_false: impl FnOnce() -> Self,
-            ) -> Self {
-                if mask { if_true() } else { if_false() }
-            }
-        }
-    };
+    #[inline(always)]
+    fn splat(x: T) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> T) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn lane(self, _i: usize) -> T {
+        self
+    }
+    #[inline(always)]
+    fn lit(x: f64) -> Self {
+        <T as Real>::lit(x)
+    }
+    #[inline(always)]
+    fn map(self, mut f: impl FnMut(T) -> T) -> Self {
+        f(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        num_traits::Float::abs(self)
+    }
+    #[inline(always)]
+    fn fsqrt(self) -> Self {
+        Real::fsqrt(self)
+    }
+    #[inline(always)]
+    fn fmax(self, other: Self) -> Self {
+        Real::fmax(self, other)
+    }
+    #[inline(always)]
+    fn fmin(self, other: Self) -> Self {
+        Real::fmin(self, other)
+    }
+    #[inline(always)]
+    fn sincos(self) -> (Self, Self) {
+        Real::sincos(self)
+    }
+    #[inline(always)]
+    fn fasin(self) -> Self {
+        Real::fasin(self)
+    }
+    #[inline(always)]
+    fn fatan2(self, x: Self) -> Self {
+        Real::fatan2(self, x)
+    }
+    #[inline(always)]
+    fn ftanh(self) -> Self {
+        Real::ftanh(self)
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> bool {
+        self <= other
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn eq(self, other: Self) -> bool {
+        self == other
+    }
+    #[inline(always)]
+    fn ne(self, other: Self) -> bool {
+        self != other
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        num_traits::Float::is_finite(self)
+    }
+    #[inline(always)]
+    fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
+        if mask { if_true } else { if_false }
+    }
+    #[inline(always)]
+    fn select_with(
+        mask: bool,
+        if_true: impl FnOnce() -> Self,
+        if_false: impl FnOnce() -> Self,
+    ) -> Self {
+        if mask { if_true() } else { if_false() }
+    }
 }
-
-scalar_lane!(f32);
-scalar_lane!(f64);
 
 #[cfg(test)]
 mod tests {

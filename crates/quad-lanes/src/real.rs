@@ -84,9 +84,10 @@ pub trait Real:
 
 /// Clamps `x` to `[-limit, limit]` (`limit ≥ 0`); NaN maps to `-limit`
 /// (never returned for finite inputs, which is how the controllers call it).
-/// Branch-free through [`Real::fmax`] and [`Real::fmin`].
+/// Branch-free through [`Lane::fmax`](crate::Lane::fmax) and [`Lane::fmin`](crate::Lane::fmin), for a scalar
+/// ([`Real::fmax`], [`Real::fmin`]) or per lane.
 #[inline]
-pub fn clip<T: Real>(x: T, limit: T) -> T {
+pub fn clip<L: crate::Lane>(x: L, limit: L) -> L {
     x.fmax(-limit).fmin(limit)
 }
 

@@ -150,7 +150,7 @@ fn scalar_beyond<L: Lane>(x: L, inside: L::Mask, sin: L, cos: L) -> (L, L) {
         (s[i], c[i]) = if inside.test(i) {
             (sin.lane(i), cos.lane(i))
         } else {
-            x.lane(i).sincos()
+            Real::sincos(x.lane(i))
         };
     }
     (L::from_fn(|i| s[i]), L::from_fn(|i| c[i]))

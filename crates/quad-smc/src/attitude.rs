@@ -10,9 +10,10 @@
 //! τ  = I ω̇ + ω × (I ω) + ω × h_r,     h_r = −J_r Ω_r z_b
 //! ```
 //!
-//! Frames and signs: ARCHITECTURE.md.
+//! Frames and signs: ARCHITECTURE.md. Written over lanes ([`Lane`]): one
+//! vehicle (`f32`, `f64`) or a block side by side.
 
-use quad_control::{ModelParams, Real};
+use quad_control::{Lane, ModelParams};
 
 /// |cos θ| is floored at this value in eq. (7) (gimbal lock at θ = ±90°).
 pub const COS_PITCH_FLOOR: f64 = 1.0e-3;
@@ -31,10 +32,10 @@ pub struct Trig<T> {
     pub c_theta: T,
 }
 
-impl<T: Real> Trig<T> {
+impl<L: Lane> Trig<L> {
     /// The trigonometry of `attitude = [φ, θ, ψ]` (rad).
     #[inline]
-    pub fn of(attitude: [T; 3]) -> Self {
+    pub fn of(attitude: [L; 3]) -> Self {
         let (s_phi, c_phi) = attitude[0].sincos();
         let (s_theta, c_theta) = attitude[1].sincos();
         Self {
@@ -49,21 +50,20 @@ impl<T: Real> Trig<T> {
 /// Euler-angle rates from body rates, eq. (7). `attitude = [φ, θ, ψ]` (rad),
 /// `body_rate = [p, q, r]` (rad/s). Returns `([φ̇, θ̇, ψ̇], singular)`, where
 /// `singular` says that |cos θ| was floored at [`COS_PITCH_FLOOR`].
-pub fn euler_rates<T: Real>(attitude: [T; 3], body_rate: [T; 3]) -> ([T; 3], bool) {
+pub fn euler_rates<L: Lane>(attitude: [L; 3], body_rate: [L; 3]) -> ([L; 3], L::Mask) {
     euler_rates_at(&Trig::of(attitude), body_rate)
 }
 
-/// [`euler_rates`] with the trigonometry already computed.
+/// [`euler_rates`] with the trigonometry already computed, per lane (the
+/// mask says which lanes' |cos θ| was floored).
 #[inline]
-pub fn euler_rates_at<T: Real>(t: &Trig<T>, body_rate: [T; 3]) -> ([T; 3], bool) {
+pub fn euler_rates_at<L: Lane>(t: &Trig<L>, body_rate: [L; 3]) -> ([L; 3], L::Mask) {
     let [p, q, r] = body_rate;
     let (s_phi, c_phi, s_theta) = (t.s_phi, t.c_phi, t.s_theta);
-    let mut c_theta = t.c_theta;
-    let floor = T::lit(COS_PITCH_FLOOR);
-    let singular = c_theta.abs() < floor;
-    if singular {
-        c_theta = if c_theta < T::zero() { -floor } else { floor };
-    }
+    let floor = L::lit(COS_PITCH_FLOOR);
+    let singular = t.c_theta.abs().lt(floor);
+    let floored = L::select(t.c_theta.lt(L::zero()), -floor, floor);
+    let c_theta = L::select(singular, floored, t.c_theta);
     let a = s_phi * q + c_phi * r;
     (
         [
@@ -76,13 +76,13 @@ pub fn euler_rates_at<T: Real>(t: &Trig<T>, body_rate: [T; 3]) -> ([T; 3], bool)
 }
 
 /// Body rates from Euler-angle rates, eq. (2): ω = W(η) η̇.
-pub fn body_rates<T: Real>(attitude: [T; 3], euler_rate: [T; 3]) -> [T; 3] {
+pub fn body_rates<L: Lane>(attitude: [L; 3], euler_rate: [L; 3]) -> [L; 3] {
     body_rates_at(&Trig::of(attitude), euler_rate)
 }
 
 /// [`body_rates`] with the trigonometry already computed.
 #[inline]
-pub fn body_rates_at<T: Real>(t: &Trig<T>, euler_rate: [T; 3]) -> [T; 3] {
+pub fn body_rates_at<L: Lane>(t: &Trig<L>, euler_rate: [L; 3]) -> [L; 3] {
     let [dphi, dtheta, dpsi] = euler_rate;
     [
         dphi - t.s_theta * dpsi,
@@ -94,17 +94,17 @@ pub fn body_rates_at<T: Real>(t: &Trig<T>, euler_rate: [T; 3]) -> [T; 3] {
 /// Body angular acceleration that realises the Euler-angle acceleration
 /// `euler_acc` at `attitude` with Euler rates `euler_rate`:
 /// ω̇ = W η̈ + Ẇ η̇ (the time derivative of eq. (2)). rad/s².
-pub fn body_acceleration<T: Real>(
-    attitude: [T; 3],
-    euler_rate: [T; 3],
-    euler_acc: [T; 3],
-) -> [T; 3] {
+pub fn body_acceleration<L: Lane>(
+    attitude: [L; 3],
+    euler_rate: [L; 3],
+    euler_acc: [L; 3],
+) -> [L; 3] {
     body_acceleration_at(&Trig::of(attitude), euler_rate, euler_acc)
 }
 
 /// [`body_acceleration`] with the trigonometry already computed.
 #[inline]
-pub fn body_acceleration_at<T: Real>(t: &Trig<T>, euler_rate: [T; 3], euler_acc: [T; 3]) -> [T; 3] {
+pub fn body_acceleration_at<L: Lane>(t: &Trig<L>, euler_rate: [L; 3], euler_acc: [L; 3]) -> [L; 3] {
     let [dphi, dtheta, dpsi] = euler_rate;
     let (s_phi, c_phi, s_theta, c_theta) = (t.s_phi, t.c_phi, t.s_theta, t.c_theta);
     let w_acc = body_rates_at(t, euler_acc);
@@ -121,12 +121,12 @@ pub fn body_acceleration_at<T: Real>(t: &Trig<T>, euler_rate: [T; 3], euler_acc:
 /// τ = I ω̇ + ω × (I ω) + ω × h_r, h_r = −J_r Ω_r z_b. This cancels the
 /// inertia cross-coupling (a1, a3, a5 of eq. (14)) and the gyroscopic torque
 /// (J_r q Ω_r, −J_r p Ω_r, 0) of ARCHITECTURE.md.
-pub fn torques<T: Real>(
-    model: &ModelParams<T>,
-    body_rate: [T; 3],
-    body_acc: [T; 3],
-    omega_r: T,
-) -> [T; 3] {
+pub fn torques<L: Lane>(
+    model: &ModelParams<L>,
+    body_rate: [L; 3],
+    body_acc: [L; 3],
+    omega_r: L,
+) -> [L; 3] {
     let [p, q, r] = body_rate;
     let (ixx, iyy, izz) = (model.ixx, model.iyy, model.izz);
     let jr_w = model.rotor_inertia * omega_r;

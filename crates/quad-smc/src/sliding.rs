@@ -13,8 +13,13 @@
 //! With a braking acceleration α_b ([`SlidingAxis::with_braking`]), `λ e`
 //! becomes `σ(e) = sign(e) min(λ |e|, √(2 α_b |e|))`: the same law, and
 //! `V̇ = −e σ(e) − κ s² − η s sw(s) ≤ 0`.
+//!
+//! Written over lanes ([`Lane`]): one vehicle's loop (`f32`, `f64`) or a
+//! block of vehicles' side by side. A branch of the law is a `select`; the
+//! braking parabola, which only large errors reach, is computed when some
+//! lane is on it.
 
-use quad_control::{Real, clip};
+use quad_control::{Lane, Mask, clip};
 
 use crate::config::{AxisGains, Switching};
 
@@ -42,16 +47,11 @@ pub struct AxisState<T> {
     pub acceleration: T,
 }
 
-/// sign(x) with sign(0) = 0 (`Float::signum` gives ±1 at ±0).
+/// sign(x) with sign(0) = 0 (`Float::signum` gives ±1 at ±0), per lane.
 #[inline]
-pub fn sign<T: Real>(x: T) -> T {
-    if x > T::zero() {
-        T::one()
-    } else if x < T::zero() {
-        -T::one()
-    } else {
-        T::zero()
-    }
+pub fn sign<L: Lane>(x: L) -> L {
+    let zero = L::zero();
+    L::select(x.gt(zero), L::one(), L::select(x.lt(zero), -L::one(), zero))
 }
 
 /// One sliding-mode loop: gains, switching function and (for
@@ -67,15 +67,15 @@ pub struct SlidingAxis<T> {
     braking: T,
 }
 
-impl<T: Real> SlidingAxis<T> {
+impl<L: Lane> SlidingAxis<L> {
     /// A loop with the given gains and switching function. Gains are assumed
     /// validated (see [`crate::Config::validate`]).
-    pub fn new(gains: AxisGains<T>, switching: Switching<T>) -> Self {
+    pub fn new(gains: AxisGains<L>, switching: Switching<L>) -> Self {
         Self {
             gains,
             switching,
-            w: T::zero(),
-            braking: T::zero(),
+            w: L::zero(),
+            braking: L::zero(),
         }
     }
 
@@ -85,34 +85,35 @@ impl<T: Real> SlidingAxis<T> {
     /// `σ(e) = sign(e) min(λ |e|, √(2 α_b |e|))`, linear for
     /// `|e| ≤ 2 α_b / λ²` and a braking parabola beyond
     /// (docs/control-law.md, section 1).
-    pub fn with_braking(mut self, braking: T) -> Self {
+    pub fn with_braking(mut self, braking: L) -> Self {
         self.braking = braking;
         self
     }
 
     /// The loop's gains.
-    pub fn gains(&self) -> &AxisGains<T> {
+    pub fn gains(&self) -> &AxisGains<L> {
         &self.gains
     }
 
     /// Clears the super-twisting integrator.
     pub fn reset(&mut self) {
-        self.w = T::zero();
+        self.w = L::zero();
     }
 
     /// The super-twisting integrator w (zero for the other switching
     /// functions), unit of ṡ.
-    pub fn integrator(&self) -> T {
+    pub fn integrator(&self) -> L {
         self.w
     }
 
     /// The reaching term that replaces `−η sw(s)` for this loop's switching
     /// function, without advancing any state.
-    fn reaching(&self, s: T) -> T {
+    #[inline]
+    fn reaching(&self, s: L) -> L {
         let eta = self.gains.switching;
         match self.switching {
             Switching::Sign => -eta * sign(s),
-            Switching::Saturation { boundary_layer } => -eta * clip(s / boundary_layer, T::one()),
+            Switching::Saturation { boundary_layer } => -eta * clip(s / boundary_layer, L::one()),
             Switching::Tanh { boundary_layer } => -eta * (s / boundary_layer).ftanh(),
             Switching::SuperTwisting { alpha, .. } => -alpha * s.abs().fsqrt() * sign(s) + self.w,
         }
@@ -124,40 +125,47 @@ impl<T: Real> SlidingAxis<T> {
     /// Finite inputs give finite outputs.
     pub fn update(
         &mut self,
-        error: T,
-        error_rate: T,
-        reference_acceleration: T,
-        dt: T,
-    ) -> AxisState<T> {
-        let elim = T::lit(ERROR_LIMIT);
-        let alim = T::lit(ACCELERATION_LIMIT);
+        error: L,
+        error_rate: L,
+        reference_acceleration: L,
+        dt: L,
+    ) -> AxisState<L> {
+        let elim = L::lit(ERROR_LIMIT);
+        let alim = L::lit(ACCELERATION_LIMIT);
         let e = clip(error, elim);
         let e_dot = clip(error_rate, elim);
         let xdd_d = clip(reference_acceleration, alim);
         let lambda = self.gains.slope;
         let kappa = self.gains.linear;
 
+        // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
+        let s = -e_dot - lambda * e;
+        let reach = self.reaching(s);
+        // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
+        let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
+
         let two_braking = self.braking + self.braking;
-        let (s, a) = if two_braking > T::zero() && lambda * lambda * e.abs() > two_braking {
+        let on_parabola = two_braking.gt(L::zero()) & (lambda * lambda * e.abs()).gt(two_braking);
+        let (s, a) = if on_parabola.any() {
             // Braking parabola σ = sign(e) √(2 α_b |e|), σ' = α_b / |σ|:
             // s = −ė − σ, and ṡ = ẍ − ẍ_d − σ' ė must equal e − κ s + reach.
             let root = (two_braking * e.abs()).fsqrt();
-            let s = -e_dot - sign(e) * root;
-            let reach = self.reaching(s);
-            let a = xdd_d + self.braking / root * e_dot + e - kappa * s + reach;
-            (s, a)
+            let s_b = -e_dot - sign(e) * root;
+            let reach = self.reaching(s_b);
+            let a_b = xdd_d + self.braking / root * e_dot + e - kappa * s_b + reach;
+            (
+                L::select(on_parabola, s_b, s),
+                L::select(on_parabola, a_b, a),
+            )
         } else {
-            // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
-            let s = -e_dot - lambda * e;
-            let reach = self.reaching(s);
-            // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
-            let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
             (s, a)
         };
 
         if let Switching::SuperTwisting { beta, .. } = self.switching {
-            if dt.is_finite() && dt > T::zero() {
-                self.w = clip(self.w - beta * sign(s) * dt, alim);
+            let advance = dt.is_finite() & dt.gt(L::zero());
+            if advance.any() {
+                let w = clip(self.w - beta * sign(s) * dt, alim);
+                self.w = L::select(advance, w, self.w);
             }
         }
 
@@ -165,7 +173,7 @@ impl<T: Real> SlidingAxis<T> {
             error: e,
             error_rate: e_dot,
             sliding: s,
-            lyapunov: T::lit(0.5) * (e * e + s * s),
+            lyapunov: L::lit(0.5) * (e * e + s * s),
             acceleration: clip(a, alim),
         }
     }

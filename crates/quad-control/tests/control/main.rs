@@ -4,4 +4,5 @@
 
 mod allocation;
 mod estimator;
+mod lanes;
 mod yaw_trade;

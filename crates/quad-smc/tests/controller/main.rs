@@ -7,6 +7,7 @@ mod common;
 mod config_errors;
 mod finite_outputs;
 mod hover;
+mod lanes;
 mod lyapunov;
 mod rates_and_modes;
 mod signs;
