@@ -84,10 +84,14 @@ fn feasible_fraction<L: Lane>(base: [L; 4], delta: [L; 4], lo: L, hi: L) -> L {
     for (b, d) in base.iter().zip(delta.iter()) {
         // Numerator and denominator have the same sign when `b` is feasible;
         // a tiny denominator gives +inf, which `min` discards. A zero (or
-        // NaN) delta leaves k.
+        // NaN) delta leaves k: behind `select_with`, so that a scalar skips
+        // the division there, as it always did.
         let up = d.gt(zero);
-        let bound = (L::select(up, hi, lo) - *b) / *d;
-        k = L::select(up | d.lt(zero), k.fmin(bound), k);
+        k = L::select_with(
+            up | d.lt(zero),
+            || k.fmin((L::select(up, hi, lo) - *b) / *d),
+            || k,
+        );
     }
     k.fmax(zero)
 }
@@ -134,9 +138,11 @@ fn yaw_with_shift<L: Lane>(
 ) -> (L, L) {
     let k_bounds = feasible_fraction(base, yw, lo - raise, hi + lower);
     // Rotors 2 and 4 (indices 1, 3) carry +y, rotors 1 and 3 carry −y.
-    let gap_24 = base[1].fmax(base[3]) - base[0].fmin(base[2]);
-    let gap_13 = base[0].fmax(base[2]) - base[1].fmin(base[3]);
-    let gap = L::select(yw[1].gt(L::zero()), gap_24, gap_13);
+    let gap = L::select_with(
+        yw[1].gt(L::zero()),
+        || base[1].fmax(base[3]) - base[0].fmin(base[2]),
+        || base[0].fmax(base[2]) - base[1].fmin(base[3]),
+    );
     let two_y = L::lit(2.0) * yw[1].abs();
     // span − gap ≥ 0 since `base` is feasible; y ≠ 0 here (its demand did
     // not fit), and a tiny y gives +inf, which `fmin` discards.
@@ -159,9 +165,14 @@ fn finite_or_zero<L: Lane>(x: L) -> L {
     L::select(x.is_finite(), x, L::zero())
 }
 
+/// Every rotor's `f` in `[lo, hi]`, per lane. A scalar stops at the first
+/// that is not ([`Mask::and_with`]: `&&`, branches), a block tests all.
 fn feasible<L: Lane>(f: &[L; 4], lo: L, hi: L) -> L::Mask {
-    let fits = |v: L| v.ge(lo) & v.le(hi);
-    fits(f[0]) & fits(f[1]) & fits(f[2]) & fits(f[3])
+    let fits = |v: L| v.ge(lo).and_with(|| v.le(hi));
+    fits(f[0])
+        .and_with(|| fits(f[1]))
+        .and_with(|| fits(f[2]))
+        .and_with(|| fits(f[3]))
 }
 
 /// Allocates `u = [U1 N, τφ, τθ, τψ N·m]` to rotor speeds with the priorities
@@ -218,11 +229,13 @@ pub fn allocate_trading<L: Lane>(
         c + rp[3] + yw[3],
     ];
     let fits = feasible(&wanted, lo, hi);
-    let rotor_saturated = !fits | roll_pitch_reduced | yaw_reduced;
 
-    let f = if fits.all() {
-        wanted
+    // NOTE: `rotor_saturated` per branch: where every lane fits, `!fits` is
+    // false, and a scalar's nominal path keeps `fits` as a branch only.
+    let (f, rotor_saturated) = if fits.all() {
+        (wanted, roll_pitch_reduced | yaw_reduced)
     } else {
+        let rotor_saturated = !fits | roll_pitch_reduced | yaw_reduced;
         // The slow path, for the lanes whose demand does not fit (`slow`).
         let slow = !fits;
         let with_rp = [c + rp[0], c + rp[1], c + rp[2], c + rp[3]];
@@ -257,7 +270,9 @@ pub fn allocate_trading<L: Lane>(
             }
         }
         let mut k_y = feasible_fraction(base, yw, lo, hi);
-        let trading = k_y.lt(L::one()) & (trade.lower.gt(zero) | trade.raise.gt(zero));
+        let trading = k_y
+            .lt(L::one())
+            .and_with(|| trade.lower.gt(zero) | trade.raise.gt(zero));
         if trading.any() {
             let bounds = (trade.lower / (four * b), trade.raise / (four * b));
             let (k, delta) = yaw_with_shift(base, yw, (lo, hi), bounds);
@@ -274,7 +289,10 @@ pub fn allocate_trading<L: Lane>(
             base[2] + k_y * yw[2],
             base[3] + k_y * yw[3],
         ];
-        core::array::from_fn(|i| L::select(fits, wanted[i], slow_f[i]))
+        (
+            core::array::from_fn(|i| L::select(fits, wanted[i], slow_f[i])),
+            rotor_saturated,
+        )
     };
 
     let (w_lo, w_hi) = (model.rotor_speed_min, model.rotor_speed_max);

@@ -28,6 +28,15 @@ pub trait Mask:
     fn all(self) -> bool;
     /// Lane `i`'s truth value (`i` < [`Lane::LANES`]).
     fn test(self, i: usize) -> bool;
+
+    /// `self & other()` with the second test computed on demand: a mask of
+    /// one (`bool`) computes it only when `self` holds (`&&`, as scalar code
+    /// would be written), a block computes it and ands. The test must have
+    /// no side effect.
+    #[inline(always)]
+    fn and_with(self, other: impl FnOnce() -> Self) -> Self {
+        self & other()
+    }
 }
 
 impl Mask for bool {
@@ -42,6 +51,10 @@ impl Mask for bool {
     #[inline(always)]
     fn test(self, _i: usize) -> bool {
         self
+    }
+    #[inline(always)]
+    fn and_with(self, other: impl FnOnce() -> Self) -> Self {
+        self && other()
     }
 }
 
@@ -144,6 +157,20 @@ pub trait Lane:
         if_false: impl FnOnce() -> Self,
     ) -> Self {
         Self::select(mask, if_true(), if_false())
+    }
+
+    /// [`Lane::select_with`] of two sides that each compute a pair (say a
+    /// value and its derivative): a scalar computes only the side its mask
+    /// takes, a block computes both and selects each half.
+    #[inline(always)]
+    fn select_pair_with(
+        mask: Self::Mask,
+        if_true: impl FnOnce() -> (Self, Self),
+        if_false: impl FnOnce() -> (Self, Self),
+    ) -> (Self, Self) {
+        let (t0, t1) = if_true();
+        let (f0, f1) = if_false();
+        (Self::select(mask, t0, f0), Self::select(mask, t1, f1))
     }
 }
 
@@ -249,6 +276,14 @@ impl<T: Real> Lane for T {
     ) -> Self {
         if mask { if_true() } else { if_false() }
     }
+    #[inline(always)]
+    fn select_pair_with(
+        mask: bool,
+        if_true: impl FnOnce() -> (Self, Self),
+        if_false: impl FnOnce() -> (Self, Self),
+    ) -> (Self, Self) {
+        if mask { if_true() } else { if_false() }
+    }
 }
 
 #[cfg(test)]
@@ -278,5 +313,34 @@ mod tests {
         }
         assert_eq!(<f64 as Lane>::LANES, 1);
         assert!(Mask::any(true) && !Mask::all(false));
+    }
+
+    /// For a scalar, the on-demand operations compute only the side (or the
+    /// second test) their mask takes, as the branches of scalar code do.
+    #[test]
+    fn scalar_on_demand_operations_compute_one_side() {
+        use core::cell::Cell;
+        for mask in [false, true] {
+            let (t, f) = (Cell::new(0), Cell::new(0));
+            let side = |c: &Cell<u32>, x: f64| {
+                c.set(c.get() + 1);
+                x
+            };
+            let x = <f64 as Lane>::select_with(mask, || side(&t, 1.0), || side(&f, 2.0));
+            assert_eq!(x, if mask { 1.0 } else { 2.0 });
+            let (a, b) = <f32 as Lane>::select_pair_with(
+                mask,
+                || (side(&t, 1.0) as f32, 3.0),
+                || (side(&f, 2.0) as f32, 4.0),
+            );
+            assert_eq!((a, b), if mask { (1.0, 3.0) } else { (2.0, 4.0) });
+            assert_eq!((t.get(), f.get()), if mask { (2, 0) } else { (0, 2) });
+            let second = Cell::new(false);
+            let m = mask.and_with(|| {
+                second.set(true);
+                true
+            });
+            assert_eq!((m, second.get()), (mask, mask));
+        }
     }
 }

@@ -233,6 +233,32 @@ mod tests {
 
     use super::*;
 
+    /// A block's on-demand operations compute both sides (both tests) and
+    /// select (and) per lane.
+    #[test]
+    fn block_on_demand_operations_select_per_lane() {
+        use core::cell::Cell;
+        let x = f64x4::from_fn(|i| i as f64);
+        let mask = x.gt(f64x4::splat(1.5));
+        let calls = Cell::new(0);
+        let side = |v: f64x4| {
+            calls.set(calls.get() + 1);
+            v
+        };
+        let got = f64x4::select_with(mask, || side(x), || side(-x));
+        let (a, b) = f64x4::select_pair_with(mask, || (side(x), x), || (side(-x), -x));
+        let m = mask.and_with(|| {
+            calls.set(calls.get() + 1);
+            x.lt(f64x4::splat(2.5))
+        });
+        assert_eq!(calls.get(), 5);
+        for i in 0..4 {
+            let want = if i > 1 { i as f64 } else { -(i as f64) };
+            assert_eq!((got.lane(i), a.lane(i), b.lane(i)), (want, want, want));
+            assert_eq!(m.test(i), i == 2);
+        }
+    }
+
     /// Distance in ulps between two floats of the same sign (0 when equal).
     fn ulps_f64(a: f64, b: f64) -> u64 {
         if a == b {

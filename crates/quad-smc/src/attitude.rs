@@ -62,8 +62,12 @@ pub fn euler_rates_at<L: Lane>(t: &Trig<L>, body_rate: [L; 3]) -> ([L; 3], L::Ma
     let (s_phi, c_phi, s_theta) = (t.s_phi, t.c_phi, t.s_theta);
     let floor = L::lit(COS_PITCH_FLOOR);
     let singular = t.c_theta.abs().lt(floor);
-    let floored = L::select(t.c_theta.lt(L::zero()), -floor, floor);
-    let c_theta = L::select(singular, floored, t.c_theta);
+    // The floor behind `select_with`: a scalar branches past it as before.
+    let c_theta = L::select_with(
+        singular,
+        || L::select(t.c_theta.lt(L::zero()), -floor, floor),
+        || t.c_theta,
+    );
     let a = s_phi * q + c_phi * r;
     (
         [

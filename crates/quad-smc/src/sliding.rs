@@ -17,7 +17,8 @@
 //! Written over lanes ([`Lane`]): one vehicle's loop (`f32`, `f64`) or a
 //! block of vehicles' side by side. A branch of the law is a `select`; the
 //! braking parabola, which only large errors reach, is computed when some
-//! lane is on it.
+//! lane is on it, behind [`Lane::select_pair_with`]: one vehicle branches to
+//! the side it is on (as the scalar law always did), a block computes both.
 
 use quad_control::{Lane, Mask, clip};
 
@@ -51,7 +52,9 @@ pub struct AxisState<T> {
 #[inline]
 pub fn sign<L: Lane>(x: L) -> L {
     let zero = L::zero();
-    L::select(x.gt(zero), L::one(), L::select(x.lt(zero), -L::one(), zero))
+    L::select_with(x.gt(zero), L::one, || {
+        L::select(x.lt(zero), -L::one(), zero)
+    })
 }
 
 /// One sliding-mode loop: gains, switching function and (for
@@ -138,31 +141,38 @@ impl<L: Lane> SlidingAxis<L> {
         let lambda = self.gains.slope;
         let kappa = self.gains.linear;
 
-        // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
-        let s = -e_dot - lambda * e;
-        let reach = self.reaching(s);
-        // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
-        let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
-
         let two_braking = self.braking + self.braking;
-        let on_parabola = two_braking.gt(L::zero()) & (lambda * lambda * e.abs()).gt(two_braking);
-        let (s, a) = if on_parabola.any() {
-            // Braking parabola σ = sign(e) √(2 α_b |e|), σ' = α_b / |σ|:
-            // s = −ė − σ, and ṡ = ẍ − ẍ_d − σ' ė must equal e − κ s + reach.
-            let root = (two_braking * e.abs()).fsqrt();
-            let s_b = -e_dot - sign(e) * root;
-            let reach = self.reaching(s_b);
-            let a_b = xdd_d + self.braking / root * e_dot + e - kappa * s_b + reach;
-            (
-                L::select(on_parabola, s_b, s),
-                L::select(on_parabola, a_b, a),
-            )
-        } else {
+        let on_parabola = two_braking
+            .gt(L::zero())
+            .and_with(|| (lambda * lambda * e.abs()).gt(two_braking));
+        // eq. (21): s = x2 − ẋ_d − λ e1 = −ė − λ e.
+        let line = || {
+            let s = -e_dot - lambda * e;
+            let reach = self.reaching(s);
+            // ṡ = ẍ − ẍ_d + λ² e + λ s must equal e − κ s + reach.
+            let a = xdd_d - lambda * lambda * e - lambda * s + e - kappa * s + reach;
             (s, a)
+        };
+        // Braking parabola σ = sign(e) √(2 α_b |e|), σ' = α_b / |σ|:
+        // s = −ė − σ, and ṡ = ẍ − ẍ_d − σ' ė must equal e − κ s + reach.
+        let parabola = || {
+            let root = (two_braking * e.abs()).fsqrt();
+            let s = -e_dot - sign(e) * root;
+            let reach = self.reaching(s);
+            let a = xdd_d + self.braking / root * e_dot + e - kappa * s + reach;
+            (s, a)
+        };
+        // The parabola only when some lane is on it, and then behind
+        // `select_pair_with`: a scalar branches to one side as it always
+        // did, a block with lanes on both computes both.
+        let (s, a) = if on_parabola.any() {
+            L::select_pair_with(on_parabola, parabola, line)
+        } else {
+            line()
         };
 
         if let Switching::SuperTwisting { beta, .. } = self.switching {
-            let advance = dt.is_finite() & dt.gt(L::zero());
+            let advance = dt.is_finite().and_with(|| dt.gt(L::zero()));
             if advance.any() {
                 let w = clip(self.w - beta * sign(s) * dt, alim);
                 self.w = L::select(advance, w, self.w);

@@ -45,7 +45,12 @@ pub fn attitude_from_virtual_inputs<L: Lane>(
     yaw: L,
     tilt_max: L,
 ) -> TiltDemand<L, L::Mask> {
-    let sin_tilt_max = L::select(tilt_max.is_finite(), tilt_max.sincos().0, L::lit(f64::NAN));
+    // The sine behind `select_with`: a scalar skips it for a non-finite limit.
+    let sin_tilt_max = L::select_with(
+        tilt_max.is_finite(),
+        || tilt_max.sincos().0,
+        || L::lit(f64::NAN),
+    );
     invert(u_x, u_y, yaw.sincos(), sin_tilt_max)
 }
 
@@ -59,11 +64,13 @@ pub fn invert<L: Lane>(
     sin_tilt_max: L,
 ) -> TiltDemand<L, L::Mask> {
     let (s_psi, c_psi) = yaw_sin_cos;
-    let finite = u_x.is_finite()
-        & u_y.is_finite()
-        & s_psi.is_finite()
-        & c_psi.is_finite()
-        & sin_tilt_max.is_finite();
+    // `and_with`: a scalar stops at the first non-finite input (`&&`).
+    let finite = u_x
+        .is_finite()
+        .and_with(|| u_y.is_finite())
+        .and_with(|| s_psi.is_finite())
+        .and_with(|| c_psi.is_finite())
+        .and_with(|| sin_tilt_max.is_finite());
     let level = TiltDemand {
         roll: L::zero(),
         pitch: L::zero(),
