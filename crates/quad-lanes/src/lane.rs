@@ -28,6 +28,15 @@ pub trait Mask:
     fn all(self) -> bool;
     /// Lane `i`'s truth value (`i` < [`Lane::LANES`]).
     fn test(self, i: usize) -> bool;
+
+    /// `self & other()` with the second test computed on demand: a mask of
+    /// one (`bool`) computes it only when `self` holds (`&&`, as scalar code
+    /// would be written), a block computes it and ands. The test must have
+    /// no side effect.
+    #[inline(always)]
+    fn and_with(self, other: impl FnOnce() -> Self) -> Self {
+        self & other()
+    }
 }
 
 impl Mask for bool {
@@ -42,6 +51,10 @@ impl Mask for bool {
     #[inline(always)]
     fn test(self, _i: usize) -> bool {
         self
+    }
+    #[inline(always)]
+    fn and_with(self, other: impl FnOnce() -> Self) -> Self {
+        self && other()
     }
 }
 
@@ -80,7 +93,7 @@ pub trait Lane:
     /// [`Real::lit`] rounds it.
     #[inline(always)]
     fn lit(x: f64) -> Self {
-        Self::splat(Self::Scalar::lit(x))
+        Self::splat(<Self::Scalar as Real>::lit(x))
     }
     /// Zero in every lane.
     #[inline(always)]
@@ -145,111 +158,133 @@ pub trait Lane:
     ) -> Self {
         Self::select(mask, if_true(), if_false())
     }
+
+    /// [`Lane::select_with`] of two sides that each compute a pair (say a
+    /// value and its derivative): a scalar computes only the side its mask
+    /// takes, a block computes both and selects each half.
+    #[inline(always)]
+    fn select_pair_with(
+        mask: Self::Mask,
+        if_true: impl FnOnce() -> (Self, Self),
+        if_false: impl FnOnce() -> (Self, Self),
+    ) -> (Self, Self) {
+        let (t0, t1) = if_true();
+        let (f0, f1) = if_false();
+        (Self::select(mask, t0, f0), Self::select(mask, t1, f1))
+    }
 }
 
-/// [`Lane`] for `f32` and `f64`: a lane of one, whose operations are
-/// [`Real`]'s.
-macro_rules! scalar_lane {
-    ($t:ty) => {
-        impl Lane for $t {
-            type Scalar = $t;
-            type Mask = bool;
-            const LANES: usize = 1;
+/// Every [`Real`] (`f32`, `f64`) is a lane of one whose operations are
+/// [`Real`]'s and whose mask is `bool`. A blanket implementation, so that
+/// code generic over `T: Real` (the PID, the SE(3) controller) can call
+/// functions written over lanes with `L = T`, and code over `L: Lane`
+/// never sees [`Real`]'s (or num-traits') methods of the same names.
+impl<T: Real> Lane for T {
+    type Scalar = T;
+    type Mask = bool;
+    const LANES: usize = 1;
 
-            #[inline(always)]
-            fn splat(x: $t) -> Self {
-                x
-            }
-            #[inline(always)]
-            fn from_fn(mut f: impl FnMut(usize) -> $t) -> Self {
-                f(0)
-            }
-            #[inline(always)]
-            fn lane(self, _i: usize) -> $t {
-                self
-            }
-            #[inline(always)]
-            fn map(self, mut f: impl FnMut($t) -> $t) -> Self {
-                f(self)
-            }
-            #[inline(always)]
-            fn abs(self) -> Self {
-                num_traits::Float::abs(self)
-            }
-            #[inline(always)]
-            fn fsqrt(self) -> Self {
-                Real::fsqrt(self)
-            }
-            #[inline(always)]
-            fn fmax(self, other: Self) -> Self {
-                Real::fmax(self, other)
-            }
-            #[inline(always)]
-            fn fmin(self, other: Self) -> Self {
-                Real::fmin(self, other)
-            }
-            #[inline(always)]
-            fn sincos(self) -> (Self, Self) {
-                Real::sincos(self)
-            }
-            #[inline(always)]
-            fn fasin(self) -> Self {
-                Real::fasin(self)
-            }
-            #[inline(always)]
-            fn fatan2(self, x: Self) -> Self {
-                Real::fatan2(self, x)
-            }
-            #[inline(always)]
-            fn ftanh(self) -> Self {
-                Real::ftanh(self)
-            }
-            #[inline(always)]
-            fn lt(self, other: Self) -> bool {
-                self < other
-            }
-            #[inline(always)]
-            fn le(self, other: Self) -> bool {
-                self <= other
-            }
-            #[inline(always)]
-            fn gt(self, other: Self) -> bool {
-                self > other
-            }
-            #[inline(always)]
-            fn ge(self, other: Self) -> bool {
-                self >= other
-            }
-            #[inline(always)]
-            fn eq(self, other: Self) -> bool {
-                self == other
-            }
-            #[inline(always)]
-            fn ne(self, other: Self) -> bool {
-                self != other
-            }
-            #[inline(always)]
-            fn is_finite(self) -> bool {
-                <$t>::is_finite(self)
-            }
-            #[inline(always)]
-            fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
-                if mask { if_true } else { if_false }
-            }
-            #[inline(always)]
-            fn select_with(
-                mask: bool,
-                if_true: impl FnOnce() -> Self,
-                if_false: impl FnOnce() -> Self,
-            ) -> Self {
-                if mask { if_true() } else { if_false() }
-            }
-        }
-    };
+    #[inline(always)]
+    fn splat(x: T) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> T) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn lane(self, _i: usize) -> T {
+        self
+    }
+    #[inline(always)]
+    fn lit(x: f64) -> Self {
+        <T as Real>::lit(x)
+    }
+    #[inline(always)]
+    fn map(self, mut f: impl FnMut(T) -> T) -> Self {
+        f(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        num_traits::Float::abs(self)
+    }
+    #[inline(always)]
+    fn fsqrt(self) -> Self {
+        Real::fsqrt(self)
+    }
+    #[inline(always)]
+    fn fmax(self, other: Self) -> Self {
+        Real::fmax(self, other)
+    }
+    #[inline(always)]
+    fn fmin(self, other: Self) -> Self {
+        Real::fmin(self, other)
+    }
+    #[inline(always)]
+    fn sincos(self) -> (Self, Self) {
+        Real::sincos(self)
+    }
+    #[inline(always)]
+    fn fasin(self) -> Self {
+        Real::fasin(self)
+    }
+    #[inline(always)]
+    fn fatan2(self, x: Self) -> Self {
+        Real::fatan2(self, x)
+    }
+    #[inline(always)]
+    fn ftanh(self) -> Self {
+        Real::ftanh(self)
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> bool {
+        self <= other
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn eq(self, other: Self) -> bool {
+        self == other
+    }
+    #[inline(always)]
+    fn ne(self, other: Self) -> bool {
+        self != other
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        num_traits::Float::is_finite(self)
+    }
+    #[inline(always)]
+    fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
+        if mask { if_true } else { if_false }
+    }
+    #[inline(always)]
+    fn select_with(
+        mask: bool,
+        if_true: impl FnOnce() -> Self,
+        if_false: impl FnOnce() -> Self,
+    ) -> Self {
+        if mask { if_true() } else { if_false() }
+    }
+    #[inline(always)]
+    fn select_pair_with(
+        mask: bool,
+        if_true: impl FnOnce() -> (Self, Self),
+        if_false: impl FnOnce() -> (Self, Self),
+    ) -> (Self, Self) {
+        if mask { if_true() } else { if_false() }
+    }
 }
-
-scalar_lane!(f32);
-scalar_lane!(f64);
 
 #[cfg(test)]
 mod tests {
@@ -278,5 +313,34 @@ mod tests {
         }
         assert_eq!(<f64 as Lane>::LANES, 1);
         assert!(Mask::any(true) && !Mask::all(false));
+    }
+
+    /// For a scalar, the on-demand operations compute only the side (or the
+    /// second test) their mask takes, as the branches of scalar code do.
+    #[test]
+    fn scalar_on_demand_operations_compute_one_side() {
+        use core::cell::Cell;
+        for mask in [false, true] {
+            let (t, f) = (Cell::new(0), Cell::new(0));
+            let side = |c: &Cell<u32>, x: f64| {
+                c.set(c.get() + 1);
+                x
+            };
+            let x = <f64 as Lane>::select_with(mask, || side(&t, 1.0), || side(&f, 2.0));
+            assert_eq!(x, if mask { 1.0 } else { 2.0 });
+            let (a, b) = <f32 as Lane>::select_pair_with(
+                mask,
+                || (side(&t, 1.0) as f32, 3.0),
+                || (side(&f, 2.0) as f32, 4.0),
+            );
+            assert_eq!((a, b), if mask { (1.0, 3.0) } else { (2.0, 4.0) });
+            assert_eq!((t.get(), f.get()), if mask { (2, 0) } else { (0, 2) });
+            let second = Cell::new(false);
+            let m = mask.and_with(|| {
+                second.set(true);
+                true
+            });
+            assert_eq!((m, second.get()), (mask, mask));
+        }
     }
 }
