@@ -63,16 +63,7 @@ impl Plant {
             self.step_aero(rotor_command, env, dt);
             return;
         }
-        let state = LaneState::in_place(&mut self.state);
-        if step::<f64, false>(
-            &self.model,
-            state,
-            rotor_command,
-            LaneEnvironment::in_place(env),
-            dt,
-        ) {
-            self.time += dt;
-        }
+        self.step_as::<false>(rotor_command, env, dt);
     }
 
     /// [`Plant::step`] with the rotor aerodynamics: the same step, with
@@ -82,14 +73,16 @@ impl Plant {
     /// a precomputed flag.
     #[inline(never)]
     fn step_aero(&mut self, rotor_command: &[f64; 4], env: &Environment, dt: f64) {
+        self.step_as::<true>(rotor_command, env, dt);
+    }
+
+    /// The step of the module's [`step`] with (`AERO`) or without the rotor
+    /// aerodynamics, on the plant's own state in place.
+    #[inline(always)]
+    fn step_as<const AERO: bool>(&mut self, rotor_command: &[f64; 4], env: &Environment, dt: f64) {
         let state = LaneState::in_place(&mut self.state);
-        if step::<f64, true>(
-            &self.model,
-            state,
-            rotor_command,
-            LaneEnvironment::in_place(env),
-            dt,
-        ) {
+        let env = LaneEnvironment::in_place(env);
+        if step::<f64, AERO>(&self.model, state, rotor_command, env, dt) {
             self.time += dt;
         }
     }
