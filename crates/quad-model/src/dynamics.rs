@@ -303,6 +303,19 @@ impl Model<f64> {
     }
 }
 
+impl Model<f64> {
+    /// Whether `self` and `other` may share a block ([`Model::from_models`]):
+    /// the same flags (ground effect, rotor aerodynamics, world-axis drag,
+    /// parasitic drag, flapping).
+    pub fn same_kind(&self, other: &Self) -> bool {
+        self.ground_effect == other.ground_effect
+            && self.aero == other.aero
+            && self.world_drag == other.world_drag
+            && self.aero_coeffs.parasitic == other.aero_coeffs.parasitic
+            && self.aero_coeffs.flap == other.aero_coeffs.flap
+    }
+}
+
 impl<L: PlantLane> Model<L> {
     /// A block's coefficients: lane `i` is vehicle `i`'s `model(i)`.
     ///
@@ -319,13 +332,8 @@ impl<L: PlantLane> Model<L> {
             core::array::from_fn(|i| if i < L::LANES { model(i) } else { first });
         let model = |i: usize| models[i];
         for i in 1..L::LANES {
-            let m = model(i);
             assert!(
-                m.ground_effect == first.ground_effect
-                    && m.aero == first.aero
-                    && m.world_drag == first.world_drag
-                    && m.aero_coeffs.parasitic == first.aero_coeffs.parasitic
-                    && m.aero_coeffs.flap == first.aero_coeffs.flap,
+                model(i).same_kind(&first),
                 "a block of lanes holds vehicles of one kind"
             );
         }

@@ -126,12 +126,12 @@ pub(crate) fn rk4_step_model<L: PlantLane, const AERO: bool>(
     // place: a local whose address reaches a call (the renormalisation's
     // rare path) lives in memory and is copied out (136 bytes in f64, a
     // `memcpy` call per step).
+    // Four calls, not `array::map` (see motor::clamp_command_lanes).
     let (lo, hi) = (model.rotor_speed_min, model.rotor_speed_max);
+    let w = |r: usize| motor::clamp_speed_lanes(lo, hi, next.rotor_speed[r]);
     LaneState {
         attitude: renormalise(next.attitude),
-        rotor_speed: next
-            .rotor_speed
-            .map(|w| motor::clamp_speed_lanes(lo, hi, w)),
+        rotor_speed: [w(0), w(1), w(2), w(3)],
         ..next
     }
 }

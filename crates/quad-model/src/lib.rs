@@ -1,6 +1,8 @@
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![doc = include_str!("../README.md")]
 
+#[cfg(feature = "batch")]
+pub mod batch;
 pub mod dynamics;
 pub mod environment;
 pub mod ground;

@@ -40,7 +40,11 @@ pub(crate) fn clamp_speed_lanes<L: Lane>(lo: L, hi: L, speed: L) -> L {
 #[inline(always)]
 pub(crate) fn clamp_command_lanes<L: Lane>(model: &Model<L>, rotor_command: &[L; 4]) -> [L; 4] {
     let (lo, hi) = (model.rotor_speed_min, model.rotor_speed_max);
-    rotor_command.map(|c| clamp_speed_lanes(lo, hi, c))
+    let c = |r: usize| clamp_speed_lanes(lo, hi, rotor_command[r]);
+    // NOTE: four calls, not `rotor_command.map(..)`: `array::map` is not
+    // inlined into a SIMD kernel's `#[target_feature]` function, and out of
+    // it every vector operation becomes a call (batch::avx2).
+    [c(0), c(1), c(2), c(3)]
 }
 
 /// Rotor accelerations of the lag, rad/s²: `(clamp(ω_cmd) − ω) / τ_m`

@@ -10,22 +10,22 @@ use quad_model::lanes::{LaneEnvironment, LaneState};
 use quad_model::{Environment, Model, Params, Plant, State, step};
 
 /// A small deterministic generator (SplitMix64), uniform in [lo, hi).
-struct Rng(u64);
+pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
-    fn next(&mut self) -> f64 {
+    pub(crate) fn next(&mut self) -> f64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
-    fn in_range(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn in_range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next()
     }
 }
 
-fn vehicle(rng: &mut Rng, i: usize, aero: bool) -> Params {
+pub(crate) fn vehicle(rng: &mut Rng, i: usize, aero: bool) -> Params {
     let mut p = Params::paper();
     p.mass *= rng.in_range(0.8, 1.2);
     p.inertia.x *= rng.in_range(0.95, 1.2);
@@ -50,7 +50,7 @@ fn vehicle(rng: &mut Rng, i: usize, aero: bool) -> Params {
     p
 }
 
-fn start(rng: &mut Rng, i: usize, p: &Params) -> State {
+pub(crate) fn start(rng: &mut Rng, i: usize, p: &Params) -> State {
     let s = match i % 4 {
         // At rest on the ground, rotors stopped: resting steps, then a
         // take-off when the commands lift it.
@@ -84,7 +84,7 @@ fn start(rng: &mut Rng, i: usize, p: &Params) -> State {
     }
 }
 
-fn bits(s: &State) -> Vec<u64> {
+pub(crate) fn bits(s: &State) -> Vec<u64> {
     s.position
         .iter()
         .chain(s.velocity.iter())

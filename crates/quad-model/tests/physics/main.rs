@@ -5,6 +5,8 @@
 mod common;
 mod convergence;
 mod drag;
+#[cfg(feature = "batch")]
+mod fleet;
 mod free_fall;
 mod ground;
 mod hover;

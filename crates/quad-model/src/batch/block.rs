@@ -1,0 +1,75 @@
+//! A block of vehicles in one lane type, and the loop that steps a fleet's
+//! blocks, written once over lanes and compiled per kernel: everything it
+//! calls on the common path is `#[inline(always)]`, so that in a kernel's
+//! `#[target_feature]` function the whole step is that kernel's code.
+
+use quad_lanes::{Lane, Real};
+
+use crate::lanes::{LaneEnvironment, LaneState, PlantLane, Vec3};
+use crate::{Environment, Model, Params, State};
+
+/// [`Lane::LANES`] vehicles side by side: their model and their state.
+#[derive(Clone, Debug)]
+pub(crate) struct Block<L> {
+    /// The block's coefficients.
+    pub(crate) model: Model<L>,
+    /// The block's state.
+    pub(crate) state: LaneState<L>,
+}
+
+/// `vehicles` (validated, of one kind) in blocks of `L`; the last block's
+/// spare lanes repeat the last vehicle.
+pub(crate) fn blocks<L: PlantLane>(vehicles: &[(Params, State)]) -> Vec<Block<L>> {
+    let n = vehicles.len();
+    (0..n.div_ceil(L::LANES))
+        .map(|b| {
+            let v = |i: usize| &vehicles[(b * L::LANES + i).min(n - 1)];
+            Block {
+                model: Model::from_models(|i| Model::new(&v(i).0)),
+                state: LaneState::from_states(|i| v(i).1),
+            }
+        })
+        .collect()
+}
+
+/// Lane `i` is `f(i)`'s component, rounded to the lane's scalar.
+#[inline(always)]
+fn gather<L: Lane>(f: impl Fn(usize) -> f64) -> L {
+    L::from_fn(|i| <L::Scalar as Real>::lit(f(i)))
+}
+
+/// A nalgebra vector per lane as a [`Vec3`] of lanes.
+#[inline(always)]
+fn gather_vec3<L: Lane>(f: impl Fn(usize) -> nalgebra::Vector3<f64>) -> Vec3<L> {
+    Vec3::new(gather(|i| f(i).x), gather(|i| f(i).y), gather(|i| f(i).z))
+}
+
+/// One plant step ([`crate::step`]) of every block with vehicle `i`'s command
+/// (rad/s) and environment; false, leaving the blocks unchanged, when `dt`
+/// is not positive and finite. The lengths are the fleet's (checked by it).
+#[inline(always)]
+pub(crate) fn step<L: PlantLane>(
+    blocks: &mut [Block<L>],
+    commands: &[[f64; 4]],
+    envs: &[Environment],
+    dt: f64,
+) -> bool {
+    let n = commands.len();
+    let dt = <L::Scalar as Real>::lit(dt);
+    let mut stepped = true;
+    for (b, block) in blocks.iter_mut().enumerate() {
+        let at = |i: usize| (b * L::LANES + i).min(n - 1);
+        let command: [L; 4] = core::array::from_fn(|r| gather(|i| commands[at(i)][r]));
+        let env = LaneEnvironment {
+            wind: gather_vec3(|i| envs[at(i)].wind),
+            force: gather_vec3(|i| envs[at(i)].force),
+            torque: gather_vec3(|i| envs[at(i)].torque),
+        };
+        stepped = if block.model.has_aerodynamics() {
+            crate::step::<L, true>(&block.model, &mut block.state, &command, &env, dt)
+        } else {
+            crate::step::<L, false>(&block.model, &mut block.state, &command, &env, dt)
+        };
+    }
+    stepped
+}
