@@ -7,12 +7,13 @@
 //! the load average.
 //!
 //! `cargo run --release -p quad-model --features batch --example fleet_kernels [ROUNDS] [STEPS]`
-//! (`--features avx512` for the AVX-512 kernel where the CPU has it)
+//! (`--features avx512` for the AVX-512 kernel where the CPU has it;
+//! `QUADSIM_KERNEL=avx2` measures that kernel only)
 
 use std::hint::black_box;
 
 use nalgebra::Vector3;
-use quad_model::batch::{Fleet, Kernel, Precision};
+use quad_model::batch::{Fleet, KERNEL_ENV, Kernel, Precision};
 use quad_model::{Environment, Params, Plant, State};
 
 const VEHICLES: usize = 4096;
@@ -101,6 +102,10 @@ fn main() {
     );
     let mut kinds = Vec::new();
     for kernel in Kernel::ALL {
+        let only = std::env::var(KERNEL_ENV).ok();
+        if only.is_some_and(|k| Kernel::from_name(&k) != Some(kernel)) {
+            continue;
+        }
         if !kernel.is_available() {
             println!("{kernel}: not available on this CPU or in this build, skipped");
             continue;

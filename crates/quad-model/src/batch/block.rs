@@ -44,9 +44,10 @@ fn gather_vec3<L: Lane>(f: impl Fn(usize) -> nalgebra::Vector3<f64>) -> Vec3<L> 
     Vec3::new(gather(|i| f(i).x), gather(|i| f(i).y), gather(|i| f(i).z))
 }
 
-/// One plant step ([`crate::step`]) of every block with vehicle `i`'s command
-/// (rad/s) and environment; false, leaving the blocks unchanged, when `dt`
-/// is not positive and finite. The lengths are the fleet's (checked by it).
+/// One plant step ([`crate::step`]) of every block with vehicle `i`'s
+/// command (rad/s) and environment; false, leaving the blocks unchanged,
+/// when `dt` is not positive and finite. The lengths are the fleet's
+/// (checked by it); the last block's spare lanes take the last vehicle's.
 #[inline(always)]
 pub(crate) fn step<L: PlantLane>(
     blocks: &mut [Block<L>],
@@ -55,21 +56,43 @@ pub(crate) fn step<L: PlantLane>(
     dt: f64,
 ) -> bool {
     let n = commands.len();
-    let dt = <L::Scalar as Real>::lit(dt);
+    let full = n / L::LANES;
     let mut stepped = true;
     for (b, block) in blocks.iter_mut().enumerate() {
-        let at = |i: usize| (b * L::LANES + i).min(n - 1);
-        let command: [L; 4] = core::array::from_fn(|r| gather(|i| commands[at(i)][r]));
-        let env = LaneEnvironment {
-            wind: gather_vec3(|i| envs[at(i)].wind),
-            force: gather_vec3(|i| envs[at(i)].force),
-            torque: gather_vec3(|i| envs[at(i)].torque),
-        };
-        stepped = if block.model.has_aerodynamics() {
-            crate::step::<L, true>(&block.model, &mut block.state, &command, &env, dt)
+        let lanes = b * L::LANES..(b + 1) * L::LANES;
+        stepped = if b < full {
+            step_block(block, &commands[lanes.clone()], &envs[lanes], dt)
         } else {
-            crate::step::<L, false>(&block.model, &mut block.state, &command, &env, dt)
+            // NOTE: the last, partial block from padded copies (16 is the
+            // widest lane), so that the full blocks index without a test.
+            let at = |i: usize| (lanes.start + i).min(n - 1);
+            let c: [[f64; 4]; 16] = core::array::from_fn(|i| commands[at(i)]);
+            let e: [Environment; 16] = core::array::from_fn(|i| envs[at(i)]);
+            step_block(block, &c[..L::LANES], &e[..L::LANES], dt)
         };
     }
     stepped
+}
+
+/// [`crate::step`] of one block; `commands` and `envs` hold its lanes'.
+#[inline(always)]
+fn step_block<L: PlantLane>(
+    block: &mut Block<L>,
+    commands: &[[f64; 4]],
+    envs: &[Environment],
+    dt: f64,
+) -> bool {
+    let (commands, envs) = (&commands[..L::LANES], &envs[..L::LANES]);
+    let command: [L; 4] = core::array::from_fn(|r| gather(|i| commands[i][r]));
+    let env = LaneEnvironment {
+        wind: gather_vec3(|i| envs[i].wind),
+        force: gather_vec3(|i| envs[i].force),
+        torque: gather_vec3(|i| envs[i].torque),
+    };
+    let dt = <L::Scalar as Real>::lit(dt);
+    if block.model.has_aerodynamics() {
+        crate::step::<L, true>(&block.model, &mut block.state, &command, &env, dt)
+    } else {
+        crate::step::<L, false>(&block.model, &mut block.state, &command, &env, dt)
+    }
 }

@@ -11,6 +11,8 @@ mod avx512;
 mod block;
 mod fleet;
 mod kernel;
+#[cfg(test)]
+mod lane_tests;
 
 pub use fleet::{Fleet, FleetError};
 pub use kernel::{KERNEL_ENV, Kernel, Precision};

@@ -185,6 +185,37 @@ fn every_kernel_steps_f32_vehicles_near_the_f64_plant() {
     }
 }
 
+/// The `f32` kernels agree with one another bit for bit (the same IEEE
+/// operations in the same order; NaNs as one NaN), the baseline's `wide`
+/// lanes and the AVX ones alike.
+#[test]
+fn the_f32_kernels_agree_bit_for_bit() {
+    let v = vehicles(11, true, true);
+    let mut fleets: Vec<Fleet> = Kernel::ALL
+        .into_iter()
+        .filter_map(|k| Fleet::with_kernel(&v, Precision::F32, k).ok())
+        .collect();
+    println!("f32 kernels compared: {}", fleets.len());
+    let mut rng = Rng(11);
+    for n in 0..3000 {
+        let (commands, envs) = inputs(&mut rng, n, &v);
+        for fleet in &mut fleets {
+            fleet.step(&commands, &envs, 0.002);
+        }
+        for i in 0..VEHICLES {
+            let want = bits_nan_as_one(&fleets[0].state(i));
+            for fleet in &fleets[1..] {
+                assert_eq!(
+                    bits_nan_as_one(&fleet.state(i)),
+                    want,
+                    "{} step {n}, vehicle {i}",
+                    fleet.kernel()
+                );
+            }
+        }
+    }
+}
+
 /// The kernel choice: the best is available, the baseline always is, and a
 /// fleet reports the kernel it was built with.
 #[test]
