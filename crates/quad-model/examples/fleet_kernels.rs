@@ -1,7 +1,9 @@
 //! The batched plant ([`Fleet`]) of every kernel this CPU runs, in `f64` and
 //! `f32`, against the scalar `Plant`: 4,096 vehicles (plant_lanes.rs's),
 //! block-resident (a fleet of one block's vehicles takes all its steps
-//! before the next: a sweep's order), per CPU-second of this thread. Prints
+//! before the next: a sweep's order), then fleet-resident (one fleet of
+//! them all, every block each step: a vector environment's order), per
+//! CPU-second of this thread. Prints
 //! the ratio scalar time / fleet time per kernel and precision as the
 //! median [min, max] of alternated rounds (scalar, fleet, scalar, ...), with
 //! the load average.
@@ -85,6 +87,20 @@ fn fleet(kernel: Kernel, precision: Precision, steps: usize) -> f64 {
     sum
 }
 
+/// One fleet of all the vehicles, stepped `steps` times (every block each
+/// step: a vector environment's order).
+fn whole_fleet(kernel: Kernel, precision: Precision, steps: usize) -> f64 {
+    let v: Vec<_> = (0..VEHICLES).map(vehicle).collect();
+    let start: Vec<(Params, State)> = v.iter().map(|v| (v.0, v.1)).collect();
+    let commands: Vec<[f64; 4]> = v.iter().map(|v| v.2).collect();
+    let envs: Vec<Environment> = v.iter().map(|v| v.3).collect();
+    let mut fleet = Fleet::with_kernel(&start, precision, kernel).unwrap();
+    for _ in 0..steps {
+        fleet.step(black_box(&commands), &envs, 0.001);
+    }
+    (0..VEHICLES).map(|i| fleet.state(i).position.z).sum()
+}
+
 fn timed(f: impl FnOnce() -> f64) -> (f64, f64) {
     let t0 = cpu_time();
     let r = black_box(f());
@@ -96,7 +112,7 @@ fn main() {
     let rounds: usize = args.next().map_or(7, |a| a.parse().unwrap());
     let steps: usize = args.next().map_or(500, |a| a.parse().unwrap());
     println!(
-        "plant step, {VEHICLES} vehicles x {steps} steps, block-resident; best kernel {}; load before: {}",
+        "plant step, {VEHICLES} vehicles x {steps} steps; best kernel {}; load before: {}",
         Kernel::best(),
         load()
     );
@@ -114,28 +130,43 @@ fn main() {
             kinds.push((kernel, precision));
         }
     }
-    let mut ratios = vec![Vec::new(); kinds.len()];
-    let mut scalar_rate = Vec::new();
-    for _ in 0..rounds {
-        for (k, &(kernel, precision)) in kinds.iter().enumerate() {
-            let (ts, zs) = timed(|| scalar(steps));
-            let (tl, zl) = timed(|| fleet(kernel, precision, steps));
-            assert!((zs - zl).abs() < 1e-3 * VEHICLES as f64, "{zs} vs {zl}");
-            ratios[k].push(ts / tl);
-            scalar_rate.push((VEHICLES * steps) as f64 / ts);
+    type Run = fn(Kernel, Precision, usize) -> f64;
+    let orders: [(&str, Run); 2] = [
+        ("block-resident (a fleet per block, all its steps)", fleet),
+        (
+            "fleet-resident (one fleet of all, every block each step)",
+            whole_fleet,
+        ),
+    ];
+    for (order, run) in orders {
+        let mut ratios = vec![Vec::new(); kinds.len()];
+        let mut scalar_rate = Vec::new();
+        for _ in 0..rounds {
+            for (k, &(kernel, precision)) in kinds.iter().enumerate() {
+                let (ts, zs) = timed(|| scalar(steps));
+                let (tl, zl) = timed(|| run(kernel, precision, steps));
+                assert!((zs - zl).abs() < 1e-3 * VEHICLES as f64, "{zs} vs {zl}");
+                ratios[k].push(ts / tl);
+                scalar_rate.push((VEHICLES * steps) as f64 / ts);
+            }
         }
-    }
-    let stats = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        (v[v.len() / 2], v[0], v[v.len() - 1])
-    };
-    let (m, lo, hi) = stats(&mut scalar_rate);
-    println!("scalar Plant::step: {m:.2e} steps per CPU-second (median) [{lo:.2e}, {hi:.2e}]");
-    for (k, (kernel, precision)) in kinds.iter().enumerate() {
-        let (m, lo, hi) = stats(&mut ratios[k]);
-        let lanes = kernel.lanes(*precision);
-        let name = format!("{kernel} {precision:?} x{lanes}");
-        println!("{name:>18}: {m:.2}x the scalar plant [{lo:.2}, {hi:.2}] over {rounds} rounds");
+        let stats = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            (v[v.len() / 2], v[0], v[v.len() - 1])
+        };
+        let (m, lo, hi) = stats(&mut scalar_rate);
+        println!("{order}:");
+        println!(
+            "  scalar Plant::step: {m:.2e} steps per CPU-second (median) [{lo:.2e}, {hi:.2e}]"
+        );
+        for (k, (kernel, precision)) in kinds.iter().enumerate() {
+            let (m, lo, hi) = stats(&mut ratios[k]);
+            let lanes = kernel.lanes(*precision);
+            let name = format!("{kernel} {precision:?} x{lanes}");
+            println!(
+                "  {name:>16}: {m:.2}x the scalar plant [{lo:.2}, {hi:.2}] over {rounds} rounds"
+            );
+        }
     }
     println!("load after: {}", load());
 }
