@@ -330,7 +330,10 @@ impl<L: PlantLane> Model<L> {
         let first = model(0);
         let models: [Model<f64>; 16] =
             core::array::from_fn(|i| if i < L::LANES { model(i) } else { first });
-        let model = |i: usize| models[i];
+        // NOTE: by reference: a copy of a `Model<f64>` per lane and field
+        // was a `memcpy` of the whole model each (a fifth of a fleet's
+        // construction, callgrind).
+        let model = |i: usize| &models[i];
         for i in 1..L::LANES {
             assert!(
                 model(i).same_kind(&first),
@@ -338,12 +341,12 @@ impl<L: PlantLane> Model<L> {
             );
         }
         let lit = <L::Scalar as Real>::lit;
-        let s = |f: &dyn Fn(&Model<f64>) -> f64| L::from_fn(|i| lit(f(&model(i))));
+        let s = |f: &dyn Fn(&Model<f64>) -> f64| L::from_fn(|i| lit(f(model(i))));
         let v = |f: &dyn Fn(&Model<f64>) -> Vec3<f64>| {
             Vec3::new(
-                L::from_fn(|i| lit(f(&model(i)).x)),
-                L::from_fn(|i| lit(f(&model(i)).y)),
-                L::from_fn(|i| lit(f(&model(i)).z)),
+                L::from_fn(|i| lit(f(model(i)).x)),
+                L::from_fn(|i| lit(f(model(i)).y)),
+                L::from_fn(|i| lit(f(model(i)).z)),
             )
         };
         let aero = |f: &dyn Fn(&Model<f64>) -> Aero<f64>| Aero {
