@@ -2,6 +2,8 @@
 //! behaviour. References are closed forms or an independent integrator
 //! (`common::reference`), never the plant's own captured output.
 
+#[cfg(feature = "batch")]
+mod allocation;
 mod common;
 mod convergence;
 mod drag;
