@@ -323,13 +323,13 @@ pub(super) fn blocks_f32(_: Avx2, vehicles: &[(Params, State)]) -> Vec<Block<F32
 ///
 /// The CPU must have AVX2.
 #[target_feature(enable = "avx2")]
-unsafe fn step_avx2<L: PlantLane>(
+unsafe fn step_avx2<L: PlantLane, const AERO: bool>(
     blocks: &mut [Block<L>],
     commands: &[[f64; 4]],
     envs: &[Environment],
     dt: f64,
 ) -> bool {
-    block::step(blocks, commands, envs, dt)
+    block::step::<L, AERO>(blocks, commands, envs, dt)
 }
 
 /// One step of every block of `f64` lanes ([`block::step`]).
@@ -340,8 +340,15 @@ pub(super) fn step_f64(
     envs: &[Environment],
     dt: f64,
 ) -> bool {
+    // NOTE: a function per `AERO`, so that each is one contiguous loop.
     // SAFETY: the token proves AVX2.
-    unsafe { step_avx2(blocks, commands, envs, dt) }
+    unsafe {
+        if block::aero(blocks) {
+            step_avx2::<_, true>(blocks, commands, envs, dt)
+        } else {
+            step_avx2::<_, false>(blocks, commands, envs, dt)
+        }
+    }
 }
 
 /// One step of every block of `f32` lanes ([`block::step`]).
@@ -352,6 +359,13 @@ pub(super) fn step_f32(
     envs: &[Environment],
     dt: f64,
 ) -> bool {
+    // NOTE: a function per `AERO`, so that each is one contiguous loop.
     // SAFETY: the token proves AVX2.
-    unsafe { step_avx2(blocks, commands, envs, dt) }
+    unsafe {
+        if block::aero(blocks) {
+            step_avx2::<_, true>(blocks, commands, envs, dt)
+        } else {
+            step_avx2::<_, false>(blocks, commands, envs, dt)
+        }
+    }
 }

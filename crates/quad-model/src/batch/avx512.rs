@@ -308,13 +308,13 @@ pub(super) fn blocks_f32(_: Avx512, vehicles: &[(Params, State)]) -> Vec<Block<F
 ///
 /// The CPU must have AVX-512F.
 #[target_feature(enable = "avx512f")]
-unsafe fn step_avx512<L: PlantLane>(
+unsafe fn step_avx512<L: PlantLane, const AERO: bool>(
     blocks: &mut [Block<L>],
     commands: &[[f64; 4]],
     envs: &[Environment],
     dt: f64,
 ) -> bool {
-    block::step(blocks, commands, envs, dt)
+    block::step::<L, AERO>(blocks, commands, envs, dt)
 }
 
 /// One step of every block of `f64` lanes ([`block::step`]).
@@ -325,8 +325,15 @@ pub(super) fn step_f64(
     envs: &[Environment],
     dt: f64,
 ) -> bool {
+    // NOTE: a function per `AERO`, so that each is one contiguous loop.
     // SAFETY: the token proves AVX-512F.
-    unsafe { step_avx512(blocks, commands, envs, dt) }
+    unsafe {
+        if block::aero(blocks) {
+            step_avx512::<_, true>(blocks, commands, envs, dt)
+        } else {
+            step_avx512::<_, false>(blocks, commands, envs, dt)
+        }
+    }
 }
 
 /// One step of every block of `f32` lanes ([`block::step`]).
@@ -337,6 +344,13 @@ pub(super) fn step_f32(
     envs: &[Environment],
     dt: f64,
 ) -> bool {
+    // NOTE: a function per `AERO`, so that each is one contiguous loop.
     // SAFETY: the token proves AVX-512F.
-    unsafe { step_avx512(blocks, commands, envs, dt) }
+    unsafe {
+        if block::aero(blocks) {
+            step_avx512::<_, true>(blocks, commands, envs, dt)
+        } else {
+            step_avx512::<_, false>(blocks, commands, envs, dt)
+        }
+    }
 }

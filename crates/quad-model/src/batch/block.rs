@@ -44,12 +44,13 @@ fn gather_vec3<L: Lane>(f: impl Fn(usize) -> nalgebra::Vector3<f64>) -> Vec3<L> 
     Vec3::new(gather(|i| f(i).x), gather(|i| f(i).y), gather(|i| f(i).z))
 }
 
-/// One plant step ([`crate::step`]) of every block with vehicle `i`'s
-/// command (rad/s) and environment; false, leaving the blocks unchanged,
+/// One plant step ([`crate::step`], with the rotor aerodynamics when
+/// `AERO`: the fleet's [`Model::has_aerodynamics`]) of every block with
+/// vehicle `i`'s command (rad/s) and environment; false, leaving the blocks unchanged,
 /// when `dt` is not positive and finite. The lengths are the fleet's
 /// (checked by it); the last block's spare lanes take the last vehicle's.
 #[inline(always)]
-pub(crate) fn step<L: PlantLane>(
+pub(crate) fn step<L: PlantLane, const AERO: bool>(
     blocks: &mut [Block<L>],
     commands: &[[f64; 4]],
     envs: &[Environment],
@@ -61,14 +62,14 @@ pub(crate) fn step<L: PlantLane>(
     for (b, block) in blocks.iter_mut().enumerate() {
         let lanes = b * L::LANES..(b + 1) * L::LANES;
         stepped = if b < full {
-            step_block(block, &commands[lanes.clone()], &envs[lanes], dt)
+            step_block::<L, AERO>(block, &commands[lanes.clone()], &envs[lanes], dt)
         } else {
             // NOTE: the last, partial block from padded copies (16 is the
             // widest lane), so that the full blocks index without a test.
             let at = |i: usize| (lanes.start + i).min(n - 1);
             let c: [[f64; 4]; 16] = core::array::from_fn(|i| commands[at(i)]);
             let e: [Environment; 16] = core::array::from_fn(|i| envs[at(i)]);
-            step_block(block, &c[..L::LANES], &e[..L::LANES], dt)
+            step_block::<L, AERO>(block, &c[..L::LANES], &e[..L::LANES], dt)
         };
     }
     stepped
@@ -76,7 +77,7 @@ pub(crate) fn step<L: PlantLane>(
 
 /// [`crate::step`] of one block; `commands` and `envs` hold its lanes'.
 #[inline(always)]
-fn step_block<L: PlantLane>(
+fn step_block<L: PlantLane, const AERO: bool>(
     block: &mut Block<L>,
     commands: &[[f64; 4]],
     envs: &[Environment],
@@ -90,9 +91,25 @@ fn step_block<L: PlantLane>(
         torque: gather_vec3(|i| envs[i].torque),
     };
     let dt = <L::Scalar as Real>::lit(dt);
-    if block.model.has_aerodynamics() {
-        crate::step::<L, true>(&block.model, &mut block.state, &command, &env, dt)
+    crate::step::<L, AERO>(&block.model, &mut block.state, &command, &env, dt)
+}
+
+/// Whether the blocks' vehicles have the rotor aerodynamics (one flag for
+/// a fleet: [`Model::has_aerodynamics`]).
+pub(crate) fn aero<L: PlantLane>(blocks: &[Block<L>]) -> bool {
+    blocks.first().is_some_and(|b| b.model.has_aerodynamics())
+}
+
+/// [`step`] with `AERO` from the blocks ([`aero`]): the baseline kernel's.
+pub(crate) fn step_blocks<L: PlantLane>(
+    blocks: &mut [Block<L>],
+    commands: &[[f64; 4]],
+    envs: &[Environment],
+    dt: f64,
+) -> bool {
+    if aero(blocks) {
+        step::<L, true>(blocks, commands, envs, dt)
     } else {
-        crate::step::<L, false>(&block.model, &mut block.state, &command, &env, dt)
+        step::<L, false>(blocks, commands, envs, dt)
     }
 }

@@ -161,8 +161,8 @@ impl Fleet {
         assert_eq!(commands.len(), self.len, "one command per vehicle");
         assert_eq!(envs.len(), self.len, "one environment per vehicle");
         let stepped = match &mut self.blocks {
-            Blocks::BaselineF64(b) => block::step(b, commands, envs, dt),
-            Blocks::BaselineF32(b) => block::step(b, commands, envs, dt),
+            Blocks::BaselineF64(b) => block::step_blocks(b, commands, envs, dt),
+            Blocks::BaselineF32(b) => block::step_blocks(b, commands, envs, dt),
             #[cfg(target_arch = "x86_64")]
             Blocks::Avx2F64(t, b) => avx2::step_f64(*t, b, commands, envs, dt),
             #[cfg(target_arch = "x86_64")]
