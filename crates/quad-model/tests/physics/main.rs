@@ -2,9 +2,13 @@
 //! behaviour. References are closed forms or an independent integrator
 //! (`common::reference`), never the plant's own captured output.
 
+#[cfg(feature = "batch")]
+mod allocation;
 mod common;
 mod convergence;
 mod drag;
+#[cfg(feature = "batch")]
+mod fleet;
 mod free_fall;
 mod ground;
 mod hover;
