@@ -58,12 +58,12 @@ fn check<L: Lane>(values: &[L::Scalar]) {
         let (x, y) = (L::from_fn(|i| xs[i]), L::from_fn(|i| ys[i]));
         let unary: [Unary<L>; 7] = [
             ("neg", -x, |a| -a),
-            ("abs", x.abs(), |a| L::Scalar::lit(a.to_f64_lossy().abs())),
-            ("sqrt", x.fsqrt(), |a| a.fsqrt()),
-            ("sin", x.sincos().0, |a| a.sincos().0),
-            ("cos", x.sincos().1, |a| a.sincos().1),
-            ("asin", x.fasin(), |a| a.fasin()),
-            ("tanh", x.ftanh(), |a| a.ftanh()),
+            ("abs", x.abs(), |a| <L::Scalar as Real>::lit(Real::to_f64_lossy(a).abs())),
+            ("sqrt", x.fsqrt(), |a| Real::fsqrt(a)),
+            ("sin", x.sincos().0, |a| Real::sincos(a).0),
+            ("cos", x.sincos().1, |a| Real::sincos(a).1),
+            ("asin", x.fasin(), |a| Real::fasin(a)),
+            ("tanh", x.ftanh(), |a| Real::ftanh(a)),
         ];
         for i in 0..L::LANES {
             assert!(same(
@@ -81,9 +81,9 @@ fn check<L: Lane>(values: &[L::Scalar]) {
             ("-", x - y, |a, b| a - b),
             ("*", x * y, |a, b| a * b),
             ("/", x / y, |a, b| a / b),
-            ("fmax", x.fmax(y), |a, b| a.fmax(b)),
-            ("fmin", x.fmin(y), |a, b| a.fmin(b)),
-            ("atan2", x.fatan2(y), |a, b| a.fatan2(b)),
+            ("fmax", x.fmax(y), |a, b| Real::fmax(a, b)),
+            ("fmin", x.fmin(y), |a, b| Real::fmin(a, b)),
+            ("atan2", x.fatan2(y), |a, b| Real::fatan2(a, b)),
         ];
         for (name, got, f) in binary {
             for i in 0..L::LANES {
