@@ -58,7 +58,9 @@ fn check<L: Lane>(values: &[L::Scalar]) {
         let (x, y) = (L::from_fn(|i| xs[i]), L::from_fn(|i| ys[i]));
         let unary: [Unary<L>; 7] = [
             ("neg", -x, |a| -a),
-            ("abs", x.abs(), |a| <L::Scalar as Real>::lit(Real::to_f64_lossy(a).abs())),
+            ("abs", x.abs(), |a| {
+                <L::Scalar as Real>::lit(Real::to_f64_lossy(a).abs())
+            }),
             ("sqrt", x.fsqrt(), |a| Real::fsqrt(a)),
             ("sin", x.sincos().0, |a| Real::sincos(a).0),
             ("cos", x.sincos().1, |a| Real::sincos(a).1),
