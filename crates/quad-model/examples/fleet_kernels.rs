@@ -1,5 +1,5 @@
 //! The batched plant ([`Fleet`]) of every kernel this CPU runs, in `f64` and
-//! `f32`, against the scalar `Plant`: 4,096 vehicles (plant_lanes.rs's),
+//! `f32`, against the scalar `Plant`: 4,096 vehicles (the paper's, varied),
 //! block-resident (a fleet of one block's vehicles takes all its steps
 //! before the next: a sweep's order), then fleet-resident (one fleet of
 //! them all, every block each step: a vector environment's order), per

@@ -307,13 +307,9 @@ avx_lane!(
     movemask = _mm256_movemask_ps
 );
 
-/// The blocks of `vehicles` (validated) in `f64` lanes of AVX2 registers.
-pub(super) fn blocks_f64(_: Avx2, vehicles: &[(Params, State)]) -> Vec<Block<F64x4>> {
-    block::blocks(vehicles)
-}
-
-/// The blocks of `vehicles` (validated) in `f32` lanes of AVX2 registers.
-pub(super) fn blocks_f32(_: Avx2, vehicles: &[(Params, State)]) -> Vec<Block<F32x8>> {
+/// The blocks of `vehicles` (validated) in lanes of AVX2 registers
+/// (this module's `f64` or `f32` lane type).
+pub(super) fn blocks<L: PlantLane>(_: Avx2, vehicles: &[(Params, State)]) -> Vec<Block<L>> {
     block::blocks(vehicles)
 }
 
@@ -332,29 +328,10 @@ unsafe fn step_avx2<L: PlantLane, const AERO: bool>(
     block::step::<L, AERO>(blocks, commands, envs, dt)
 }
 
-/// One step of every block of `f64` lanes ([`block::step`]).
-pub(super) fn step_f64(
+/// One step of every block ([`block::step`]).
+pub(super) fn step<L: PlantLane>(
     _: Avx2,
-    blocks: &mut [Block<F64x4>],
-    commands: &[[f64; 4]],
-    envs: &[Environment],
-    dt: f64,
-) -> bool {
-    // NOTE: a function per `AERO`, so that each is one contiguous loop.
-    // SAFETY: the token proves AVX2.
-    unsafe {
-        if block::aero(blocks) {
-            step_avx2::<_, true>(blocks, commands, envs, dt)
-        } else {
-            step_avx2::<_, false>(blocks, commands, envs, dt)
-        }
-    }
-}
-
-/// One step of every block of `f32` lanes ([`block::step`]).
-pub(super) fn step_f32(
-    _: Avx2,
-    blocks: &mut [Block<F32x8>],
+    blocks: &mut [Block<L>],
     commands: &[[f64; 4]],
     envs: &[Environment],
     dt: f64,

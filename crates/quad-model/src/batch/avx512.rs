@@ -292,13 +292,9 @@ avx512_lane!(
     sign = _mm512_set1_epi32(i32::MIN)
 );
 
-/// The blocks of `vehicles` (validated) in `f64` lanes of AVX-512 registers.
-pub(super) fn blocks_f64(_: Avx512, vehicles: &[(Params, State)]) -> Vec<Block<F64x8>> {
-    block::blocks(vehicles)
-}
-
-/// The blocks of `vehicles` (validated) in `f32` lanes of AVX-512 registers.
-pub(super) fn blocks_f32(_: Avx512, vehicles: &[(Params, State)]) -> Vec<Block<F32x16>> {
+/// The blocks of `vehicles` (validated) in lanes of AVX-512 registers
+/// (this module's `f64` or `f32` lane type).
+pub(super) fn blocks<L: PlantLane>(_: Avx512, vehicles: &[(Params, State)]) -> Vec<Block<L>> {
     block::blocks(vehicles)
 }
 
@@ -317,29 +313,10 @@ unsafe fn step_avx512<L: PlantLane, const AERO: bool>(
     block::step::<L, AERO>(blocks, commands, envs, dt)
 }
 
-/// One step of every block of `f64` lanes ([`block::step`]).
-pub(super) fn step_f64(
+/// One step of every block ([`block::step`]).
+pub(super) fn step<L: PlantLane>(
     _: Avx512,
-    blocks: &mut [Block<F64x8>],
-    commands: &[[f64; 4]],
-    envs: &[Environment],
-    dt: f64,
-) -> bool {
-    // NOTE: a function per `AERO`, so that each is one contiguous loop.
-    // SAFETY: the token proves AVX-512F.
-    unsafe {
-        if block::aero(blocks) {
-            step_avx512::<_, true>(blocks, commands, envs, dt)
-        } else {
-            step_avx512::<_, false>(blocks, commands, envs, dt)
-        }
-    }
-}
-
-/// One step of every block of `f32` lanes ([`block::step`]).
-pub(super) fn step_f32(
-    _: Avx512,
-    blocks: &mut [Block<F32x16>],
+    blocks: &mut [Block<L>],
     commands: &[[f64; 4]],
     envs: &[Environment],
     dt: f64,

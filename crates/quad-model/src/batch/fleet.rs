@@ -130,8 +130,8 @@ impl Fleet {
                     return unavailable;
                 };
                 match p {
-                    Precision::F64 => Blocks::Avx2F64(t, avx2::blocks_f64(t, v)),
-                    Precision::F32 => Blocks::Avx2F32(t, avx2::blocks_f32(t, v)),
+                    Precision::F64 => Blocks::Avx2F64(t, avx2::blocks(t, v)),
+                    Precision::F32 => Blocks::Avx2F32(t, avx2::blocks(t, v)),
                 }
             }
             #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
@@ -140,8 +140,8 @@ impl Fleet {
                     return unavailable;
                 };
                 match p {
-                    Precision::F64 => Blocks::Avx512F64(t, avx512::blocks_f64(t, v)),
-                    Precision::F32 => Blocks::Avx512F32(t, avx512::blocks_f32(t, v)),
+                    Precision::F64 => Blocks::Avx512F64(t, avx512::blocks(t, v)),
+                    Precision::F32 => Blocks::Avx512F32(t, avx512::blocks(t, v)),
                 }
             }
             #[allow(unreachable_patterns)]
@@ -164,13 +164,13 @@ impl Fleet {
             Blocks::BaselineF64(b) => block::step_blocks(b, commands, envs, dt),
             Blocks::BaselineF32(b) => block::step_blocks(b, commands, envs, dt),
             #[cfg(target_arch = "x86_64")]
-            Blocks::Avx2F64(t, b) => avx2::step_f64(*t, b, commands, envs, dt),
+            Blocks::Avx2F64(t, b) => avx2::step(*t, b, commands, envs, dt),
             #[cfg(target_arch = "x86_64")]
-            Blocks::Avx2F32(t, b) => avx2::step_f32(*t, b, commands, envs, dt),
+            Blocks::Avx2F32(t, b) => avx2::step(*t, b, commands, envs, dt),
             #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
-            Blocks::Avx512F64(t, b) => avx512::step_f64(*t, b, commands, envs, dt),
+            Blocks::Avx512F64(t, b) => avx512::step(*t, b, commands, envs, dt),
             #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
-            Blocks::Avx512F32(t, b) => avx512::step_f32(*t, b, commands, envs, dt),
+            Blocks::Avx512F32(t, b) => avx512::step(*t, b, commands, envs, dt),
         };
         if stepped {
             self.time += dt;
