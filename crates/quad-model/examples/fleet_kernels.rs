@@ -116,6 +116,13 @@ fn main() {
         Kernel::best(),
         load()
     );
+    if let Ok(name) = std::env::var(KERNEL_ENV) {
+        if Kernel::from_name(&name).is_none() {
+            let names: Vec<&str> = Kernel::ALL.into_iter().map(Kernel::name).collect();
+            eprintln!("{KERNEL_ENV}={name}: must be one of {}", names.join(", "));
+            std::process::exit(2);
+        }
+    }
     let mut kinds = Vec::new();
     for kernel in Kernel::ALL {
         let only = std::env::var(KERNEL_ENV).ok();
@@ -129,6 +136,10 @@ fn main() {
         for precision in [Precision::F64, Precision::F32] {
             kinds.push((kernel, precision));
         }
+    }
+    if kinds.is_empty() {
+        eprintln!("no kernel to measure");
+        std::process::exit(2);
     }
     type Run = fn(Kernel, Precision, usize) -> f64;
     let orders: [(&str, Run); 2] = [

@@ -77,8 +77,14 @@ impl Kernel {
             match Self::from_name(&name) {
                 Some(k) if k.is_available() => k,
                 _ => {
+                    let runs: Vec<&str> = Self::ALL
+                        .into_iter()
+                        .filter(|k| k.is_available())
+                        .map(Self::name)
+                        .collect();
                     eprintln!(
-                        "{KERNEL_ENV}={name}: not a kernel this build and CPU can run; using {}",
+                        "{KERNEL_ENV}={name}: not a kernel this build and CPU can run (one of: {}); using {}",
+                        runs.join(", "),
                         Self::best().name()
                     );
                     Self::best()
