@@ -161,18 +161,7 @@ fn scalar_beyond<L: Lane>(x: L, inside: L::Mask, sin: L, cos: L) -> (L, L) {
 /// so the same bits), the scalar function beyond.
 #[inline(always)]
 fn sincos_f64<L: Lane<Scalar = f64>>(x: L) -> (L, L) {
-    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    use crate::real::kernel::{C1, C2, C3, C4, C5, C6, S1, S2, S3, S4, S5, S6};
     let k = L::splat;
     let z = x * x;
     let w = z * z;
