@@ -159,44 +159,7 @@ macro_rules! avx512_lane {
                 // SAFETY: see above.
                 Self(unsafe { $sqrt(self.0) })
             }
-            /// [`quad_lanes::Real::fmax`]'s rule (see the AVX2 kernel's).
-            #[inline(always)]
-            fn fmax(self, other: Self) -> Self {
-                // SAFETY: see above.
-                let max = Self(unsafe { $max(self.0, other.0) });
-                Self::select(other.ne(other), self, max)
-            }
-            /// [`quad_lanes::Real::fmin`]'s rule.
-            #[inline(always)]
-            fn fmin(self, other: Self) -> Self {
-                // SAFETY: see above.
-                let min = Self(unsafe { $min(self.0, other.0) });
-                Self::select(other.ne(other), self, min)
-            }
-            // NOTE: the transcendentals lane by lane with the scalar
-            // functions (the same bits); the plant calls none of them.
-            #[inline]
-            fn sincos(self) -> (Self, Self) {
-                let x = self.to_array();
-                let (mut s, mut c) = ([0.0; $n], [0.0; $n]);
-                for i in 0..$n {
-                    (s[i], c[i]) = quad_lanes::Real::sincos(x[i]);
-                }
-                (Self::from_array(s), Self::from_array(c))
-            }
-            #[inline]
-            fn fasin(self) -> Self {
-                Self::from_array(self.to_array().map(quad_lanes::Real::fasin))
-            }
-            #[inline]
-            fn fatan2(self, x: Self) -> Self {
-                let (y, x) = (self.to_array(), x.to_array());
-                Self::from_fn(|i| quad_lanes::Real::fatan2(y[i], x[i]))
-            }
-            #[inline]
-            fn ftanh(self) -> Self {
-                Self::from_array(self.to_array().map(quad_lanes::Real::ftanh))
-            }
+            shared_lane_ops!($n, $max, $min);
             #[inline(always)]
             fn lt(self, o: Self) -> KMask<$n> {
                 self.cmp::<_CMP_LT_OQ>(o)

@@ -4,6 +4,52 @@
 //! on x86-64 and NEON on aarch64), chosen once at run time: the workspace
 //! builds for the baseline, and no `RUSTFLAGS` are needed.
 
+/// The [`Lane`](quad_lanes::Lane) operations whose bodies the AVX kernels
+/// share, inside each kernel's `impl Lane`: `fmax` and `fmin` by the
+/// kernel's `$max` and `$min` intrinsics with [`quad_lanes::Real::fmax`]'s
+/// NaN rule (`vmaxp` gives its second operand unless the first is larger,
+/// so a NaN `other` is replaced by `self`), and the transcendentals lane by
+/// lane with the scalar functions (the same bits; the plant calls none of
+/// them) over `$n` lanes.
+macro_rules! shared_lane_ops {
+    ($n:expr, $max:ident, $min:ident) => {
+        #[inline(always)]
+        fn fmax(self, other: Self) -> Self {
+            // SAFETY: the kernel's intrinsics, as its other operations.
+            let max = Self(unsafe { $max(self.0, other.0) });
+            Self::select(other.ne(other), self, max)
+        }
+        #[inline(always)]
+        fn fmin(self, other: Self) -> Self {
+            // SAFETY: as `fmax`.
+            let min = Self(unsafe { $min(self.0, other.0) });
+            Self::select(other.ne(other), self, min)
+        }
+        #[inline]
+        fn sincos(self) -> (Self, Self) {
+            let x = self.to_array();
+            let (mut s, mut c) = ([0.0; $n], [0.0; $n]);
+            for i in 0..$n {
+                (s[i], c[i]) = quad_lanes::Real::sincos(x[i]);
+            }
+            (Self::from_array(s), Self::from_array(c))
+        }
+        #[inline]
+        fn fasin(self) -> Self {
+            Self::from_array(self.to_array().map(quad_lanes::Real::fasin))
+        }
+        #[inline]
+        fn fatan2(self, x: Self) -> Self {
+            let (y, x) = (self.to_array(), x.to_array());
+            Self::from_fn(|i| quad_lanes::Real::fatan2(y[i], x[i]))
+        }
+        #[inline]
+        fn ftanh(self) -> Self {
+            Self::from_array(self.to_array().map(quad_lanes::Real::ftanh))
+        }
+    };
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx2;
 #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
