@@ -268,42 +268,4 @@ avx_lane!(
     movemask = _mm256_movemask_ps
 );
 
-/// The blocks of `vehicles` (validated) in lanes of AVX2 registers
-/// (this module's `f64` or `f32` lane type).
-pub(super) fn blocks<L: PlantLane>(_: Avx2, vehicles: &[(Params, State)]) -> Vec<Block<L>> {
-    block::blocks(vehicles)
-}
-
-/// [`block::step`] compiled for AVX2.
-///
-/// # Safety
-///
-/// The CPU must have AVX2.
-#[target_feature(enable = "avx2")]
-unsafe fn step_avx2<L: PlantLane, const AERO: bool>(
-    blocks: &mut [Block<L>],
-    commands: &[[f64; 4]],
-    envs: &[Environment],
-    dt: f64,
-) -> bool {
-    block::step::<L, AERO>(blocks, commands, envs, dt)
-}
-
-/// One step of every block ([`block::step`]).
-pub(super) fn step<L: PlantLane>(
-    _: Avx2,
-    blocks: &mut [Block<L>],
-    commands: &[[f64; 4]],
-    envs: &[Environment],
-    dt: f64,
-) -> bool {
-    // NOTE: a function per `AERO`, so that each is one contiguous loop.
-    // SAFETY: the token proves AVX2.
-    unsafe {
-        if block::aero(blocks) {
-            step_avx2::<_, true>(blocks, commands, envs, dt)
-        } else {
-            step_avx2::<_, false>(blocks, commands, envs, dt)
-        }
-    }
-}
+kernel_entry!(Avx2, "avx2", "AVX2");

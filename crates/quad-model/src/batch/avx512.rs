@@ -255,42 +255,4 @@ avx512_lane!(
     sign = _mm512_set1_epi32(i32::MIN)
 );
 
-/// The blocks of `vehicles` (validated) in lanes of AVX-512 registers
-/// (this module's `f64` or `f32` lane type).
-pub(super) fn blocks<L: PlantLane>(_: Avx512, vehicles: &[(Params, State)]) -> Vec<Block<L>> {
-    block::blocks(vehicles)
-}
-
-/// [`block::step`] compiled for AVX-512F.
-///
-/// # Safety
-///
-/// The CPU must have AVX-512F.
-#[target_feature(enable = "avx512f")]
-unsafe fn step_avx512<L: PlantLane, const AERO: bool>(
-    blocks: &mut [Block<L>],
-    commands: &[[f64; 4]],
-    envs: &[Environment],
-    dt: f64,
-) -> bool {
-    block::step::<L, AERO>(blocks, commands, envs, dt)
-}
-
-/// One step of every block ([`block::step`]).
-pub(super) fn step<L: PlantLane>(
-    _: Avx512,
-    blocks: &mut [Block<L>],
-    commands: &[[f64; 4]],
-    envs: &[Environment],
-    dt: f64,
-) -> bool {
-    // NOTE: a function per `AERO`, so that each is one contiguous loop.
-    // SAFETY: the token proves AVX-512F.
-    unsafe {
-        if block::aero(blocks) {
-            step_avx512::<_, true>(blocks, commands, envs, dt)
-        } else {
-            step_avx512::<_, false>(blocks, commands, envs, dt)
-        }
-    }
-}
+kernel_entry!(Avx512, "avx512f", "AVX-512F");

@@ -50,6 +50,56 @@ macro_rules! shared_lane_ops {
     };
 }
 
+/// A kernel's entry points, for its token `$token` and target feature
+/// `$feature` (`$name` in the docs): `blocks` builds a fleet's blocks in the
+/// kernel's lane type, `step` steps them with [`block::step`] compiled for
+/// that feature, one function per `AERO` so that each is one contiguous loop.
+macro_rules! kernel_entry {
+    ($token:ty, $feature:literal, $name:literal) => {
+        #[doc = concat!("The blocks of `vehicles` (validated) in lanes of ", $name, " registers")]
+        /// (this module's `f64` or `f32` lane type).
+        pub(super) fn blocks<L: PlantLane>(
+            _: $token,
+            vehicles: &[(Params, State)],
+        ) -> Vec<Block<L>> {
+            block::blocks(vehicles)
+        }
+
+        #[doc = concat!("[`block::step`] compiled for ", $name, ".")]
+        ///
+        /// # Safety
+        ///
+        #[doc = concat!("The CPU must have ", $name, ".")]
+        #[target_feature(enable = $feature)]
+        unsafe fn step_with<L: PlantLane, const AERO: bool>(
+            blocks: &mut [Block<L>],
+            commands: &[[f64; 4]],
+            envs: &[Environment],
+            dt: f64,
+        ) -> bool {
+            block::step::<L, AERO>(blocks, commands, envs, dt)
+        }
+
+        /// One step of every block ([`block::step`]).
+        pub(super) fn step<L: PlantLane>(
+            _: $token,
+            blocks: &mut [Block<L>],
+            commands: &[[f64; 4]],
+            envs: &[Environment],
+            dt: f64,
+        ) -> bool {
+            // SAFETY: the token proves the CPU has the feature.
+            unsafe {
+                if block::aero(blocks) {
+                    step_with::<_, true>(blocks, commands, envs, dt)
+                } else {
+                    step_with::<_, false>(blocks, commands, envs, dt)
+                }
+            }
+        }
+    };
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx2;
 #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
